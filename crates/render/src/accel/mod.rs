@@ -1,0 +1,22 @@
+//! Ray queries over the whole scene: closest hit and occlusion of a segment.
+//!
+//! `Accel` is the only interface integrators use; implementations are built once per scene from
+//! its shapes' geometry.
+
+use crate::geometry::{Hit, ShapeGeometry};
+use crate::math::Ray;
+
+/// Closest-hit and occlusion queries over a fixed set of shapes.
+pub trait Accel: Send + Sync {
+    /// The nearest intersection with parameter in (0, `t_max`), if any.
+    fn closest_hit(&self, ray: &Ray, t_max: f32) -> Option<Hit>;
+    /// Whether anything intersects the ray with parameter in (0, `t_max`).
+    fn occluded(&self, ray: &Ray, t_max: f32) -> bool;
+}
+
+/// Builds the default acceleration structure for `shapes` (indices in `Hit::shape` refer to
+/// this slice).
+pub fn build(shapes: &[ShapeGeometry]) -> Box<dyn Accel> {
+    let _ = shapes;
+    todo!("accel::build")
+}

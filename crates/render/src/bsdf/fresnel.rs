@@ -1,0 +1,1 @@
+//! Fresnel reflectance of dielectric and conductor interfaces.

@@ -1,0 +1,1 @@
+//! Mitsuba's built-in shapes as meshes: `rectangle`, `cube`, `disk`.

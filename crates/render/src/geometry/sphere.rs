@@ -1,0 +1,1 @@
+//! Analytic spheres: intersection, surface points, bounds and area.

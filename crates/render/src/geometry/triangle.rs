@@ -1,0 +1,1 @@
+//! Triangle meshes: surface points from hits, bounds and area.

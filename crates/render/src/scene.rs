@@ -1,0 +1,137 @@
+//! The scene: what a loader describes ([`SceneDescription`]) and what integrators render
+//! ([`Scene`], compiled once: acceleration structure, emitters and their sampling distribution).
+
+use crate::accel::{self, Accel};
+use crate::bsdf::Bsdf;
+use crate::camera::PerspectiveCamera;
+use crate::emitter::{AreaEmitter, EmitterSet};
+use crate::film::FilmDesc;
+use crate::geometry::{Hit, ShapeGeometry, SurfacePoint};
+use crate::math::Rgb;
+
+/// One shape as described: geometry, the index of its BSDF, and its area emission if any.
+#[derive(Clone, Debug)]
+pub struct ShapeDesc {
+    /// The shape's `id` in the scene file, or a generated name.
+    pub name: String,
+    pub geometry: ShapeGeometry,
+    /// Index into [`SceneDescription::bsdfs`].
+    pub bsdf: usize,
+    /// Emitted radiance of an `area` emitter attached to the shape (front side only).
+    pub area_radiance: Option<Rgb>,
+}
+
+/// The integrator element of a scene file.
+#[derive(Clone, Debug)]
+pub struct IntegratorDesc {
+    /// Plugin name (`path`, `vpl`, …) as written in the file.
+    pub kind: String,
+    /// Mitsuba's meaning: −1 unbounded, 1 = emitters seen directly, 2 = direct light, …
+    pub max_depth: i32,
+    /// Depth from which Russian roulette starts (Mitsuba's `rr_depth`, default 5).
+    pub rr_depth: i32,
+    /// Hide directly visible emitters (Mitsuba's `hide_emitters`).
+    pub hide_emitters: bool,
+    /// Remaining properties as (name, value text), for integrators that read more options.
+    pub properties: Vec<(String, String)>,
+}
+
+impl Default for IntegratorDesc {
+    fn default() -> Self {
+        Self {
+            kind: "path".into(),
+            max_depth: -1,
+            rr_depth: 5,
+            hide_emitters: false,
+            properties: Vec::new(),
+        }
+    }
+}
+
+/// Everything a loader produces: plain data, no acceleration structures.
+#[derive(Clone, Debug, Default)]
+pub struct SceneDescription {
+    pub shapes: Vec<ShapeDesc>,
+    pub bsdfs: Vec<Bsdf>,
+    pub camera: PerspectiveCamera,
+    pub film: FilmDesc,
+    /// The sampler's `sample_count` (samples per pixel).
+    pub spp: u32,
+    pub integrator: IntegratorDesc,
+    /// Warnings collected while loading (already formatted with file and line).
+    pub warnings: Vec<String>,
+}
+
+/// A compiled scene, shared read-only by all render threads.
+pub struct Scene {
+    pub shapes: Vec<ShapeDesc>,
+    pub bsdfs: Vec<Bsdf>,
+    pub camera: PerspectiveCamera,
+    pub film: FilmDesc,
+    pub spp: u32,
+    pub integrator: IntegratorDesc,
+    pub accel: Box<dyn Accel>,
+    pub emitters: EmitterSet,
+    /// For each shape, the index of its emitter in `emitters`, if it emits.
+    pub shape_emitter: Vec<Option<u32>>,
+    /// Centre and radius of a sphere bounding all geometry.
+    pub bounding_sphere: (crate::math::Vec3, f32),
+}
+
+impl Scene {
+    /// Compiles a description: builds the acceleration structure and the emitter sampling
+    /// structures.
+    pub fn build(desc: SceneDescription) -> Scene {
+        let geometry: Vec<ShapeGeometry> = desc.shapes.iter().map(|s| s.geometry.clone()).collect();
+        let accel = accel::build(&geometry);
+        let mut area = Vec::new();
+        let mut shape_emitter = vec![None; desc.shapes.len()];
+        for (i, s) in desc.shapes.iter().enumerate() {
+            if let Some(radiance) = s.area_radiance {
+                shape_emitter[i] = Some(area.len() as u32);
+                area.push(AreaEmitter::new(i as u32, &s.geometry, radiance));
+            }
+        }
+        let bounding_sphere = bounding_sphere(&geometry);
+        Scene {
+            emitters: EmitterSet::new(area),
+            shape_emitter,
+            accel,
+            shapes: desc.shapes,
+            bsdfs: desc.bsdfs,
+            camera: desc.camera,
+            film: desc.film,
+            spp: desc.spp,
+            integrator: desc.integrator,
+            bounding_sphere,
+        }
+    }
+
+    /// Surface point of a hit.
+    #[inline]
+    pub fn surface_point(&self, hit: &Hit) -> SurfacePoint {
+        self.shapes[hit.shape as usize].geometry.surface_point(hit)
+    }
+
+    /// The BSDF of shape `shape`.
+    #[inline]
+    pub fn bsdf_of(&self, shape: u32) -> &Bsdf {
+        &self.bsdfs[self.shapes[shape as usize].bsdf]
+    }
+}
+
+fn bounding_sphere(shapes: &[ShapeGeometry]) -> (crate::math::Vec3, f32) {
+    use crate::math::Vec3;
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for s in shapes {
+        let (a, b) = s.bounds();
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    if !(lo.x <= hi.x) {
+        return (Vec3::ZERO, 1.0);
+    }
+    let c = (lo + hi) * 0.5;
+    (c, (hi - c).length().max(1e-6))
+}

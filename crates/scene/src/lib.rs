@@ -1,0 +1,1 @@
+//! Mitsuba scene loading.

@@ -1,0 +1,1 @@
+//! Test helpers shared by manylight's crates.
