@@ -1,1 +1,227 @@
-//! Reading and writing images: OpenEXR (linear float RGB, scan lines, ZIP) and PNG (sRGB 8-bit).
+//! Reading and writing images: OpenEXR (linear float RGB, scan lines, ZIP compression, as
+//! Mitsuba writes them) and PNG (sRGB-encoded 8-bit).
+//!
+//! Files are written atomically: to a temporary file beside the target, then renamed, so an
+//! interrupted write never leaves a truncated image under the target's name. Non-finite values are
+//! refused rather than written.
+
+use crate::film::Image;
+use crate::math::Rgb;
+use std::path::{Path, PathBuf};
+
+/// Errors while reading or writing images.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageError {
+    #[error("{path}: {message}")]
+    Io { path: PathBuf, message: String },
+    #[error("{path}: unsupported image format (expected .exr or .png)")]
+    UnsupportedFormat { path: PathBuf },
+    #[error("{path}: image contains {count} non-finite values; refusing to write it")]
+    NonFinite { path: PathBuf, count: usize },
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> ImageError {
+    ImageError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// The output format implied by a file name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageFormat {
+    Exr,
+    Png,
+}
+
+impl ImageFormat {
+    pub fn from_path(path: &Path) -> Option<Self> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref()
+        {
+            Some("exr") => Some(Self::Exr),
+            Some("png") => Some(Self::Png),
+            _ => None,
+        }
+    }
+}
+
+/// Rec. 709 / sRGB opto-electronic transfer function.
+#[inline]
+pub fn linear_to_srgb(x: f32) -> f32 {
+    if x <= 0.0031308 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Inverse of [`linear_to_srgb`].
+#[inline]
+pub fn srgb_to_linear(x: f32) -> f32 {
+    if x <= 0.04045 {
+        x / 12.92
+    } else {
+        ((x + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn temp_path_beside(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "image".into());
+    let tmp = format!(".{name}.{}.tmp", std::process::id());
+    path.with_file_name(tmp)
+}
+
+/// Writes `image` to `path` in the format its extension names.
+pub fn write_image(path: &Path, image: &Image) -> Result<(), ImageError> {
+    let format = ImageFormat::from_path(path).ok_or_else(|| ImageError::UnsupportedFormat {
+        path: path.to_path_buf(),
+    })?;
+    let bad = image.pixels.iter().filter(|p| !p.is_finite()).count();
+    if bad > 0 {
+        return Err(ImageError::NonFinite {
+            path: path.to_path_buf(),
+            count: bad,
+        });
+    }
+    let tmp = temp_path_beside(path);
+    let result = match format {
+        ImageFormat::Exr => write_exr_rgb(&tmp, image.width, image.height, &image.pixels),
+        ImageFormat::Png => write_png(&tmp, image),
+    };
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(match e {
+            ImageError::Io { message, .. } => io_err(path, message),
+            other => other,
+        });
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io_err(path, e)
+    })
+}
+
+/// Writes linear RGB as a scan-line, ZIP-compressed, 32-bit float OpenEXR file (not atomic; see
+/// [`write_image`]).
+pub fn write_exr_rgb(path: &Path, width: u32, height: u32, pixels: &[Rgb]) -> Result<(), ImageError> {
+    use exr::prelude::*;
+    let w = width as usize;
+    let layer = Layer::new(
+        (w, height as usize),
+        LayerAttributes::default(),
+        Encoding {
+            compression: Compression::ZIP16,
+            blocks: Blocks::ScanLines,
+            line_order: LineOrder::Increasing,
+        },
+        SpecificChannels::rgb(|pos: Vec2<usize>| {
+            let p = pixels[pos.y() * w + pos.x()];
+            (p.x, p.y, p.z)
+        }),
+    );
+    Image::from_layer(layer)
+        .write()
+        .to_file(path)
+        .map_err(|e| io_err(path, e))
+}
+
+fn write_png(path: &Path, image: &Image) -> Result<(), ImageError> {
+    let mut bytes = Vec::with_capacity(image.pixels.len() * 3);
+    for p in &image.pixels {
+        for c in [p.x, p.y, p.z] {
+            bytes.push((linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8);
+        }
+    }
+    image::save_buffer_with_format(
+        path,
+        &bytes,
+        image.width,
+        image.height,
+        image::ColorType::Rgb8,
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| io_err(path, e))
+}
+
+/// Reads the first RGB(A) layer of an OpenEXR file as linear RGB (alpha dropped).
+pub fn read_exr(path: &Path) -> Result<Image, ImageError> {
+    let img = exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |res, _| Image::new(res.width() as u32, res.height() as u32),
+        |img: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            let w = img.width as usize;
+            img.pixels[pos.y() * w + pos.x()] = Rgb::new(r, g, b);
+        },
+    )
+    .map_err(|e| io_err(path, e))?;
+    Ok(img.layer_data.channel_data.pixels)
+}
+
+/// Reads an image by extension: EXR as linear, PNG/JPEG decoded from sRGB to linear.
+pub fn read_image(path: &Path) -> Result<Image, ImageError> {
+    match ImageFormat::from_path(path) {
+        Some(ImageFormat::Exr) => read_exr(path),
+        _ => {
+            let img = image::open(path).map_err(|e| io_err(path, e))?.to_rgb8();
+            let mut out = Image::new(img.width(), img.height());
+            for (dst, px) in out.pixels.iter_mut().zip(img.pixels()) {
+                *dst = Rgb::new(
+                    srgb_to_linear(px[0] as f32 / 255.0),
+                    srgb_to_linear(px[1] as f32 / 255.0),
+                    srgb_to_linear(px[2] as f32 / 255.0),
+                );
+            }
+            Ok(out)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exr_round_trip_is_exact_and_png_is_srgb() {
+        let dir = std::env::temp_dir().join(format!("manylight-io-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut img = Image::new(5, 3);
+        for (i, p) in img.pixels.iter_mut().enumerate() {
+            *p = Rgb::new(i as f32 * 0.25, 1e-3 * i as f32, 100.0 + i as f32);
+        }
+        let exr = dir.join("a.exr");
+        write_image(&exr, &img).unwrap();
+        let back = read_exr(&exr).unwrap();
+        assert_eq!((back.width, back.height), (5, 3));
+        assert_eq!(back.pixels, img.pixels);
+
+        let png = dir.join("a.png");
+        let mut grey = Image::new(1, 1);
+        grey.pixels[0] = Rgb::splat(0.2159); // sRGB code value 128 decodes to 0.21586
+        write_image(&png, &grey).unwrap();
+        let decoded = image::open(&png).unwrap().to_rgb8();
+        assert_eq!(decoded.get_pixel(0, 0)[0], 128);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn non_finite_images_are_refused_and_nothing_is_written() {
+        let dir = std::env::temp_dir().join(format!("manylight-io-nan-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut img = Image::new(2, 2);
+        img.pixels[3] = Rgb::new(f32::NAN, 0.0, 0.0);
+        let path = dir.join("b.exr");
+        assert!(matches!(
+            write_image(&path, &img),
+            Err(ImageError::NonFinite { count: 1, .. })
+        ));
+        assert!(!path.exists());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

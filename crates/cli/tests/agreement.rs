@@ -1,0 +1,56 @@
+//! Agreement of the path tracer with Mitsuba 3: each scene is rendered at its reference's size
+//! with a fixed seed, and compared over 8×8-pixel blocks with a z-test derived from the measured
+//! variance of both images (significance 0.01, Šidák-corrected over all blocks and channels);
+//! the image means must also agree within 1%.
+
+mod common;
+
+use common::*;
+use render::image_io::read_exr;
+use std::path::Path;
+
+fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
+    let (ws, hs) = (w.to_string(), h.to_string());
+    let desc = load(scene, &[("resx", &ws), ("resy", &hs)]);
+    let ours = render_path(desc, spp, 7);
+    let reference = read_exr(&reference_dir.join(format!("ref-{w}x{h}.exr"))).unwrap();
+    let ref_var = read_exr(&reference_dir.join(format!("ref-{w}x{h}.var.exr"))).unwrap();
+    let r = block_test(&ours, &reference, &ref_var, 8);
+    println!("{}: {r:?}", scene.display());
+    assert!(
+        r.max_abs_z < r.z_critical,
+        "{}: block {:?} differs: |z| = {:.2} > {:.2}",
+        scene.display(),
+        r.worst,
+        r.max_abs_z,
+        r.z_critical
+    );
+    assert!(r.mean_rel_diff.abs() < 0.01, "{}: image means differ by {:.3}%", scene.display(), 100.0 * r.mean_rel_diff);
+}
+
+#[test]
+fn cornell_box_matches_mitsuba() {
+    let dir = repo_root().join("scenes/cornell-box");
+    check(&dir.join("scene.xml"), &dir.join("reference"), 128, 128, 256);
+}
+
+#[test]
+fn veach_mis_matches_mitsuba() {
+    let dir = repo_root().join("scenes/veach-mis");
+    check(&dir.join("scene.xml"), &dir.join("reference"), 128, 72, 256);
+}
+
+#[test]
+fn veach_bidir_matches_mitsuba() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping veach_bidir_matches_mitsuba: ../shared is absent");
+        return;
+    };
+    check(
+        &shared.join("scenes/veach-bidir/scene.xml"),
+        &shared.join("references/veach-bidir"),
+        128,
+        128,
+        512,
+    );
+}

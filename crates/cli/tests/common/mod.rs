@@ -1,0 +1,123 @@
+//! Shared helpers of the end-to-end tests: locating scenes, rendering them in-process, and the
+//! block z-test against a reference mean and variance image.
+#![allow(dead_code)]
+
+use render::film::Image;
+use render::integrator::{self, PathTracer, RenderSettings};
+use render::scene::Scene;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+/// The repository root.
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+}
+
+/// `../shared` beside the repository, if present.
+pub fn shared_dir() -> Option<PathBuf> {
+    let p = repo_root().join("../shared");
+    p.is_dir().then_some(p)
+}
+
+/// Loads a scene with `-D` style defines.
+pub fn load(path: &Path, defines: &[(&str, &str)]) -> render::scene::SceneDescription {
+    let options = scene::LoadOptions {
+        defines: defines.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+    };
+    scene::load_file(path, &options).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Renders a loaded scene with the path tracer (max_depth and rr_depth from the scene).
+pub fn render_path(desc: render::scene::SceneDescription, spp: u32, seed: u64) -> Image {
+    let tracer = PathTracer {
+        max_depth: desc.integrator.max_depth,
+        rr_depth: desc.integrator.rr_depth,
+        hide_emitters: desc.integrator.hide_emitters,
+    };
+    let (width, height) = (desc.film.width, desc.film.height);
+    let scene = Scene::build(desc);
+    let settings = RenderSettings {
+        width,
+        height,
+        spp,
+        seed,
+        spp_per_pass: spp,
+    };
+    integrator::render(&scene, &tracer, &settings, &|_, _| {}, &AtomicBool::new(false)).image
+}
+
+/// Result of comparing block means of two images.
+#[derive(Debug)]
+pub struct BlockReport {
+    pub blocks: usize,
+    /// Largest |z| over blocks and channels, and where (block x, block y, channel).
+    pub max_abs_z: f64,
+    pub worst: (usize, usize, usize),
+    /// Two-sided critical |z| for significance 0.01, Šidák-corrected over all block channels.
+    pub z_critical: f64,
+    /// Relative difference of the image means, (ours − reference) / reference.
+    pub mean_rel_diff: f64,
+}
+
+/// Upper-tail quantile of the standard normal: the z with P(Z > z) = p.
+pub fn normal_upper_quantile(p: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    Normal::standard().inverse_cdf(1.0 - p)
+}
+
+/// Compares `ours` with `reference` over `block`×`block` pixel blocks: for each block and channel,
+/// z = (mean_ours − mean_ref) / sqrt(var_ours + var_ref), where each block mean's variance is the
+/// sum of its pixels' variances of the mean divided by the pixel count squared (pixels are
+/// independent in our renders; the reference's are nearly so and its variance is small).
+pub fn block_test(ours: &Image, reference: &Image, ref_var: &Image, block: u32) -> BlockReport {
+    assert_eq!((ours.width, ours.height), (reference.width, reference.height), "image sizes");
+    assert_eq!(ours.variance.len(), ours.pixels.len(), "our render must carry its variance");
+    let bx = ours.width / block;
+    let by = ours.height / block;
+    let mut max_abs_z = 0.0f64;
+    let mut worst = (0, 0, 0);
+    for j in 0..by {
+        for i in 0..bx {
+            let mut m = [0.0f64; 3];
+            let mut mr = [0.0f64; 3];
+            let mut v = [0.0f64; 3];
+            let mut vr = [0.0f64; 3];
+            for y in j * block..(j + 1) * block {
+                for x in i * block..(i + 1) * block {
+                    let p = (y * ours.width + x) as usize;
+                    for c in 0..3 {
+                        m[c] += ours.pixels[p][c] as f64;
+                        mr[c] += reference.pixels[p][c] as f64;
+                        v[c] += ours.variance[p][c] as f64;
+                        vr[c] += ref_var.pixels[p][c] as f64;
+                    }
+                }
+            }
+            let n = (block * block) as f64;
+            for c in 0..3 {
+                let var = (v[c] + vr[c]) / (n * n);
+                let diff = (m[c] - mr[c]) / n;
+                let z = if var > 0.0 {
+                    diff / var.sqrt()
+                } else if diff == 0.0 {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
+                if z.abs() > max_abs_z {
+                    max_abs_z = z.abs();
+                    worst = (i as usize, j as usize, c);
+                }
+            }
+        }
+    }
+    let tests = (bx * by * 3) as f64;
+    let alpha_each = 1.0 - (1.0f64 - 0.01).powf(1.0 / tests);
+    BlockReport {
+        blocks: (bx * by) as usize,
+        max_abs_z,
+        worst,
+        z_critical: normal_upper_quantile(alpha_each / 2.0),
+        mean_rel_diff: (ours.mean() - reference.mean()) / reference.mean(),
+    }
+}

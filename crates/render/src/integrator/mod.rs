@@ -1,0 +1,170 @@
+//! Integrators and the render driver that runs them over the film.
+//!
+//! An integrator estimates the radiance arriving along one camera ray. The driver owns
+//! everything else: pixel and filter sampling, parallelism, progress, cancellation and the
+//! per-pixel mean and variance. Each sample uses its own generator seeded from
+//! (seed, pixel, sample index), and per-pixel sums run in sample order, so an image depends only
+//! on (scene, settings, seed) — not on the thread count or on how the work is split into passes.
+
+pub mod path;
+
+pub use path::PathTracer;
+
+use crate::film::Image;
+use crate::math::{Ray, Rgb, Vec2};
+use crate::sampling::Pcg32;
+use crate::scene::Scene;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// Counters a render reports (summed over threads; integers, so deterministic).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RayCounters {
+    /// Closest-hit queries.
+    pub closest: u64,
+    /// Occlusion (shadow) queries.
+    pub shadow: u64,
+    /// Samples whose radiance was NaN or infinite and was dropped.
+    pub dropped_nonfinite: u64,
+}
+
+impl RayCounters {
+    pub fn add(&mut self, o: &RayCounters) {
+        self.closest += o.closest;
+        self.shadow += o.shadow;
+        self.dropped_nonfinite += o.dropped_nonfinite;
+    }
+    pub fn rays(&self) -> u64 {
+        self.closest + self.shadow
+    }
+}
+
+/// Radiance along camera rays.
+pub trait Integrator: Sync {
+    /// Estimates the radiance arriving at the camera along `ray` (valid for t in (0, t_max)).
+    fn radiance(&self, scene: &Scene, ray: &Ray, t_max: f32, rng: &mut Pcg32, counters: &mut RayCounters) -> Rgb;
+}
+
+/// Film-level settings of one render.
+#[derive(Clone, Debug)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub spp: u32,
+    pub seed: u64,
+    /// Samples per pixel per pass: the granularity of progress reports and cancellation.
+    pub spp_per_pass: u32,
+}
+
+/// The result of a render.
+#[derive(Clone, Debug)]
+pub struct RenderOutput {
+    /// Mean per pixel, and variance of the mean.
+    pub image: Image,
+    pub counters: RayCounters,
+    /// Samples per pixel actually rendered (fewer than requested when cancelled).
+    pub spp_done: u32,
+}
+
+const TILE: u32 = 16;
+
+/// Renders `scene` with `integrator`. `progress(done, total)` is called with sample counts as
+/// tiles finish; setting `cancel` stops after the pass under way, and the output holds the
+/// completed passes.
+pub fn render(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    cancel: &AtomicBool,
+) -> RenderOutput {
+    let (w, h) = (settings.width, settings.height);
+    let camera = scene.camera.prepare(w, h);
+    let filter = scene.film.filter;
+    let n_pixels = (w * h) as usize;
+    let mut sum = vec![[0.0f64; 3]; n_pixels];
+    let mut sum_sq = vec![[0.0f64; 3]; n_pixels];
+    let tiles_x = w.div_ceil(TILE);
+    let tiles_y = h.div_ceil(TILE);
+    let tiles: Vec<(u32, u32)> = (0..tiles_y)
+        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx, ty)))
+        .collect();
+    let total = n_pixels as u64 * settings.spp as u64;
+    let done = AtomicU64::new(0);
+    let mut counters = RayCounters::default();
+    let per_pass = settings.spp_per_pass.max(1);
+    let mut spp_done = 0u32;
+
+    while spp_done < settings.spp {
+        if cancel.load(Ordering::Relaxed) {
+            break;
+        }
+        let s0 = spp_done;
+        let s1 = (spp_done + per_pass).min(settings.spp);
+        // Each tile returns its pixels' sums for samples [s0, s1).
+        let results: Vec<(Vec<(usize, [f64; 3], [f64; 3])>, RayCounters)> = tiles
+            .par_iter()
+            .map(|&(tx, ty)| {
+                let mut local = RayCounters::default();
+                let mut out = Vec::with_capacity((TILE * TILE) as usize);
+                for y in ty * TILE..((ty + 1) * TILE).min(h) {
+                    for x in tx * TILE..((tx + 1) * TILE).min(w) {
+                        let pixel = (y * w + x) as usize;
+                        let mut s = [0.0f64; 3];
+                        let mut s2 = [0.0f64; 3];
+                        for sample in s0..s1 {
+                            let mut rng = Pcg32::for_item(settings.seed, pixel as u64, sample as u64);
+                            let offset = filter.sample(|| rng.next_f32());
+                            let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + offset;
+                            let (ray, t_max) = camera.ray(film);
+                            let l = integrator.radiance(scene, &ray, t_max, &mut rng, &mut local);
+                            if !l.is_finite() {
+                                local.dropped_nonfinite += 1;
+                                continue;
+                            }
+                            for c in 0..3 {
+                                let v = l[c] as f64;
+                                s[c] += v;
+                                s2[c] += v * v;
+                            }
+                        }
+                        out.push((pixel, s, s2));
+                    }
+                }
+                let n = done.fetch_add(out.len() as u64 * (s1 - s0) as u64, Ordering::Relaxed);
+                progress(n + out.len() as u64 * (s1 - s0) as u64, total);
+                (out, local)
+            })
+            .collect();
+        // Merge in tile order (fixed), so floating-point sums do not depend on scheduling.
+        for (pixels, c) in results {
+            counters.add(&c);
+            for (p, s, s2) in pixels {
+                for k in 0..3 {
+                    sum[p][k] += s[k];
+                    sum_sq[p][k] += s2[k];
+                }
+            }
+        }
+        spp_done = s1;
+    }
+
+    let mut image = Image::new(w, h);
+    image.variance = vec![Rgb::ZERO; n_pixels];
+    if spp_done > 0 {
+        let n = spp_done as f64;
+        for p in 0..n_pixels {
+            let mean = [sum[p][0] / n, sum[p][1] / n, sum[p][2] / n];
+            image.pixels[p] = Rgb::new(mean[0] as f32, mean[1] as f32, mean[2] as f32);
+            if spp_done > 1 {
+                let var = |k: usize| (((sum_sq[p][k] / n) - mean[k] * mean[k]).max(0.0) / (n - 1.0)) as f32;
+                image.variance[p] = Rgb::new(var(0), var(1), var(2));
+            }
+        }
+    }
+    RenderOutput {
+        image,
+        counters,
+        spp_done,
+    }
+}
