@@ -6,6 +6,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use render::image_io::{self, ImageFormat};
 use render::integrator::{self, Integrator, PathTracer, RenderSettings};
 use render::scene::Scene;
+use virtual_lights::light_tracer::LightTracer;
+use virtual_lights::passes::{VplRenderConfig, max_bounce_for_depth, render_vpl_passes};
+use virtual_lights::{ClampMode, VplEmission};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -49,6 +52,41 @@ pub struct RenderArgs {
     /// Do not draw the progress bar.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    vpl: VplArgs,
+}
+
+/// Options of the `vpl` integrator (also readable from `<integrator type="vpl">` properties of
+/// the same names with underscores: `vpls`, `emission`, `clamp`, `clamp_value`, `passes`, …).
+#[derive(Args, Clone, Default)]
+pub struct VplArgs {
+    /// vpl: light paths traced per pass (default 1024).
+    #[arg(long)]
+    vpls: Option<u32>,
+    /// vpl: VPL emission, `full` BSDF or `diffuse` part only (default full).
+    #[arg(long)]
+    emission: Option<String>,
+    /// vpl: clamping, `none`, `geometry` or `contribution` (default none).
+    #[arg(long)]
+    clamp: Option<String>,
+    /// vpl: clamp bound B (default derived from the scene size, see README).
+    #[arg(long)]
+    clamp_value: Option<f32>,
+    /// vpl: independent passes, each with a fresh VPL set, averaged (default 1).
+    #[arg(long)]
+    passes: Option<u32>,
+    /// vpl: relax the clamp per pass, B_t = B_0 · t^β.
+    #[arg(long)]
+    progressive: bool,
+    /// vpl: β of --progressive (default 2/3).
+    #[arg(long)]
+    clamp_growth: Option<f32>,
+    /// vpl: stop after the last pass that fits in this many seconds, and write the image.
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// vpl: also write the image every K passes.
+    #[arg(long)]
+    checkpoint: Option<u32>,
 }
 
 /// Largest film accepted (pixels), far above any real use; guards against absurd input.
@@ -99,7 +137,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
                 k
             } else {
                 eprintln!(
-                    "warning: {}: integrator '{k}' is not supported; rendering with 'path' (supported: path)",
+                    "warning: {}: integrator '{k}' is not supported; rendering with 'path' (supported: path, vpl)",
                     args.scene.display()
                 );
                 "path".into()
@@ -107,7 +145,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         }
     };
     if !is_supported(&kind) {
-        bail!("unknown integrator '{kind}' (supported: path)");
+        bail!("unknown integrator '{kind}' (supported: path, vpl)");
     }
     let max_depth = args.max_depth.unwrap_or(desc.integrator.max_depth);
     let tracer = PathTracer {
@@ -115,10 +153,19 @@ pub fn run(args: RenderArgs) -> Result<()> {
         rr_depth: desc.integrator.rr_depth,
         hide_emitters: desc.integrator.hide_emitters,
     };
+    let file_props = if desc.integrator.kind == kind { desc.integrator.properties.clone() } else { Vec::new() };
+    let hide_emitters = desc.integrator.hide_emitters;
 
     let t1 = Instant::now();
     let scene = Scene::build(desc);
     let build_s = t1.elapsed().as_secs_f64();
+    let vpl_config = if kind == "vpl" {
+        Some(vpl_config(&args.vpl, &file_props, &scene, max_depth, hide_emitters)?)
+    } else {
+        None
+    };
+    // For `vpl`, --spp counts camera samples per pixel per pass (default 1).
+    let spp = if vpl_config.is_some() { args.spp.unwrap_or(1).max(1) } else { spp };
 
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -133,10 +180,14 @@ pub fn run(args: RenderArgs) -> Result<()> {
         });
     }
 
+    let passes = vpl_config.as_ref().map_or(1, |c| c.passes);
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
-        let b = ProgressBar::with_draw_target(Some(width as u64 * height as u64 * spp as u64), ProgressDrawTarget::stderr());
+        let b = ProgressBar::with_draw_target(
+            Some(width as u64 * height as u64 * spp as u64 * passes as u64),
+            ProgressDrawTarget::stderr(),
+        );
         b.set_style(
             ProgressStyle::with_template("{spinner} [{elapsed_precise}] [{wide_bar}] {percent:>3}% ETA {eta}")
                 .expect("static template")
@@ -151,9 +202,40 @@ pub fn run(args: RenderArgs) -> Result<()> {
         seed: args.seed,
         spp_per_pass: spp.min(16),
     };
-    let integrator: &dyn Integrator = &tracer;
     let t2 = Instant::now();
-    let out = integrator::render(&scene, integrator, &settings, &|done, _| bar.set_position(done), &cancel);
+    let out = match &vpl_config {
+        None => {
+            let integrator: &dyn Integrator = &tracer;
+            integrator::render(&scene, integrator, &settings, &|done, _| bar.set_position(done), &cancel)
+        }
+        Some(config) => {
+            let time_limit = args.vpl.time_limit;
+            let checkpoint = args.vpl.checkpoint.unwrap_or(0);
+            let mut keep_going = |t: u32| {
+                // Start pass t only if, at the mean pass time so far, it ends within the limit.
+                let Some(limit) = time_limit else { return true };
+                let elapsed = t2.elapsed().as_secs_f64();
+                let mean = if t > 1 { elapsed / (t - 1) as f64 } else { 0.0 };
+                t == 1 || elapsed + mean <= limit
+            };
+            let mut on_pass = |t: u32, image: &render::film::Image| {
+                if checkpoint > 0 && t % checkpoint == 0 && t < config.passes {
+                    if let Err(e) = image_io::write_image(&output, image) {
+                        eprintln!("warning: checkpoint after pass {t}: {e}");
+                    }
+                }
+            };
+            render_vpl_passes(
+                &scene,
+                config,
+                &settings,
+                &|done, _| bar.set_position(done),
+                &cancel,
+                &mut keep_going,
+                &mut on_pass,
+            )
+        }
+    };
     let render_s = t2.elapsed().as_secs_f64();
     bar.finish_and_clear();
 
@@ -204,7 +286,72 @@ pub fn run(args: RenderArgs) -> Result<()> {
 }
 
 fn is_supported(kind: &str) -> bool {
-    kind == "path"
+    matches!(kind, "path" | "vpl")
+}
+
+/// Reads a `vpl` option from the command line, else from the scene file's integrator properties.
+fn option<T: std::str::FromStr>(cli: Option<T>, props: &[(String, String)], name: &str) -> Result<Option<T>> {
+    if cli.is_some() {
+        return Ok(cli);
+    }
+    match props.iter().find(|(k, _)| k == name) {
+        None => Ok(None),
+        Some((_, v)) => match v.parse::<T>() {
+            Ok(x) => Ok(Some(x)),
+            Err(_) => bail!("integrator property '{name}': cannot parse '{v}'"),
+        },
+    }
+}
+
+/// Default geometry-clamp bound: pairs closer than a tenth of the scene's bounding radius R are
+/// clamped, b = 1 / (0.1 R)² (pbrt-v2's fixed 10 assumes R ≈ 3).
+pub fn default_geometry_clamp(scene: &Scene) -> f32 {
+    let r = scene.bounding_sphere.1;
+    1.0 / (0.1 * r).powi(2)
+}
+
+/// Default contribution-clamp bound: ten times the mean radiance a VPL would add if the scene's
+/// power were spread evenly over its surfaces, L̄ = Φ / (π A), shared among `n_paths` paths.
+pub fn default_contribution_clamp(scene: &Scene, n_paths: u32) -> f32 {
+    let area: f32 = scene.shapes.iter().map(|s| s.geometry.area()).sum();
+    let power = render::math::luminance(scene.emitters.total_power());
+    10.0 * power / (std::f32::consts::PI * area.max(1e-12)) / n_paths.max(1) as f32
+}
+
+fn vpl_config(a: &VplArgs, props: &[(String, String)], scene: &Scene, max_depth: i32, hide_emitters: bool) -> Result<VplRenderConfig> {
+    let n_paths = option(a.vpls, props, "vpls")?.unwrap_or(1024);
+    let passes = option(a.passes, props, "passes")?.unwrap_or(1).max(1);
+    let emission = match option(a.emission.clone(), props, "emission")?.as_deref().unwrap_or("full") {
+        "full" => VplEmission::Full,
+        "diffuse" => VplEmission::DiffuseOnly,
+        other => bail!("--emission: unknown value '{other}' (expected full or diffuse)"),
+    };
+    let value = option(a.clamp_value, props, "clamp_value")?;
+    let clamp = match option(a.clamp.clone(), props, "clamp")?.as_deref().unwrap_or("none") {
+        "none" => ClampMode::None,
+        "geometry" => ClampMode::Geometry(value.unwrap_or_else(|| default_geometry_clamp(scene))),
+        "contribution" => ClampMode::Contribution(value.unwrap_or_else(|| default_contribution_clamp(scene, n_paths))),
+        other => bail!("--clamp: unknown value '{other}' (expected none, geometry or contribution)"),
+    };
+    if let Some(b) = value
+        && !(b > 0.0)
+    {
+        bail!("--clamp-value must be positive, got {b}");
+    }
+    let progressive_flag = a.progressive || option(None::<bool>, props, "progressive")?.unwrap_or(false);
+    let beta = option(a.clamp_growth, props, "clamp_growth")?.unwrap_or(2.0 / 3.0);
+    Ok(VplRenderConfig {
+        tracer: LightTracer {
+            n_paths,
+            max_bounce: max_bounce_for_depth(max_depth),
+        },
+        passes,
+        emission,
+        clamp,
+        progressive: progressive_flag.then_some(beta),
+        max_depth,
+        hide_emitters,
+    })
 }
 
 /// Fails early, before any rendering, when the output cannot be written.

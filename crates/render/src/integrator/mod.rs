@@ -6,6 +6,7 @@
 //! (seed, pixel, sample index), and per-pixel sums run in sample order, so an image depends only
 //! on (scene, settings, seed) — not on the thread count or on how the work is split into passes.
 
+pub mod direct;
 pub mod path;
 
 pub use path::PathTracer;

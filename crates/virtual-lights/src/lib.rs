@@ -1,0 +1,17 @@
+//! Many-light rendering on top of `render`.
+//!
+//! Light paths are traced from the emitters and every non-delta vertex becomes a virtual point
+//! light (VPL) — Keller's instant radiosity (SIGGRAPH 1997). The `vpl` integrator gathers them at
+//! the first non-delta camera vertex, with the classic baselines (diffuse-only emission,
+//! clamping), Kollig–Keller bias compensation and progressive passes. Equations and tests:
+//! `../shared/docs/ALGORITHMS.md` §2, §5, §7.
+
+pub mod gather;
+pub mod light_tracer;
+pub mod passes;
+pub mod vpl;
+pub mod vpl_integrator;
+
+pub use light_tracer::{LightTracer, trace_vpls};
+pub use vpl::VplSet;
+pub use vpl_integrator::{ClampMode, VplEmission, VplIntegrator};

@@ -1,0 +1,117 @@
+//! Independent passes: each pass traces a fresh VPL set and renders the image with it; the output
+//! is the mean of the passes, and the variance of that mean comes from the spread between passes.
+//! With `progressive`, the clamp bound grows per pass as b_t = b_0 · t^β (t = 1, 2, …), so the
+//! average converges to the unclamped answer for 0 < β < 1 (ALGORITHMS.md §7).
+
+use crate::light_tracer::{LightTracer, trace_vpls};
+use crate::vpl_integrator::{ClampMode, VplEmission, VplIntegrator};
+use render::film::Image;
+use render::integrator::{self, RayCounters, RenderOutput, RenderSettings};
+use render::math::Rgb;
+use render::sampling::rng::mix64;
+use render::scene::Scene;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Settings of a multi-pass VPL render.
+#[derive(Clone, Debug)]
+pub struct VplRenderConfig {
+    pub tracer: LightTracer,
+    pub passes: u32,
+    pub emission: VplEmission,
+    pub clamp: ClampMode,
+    /// Exponent β of progressive clamp relaxation; `None` keeps the bound fixed.
+    pub progressive: Option<f32>,
+    pub max_depth: i32,
+    pub hide_emitters: bool,
+}
+
+/// Largest VPL bounce that can contribute under `max_depth` (a VPL at bounce k completes paths of
+/// at least k + 2 segments).
+pub fn max_bounce_for_depth(max_depth: i32) -> u32 {
+    if max_depth < 0 { 256 } else { (max_depth - 2).max(0) as u32 }
+}
+
+/// The clamp bound used in pass `t` (1-based).
+pub fn clamp_for_pass(clamp: ClampMode, progressive: Option<f32>, t: u32) -> ClampMode {
+    let scale = progressive.map_or(1.0, |beta| (t as f32).powf(beta));
+    match clamp {
+        ClampMode::None => ClampMode::None,
+        ClampMode::Geometry(b) => ClampMode::Geometry(b * scale),
+        ClampMode::Contribution(b) => ClampMode::Contribution(b * scale),
+    }
+}
+
+/// Renders `config.passes` passes (fewer if `cancel` is set or `keep_going` returns false
+/// between passes); `on_pass(t, mean_so_far)` is called after each pass. `settings.spp` is the
+/// number of camera samples per pixel *per pass*.
+pub fn render_vpl_passes(
+    scene: &Scene,
+    config: &VplRenderConfig,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    cancel: &AtomicBool,
+    keep_going: &mut dyn FnMut(u32) -> bool,
+    on_pass: &mut dyn FnMut(u32, &Image),
+) -> RenderOutput {
+    let n_pixels = (settings.width * settings.height) as usize;
+    let mut sum = vec![[0.0f64; 3]; n_pixels];
+    let mut sum_sq = vec![[0.0f64; 3]; n_pixels];
+    let mut counters = RayCounters::default();
+    let per_pass = n_pixels as u64 * settings.spp as u64;
+    let total = per_pass * config.passes as u64;
+    let mut done = 0u32;
+    let mut image = Image::new(settings.width, settings.height);
+    for t in 1..=config.passes {
+        if cancel.load(Ordering::Relaxed) || !keep_going(t) {
+            break;
+        }
+        let vpls = trace_vpls(scene, &config.tracer, settings.seed, t as u64);
+        let integrator = VplIntegrator {
+            vpls: &vpls,
+            emission: config.emission,
+            clamp: clamp_for_pass(config.clamp, config.progressive, t),
+            max_depth: config.max_depth,
+            hide_emitters: config.hide_emitters,
+        };
+        let pass_settings = RenderSettings {
+            seed: mix64(settings.seed ^ mix64(t as u64)),
+            spp_per_pass: settings.spp,
+            ..settings.clone()
+        };
+        let offset = per_pass * (t as u64 - 1);
+        let out = integrator::render(scene, &integrator, &pass_settings, &|d, _| progress(offset + d, total), cancel);
+        if out.spp_done < settings.spp {
+            break; // interrupted inside the pass: keep only complete passes
+        }
+        counters.add(&out.counters);
+        for (p, px) in out.image.pixels.iter().enumerate() {
+            for c in 0..3 {
+                let v = px[c] as f64;
+                sum[p][c] += v;
+                sum_sq[p][c] += v * v;
+            }
+        }
+        done = t;
+        let n = done as f64;
+        for (p, px) in image.pixels.iter_mut().enumerate() {
+            *px = Rgb::new((sum[p][0] / n) as f32, (sum[p][1] / n) as f32, (sum[p][2] / n) as f32);
+        }
+        on_pass(t, &image);
+    }
+    image.variance = vec![Rgb::ZERO; n_pixels];
+    if done > 1 {
+        let n = done as f64;
+        for p in 0..n_pixels {
+            let var = |c: usize| {
+                let m = sum[p][c] / n;
+                ((sum_sq[p][c] / n - m * m).max(0.0) / (n - 1.0)) as f32
+            };
+            image.variance[p] = Rgb::new(var(0), var(1), var(2));
+        }
+    }
+    RenderOutput {
+        image,
+        counters,
+        spp_done: done * settings.spp,
+    }
+}

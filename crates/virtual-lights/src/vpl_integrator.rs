@@ -1,0 +1,149 @@
+//! The `vpl` integrator: instant radiosity with a fixed VPL set (one pass).
+//!
+//! Camera paths follow delta surfaces to the first non-delta hit x. There, direct light is
+//! computed as in the path tracer (next-event estimation and BSDF sampling with MIS, never
+//! clamped — design (A) of ALGORITHMS.md §2.2), and indirect light is the sum over all VPLs,
+//! with one shadow ray each (§2.3), optionally clamped (§2.4) and with diffuse-only emission
+//! (§2.5). Path lengths respect `max_depth` as the path tracer counts them: a VPL at bounce k
+//! seen from x completes a path of (segments to x) + 1 + k segments.
+
+use crate::gather::pair_terms;
+pub use crate::gather::VplEmission;
+use crate::vpl::VplSet;
+use render::bsdf::TransportMode;
+use render::integrator::direct::{emitted, next_event};
+use render::integrator::path::UNBOUNDED_DEPTH_CAP;
+use render::integrator::{Integrator, RayCounters};
+use render::math::{Ray, Rgb, luminance, spawn_ray, spawn_segment};
+use render::sampling::Pcg32;
+use render::scene::Scene;
+
+/// How VPL contributions are bounded (all but `None` are biased: they remove energy).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ClampMode {
+    None,
+    /// Kollig–Keller: G' = min(G, b), b in 1/m².
+    Geometry(f32),
+    /// C' = C · min(1, b / lum(C)), b in radiance units.
+    Contribution(f32),
+}
+
+impl ClampMode {
+    /// Applies the clamp to an unshadowed contribution; returns the clamped value.
+    #[inline]
+    pub fn apply(&self, power_bsdfs: Rgb, g: f32) -> Rgb {
+        match *self {
+            ClampMode::None => power_bsdfs * g,
+            ClampMode::Geometry(b) => power_bsdfs * g.min(b),
+            ClampMode::Contribution(b) => {
+                let c = power_bsdfs * g;
+                let l = luminance(c);
+                if l > b { c * (b / l) } else { c }
+            }
+        }
+    }
+}
+
+/// Longest chain of delta bounces followed from the camera before giving up.
+const MAX_DELTA_CHAIN: i32 = 64;
+
+/// Instant radiosity over one VPL set.
+pub struct VplIntegrator<'a> {
+    pub vpls: &'a VplSet,
+    pub emission: VplEmission,
+    pub clamp: ClampMode,
+    /// Mitsuba's meaning (segments from the camera; −1 unbounded).
+    pub max_depth: i32,
+    pub hide_emitters: bool,
+}
+
+impl VplIntegrator<'_> {
+    /// Sum of VPL contributions at the non-delta point reached after `segments` segments.
+    fn gather(&self, scene: &Scene, sp: &render::geometry::SurfacePoint, bsdf: &render::bsdf::Bsdf, wo: render::math::Vec3, segments: i32, counters: &mut RayCounters) -> Rgb {
+        let max_depth = if self.max_depth < 0 { UNBOUNDED_DEPTH_CAP } else { self.max_depth };
+        let mut sum = Rgb::ZERO;
+        for i in 0..self.vpls.len() {
+            let bounce = self.vpls.bounce[i] as i32;
+            if segments + 1 + bounce > max_depth {
+                continue;
+            }
+            let v = self.vpls.get(i);
+            let bsdf_y = scene.bsdf_of(v.shape);
+            let Some(t) = pair_terms(sp, bsdf, wo, &v, bsdf_y, self.emission) else {
+                continue;
+            };
+            let c = self.clamp.apply(t.power_bsdfs, t.g);
+            if c == Rgb::ZERO {
+                continue;
+            }
+            let (shadow, dist) = spawn_segment(sp.p, sp.ng, v.position, v.normal_geometric);
+            counters.shadow += 1;
+            if !scene.accel.occluded(&shadow, dist) {
+                sum += c;
+            }
+        }
+        sum
+    }
+}
+
+impl Integrator for VplIntegrator<'_> {
+    fn radiance(&self, scene: &Scene, camera_ray: &Ray, t_max: f32, rng: &mut Pcg32, counters: &mut RayCounters) -> Rgb {
+        let max_depth = if self.max_depth < 0 { UNBOUNDED_DEPTH_CAP } else { self.max_depth };
+        let mut radiance = Rgb::ZERO;
+        let mut throughput = Rgb::ONE;
+        let mut ray = *camera_ray;
+        let mut ray_t_max = t_max;
+        let mut depth = 0i32;
+        loop {
+            counters.closest += 1;
+            let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
+                return radiance;
+            };
+            let sp = scene.surface_point(&hit);
+            let wo_world = -ray.dir;
+            if !(depth == 0 && self.hide_emitters) {
+                radiance += throughput * emitted(scene, hit.shape, &sp, wo_world, None);
+            }
+            if depth + 1 >= max_depth {
+                return radiance;
+            }
+            let bsdf = scene.bsdf_of(hit.shape);
+            let wo = sp.shading.to_local(wo_world);
+            if bsdf.is_delta() {
+                if depth >= MAX_DELTA_CHAIN {
+                    return radiance;
+                }
+                let u_lobe = rng.next_f32();
+                let u = rng.next_2d();
+                let Some(bs) = bsdf.sample(wo, u_lobe, u, TransportMode::Radiance) else {
+                    return radiance;
+                };
+                throughput *= bs.weight;
+                ray = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
+                ray_t_max = f32::INFINITY;
+                depth += 1;
+                continue;
+            }
+
+            // Direct light: next-event estimation plus BSDF sampling towards emitters (MIS).
+            radiance += throughput * next_event(scene, &sp, bsdf, wo, rng, counters);
+            let u_lobe = rng.next_f32();
+            let u = rng.next_2d();
+            if let Some(bs) = bsdf.sample(wo, u_lobe, u, TransportMode::Radiance)
+                && bs.weight != Rgb::ZERO
+            {
+                let r = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
+                counters.closest += 1;
+                if let Some(h2) = scene.accel.closest_hit(&r, f32::INFINITY) {
+                    let sp2 = scene.surface_point(&h2);
+                    let prev = if bs.is_delta { None } else { Some((sp.p, bs.pdf)) };
+                    radiance += throughput * bs.weight * emitted(scene, h2.shape, &sp2, -r.dir, prev);
+                }
+            }
+
+            // Indirect light from the VPLs.
+            radiance += throughput * self.gather(scene, &sp, bsdf, wo, depth + 1, counters);
+            return radiance;
+        }
+    }
+}
