@@ -1,0 +1,130 @@
+//! Closed-form checks of VPL generation and gathering inside a closed, uniformly emitting
+//! diffuse sphere (ALGORITHMS.md §2.6): radius R, albedo a, emitted radiance L_e, normals
+//! inwards. Total power Φ = π · 4πR² · L_e; every light path stays inside, so the expected VPL
+//! power at bounce k is Φ a^{k−1}; the radiance everywhere is L_e/(1 − a). On a sphere
+//! cos θ_x = cos θ_y = d/2R, so G = 1/(4R²) for every pair: no singularity, and a geometry clamp
+//! b < 1/(4R²) scales all indirect light by 4R²b.
+
+use render::bsdf::{Bsdf, BsdfModel, Diffuse};
+use render::camera::PerspectiveCamera;
+use render::film::{FilmDesc, ReconstructionFilter};
+use render::geometry::{ShapeGeometry, Sphere};
+use render::integrator::RenderSettings;
+use render::math::{Rgb, Vec3};
+use render::scene::{Scene, SceneDescription, ShapeDesc};
+use std::sync::atomic::AtomicBool;
+use virtual_lights::light_tracer::{LightTracer, trace_vpls};
+use virtual_lights::passes::{VplRenderConfig, render_vpl_passes};
+use virtual_lights::{ClampMode, VplEmission};
+
+const R: f32 = 1.0;
+
+fn furnace(albedo: f32, le: f32) -> Scene {
+    Scene::build(SceneDescription {
+        shapes: vec![ShapeDesc {
+            name: "sphere".into(),
+            geometry: ShapeGeometry::Sphere(Sphere {
+                center: Vec3::ZERO,
+                radius: R,
+                flip_normals: true,
+            }),
+            bsdf: 0,
+            area_radiance: Some(Rgb::splat(le)),
+        }],
+        bsdfs: vec![Bsdf::new(BsdfModel::Diffuse(Diffuse {
+            reflectance: Rgb::splat(albedo),
+        }))],
+        camera: PerspectiveCamera {
+            fov_deg: 60.0,
+            ..Default::default()
+        },
+        film: FilmDesc {
+            width: 8,
+            height: 8,
+            filter: ReconstructionFilter::Box { radius: 0.5 },
+        },
+        spp: 1,
+        ..Default::default()
+    })
+}
+
+/// E[Σ_{bounce k} Φ] = Φ a^{k−1}; tolerance 5 standard errors of the per-path sums.
+#[test]
+fn vpl_power_per_bounce_matches_closed_form() {
+    let (albedo, le) = (0.6f32, 2.0f32);
+    let scene = furnace(albedo, le);
+    let n_paths = 20_000;
+    let vpls = trace_vpls(&scene, &LightTracer { n_paths, max_bounce: 6 }, 5, 1);
+    let phi = std::f64::consts::PI * 4.0 * std::f64::consts::PI * (R * R) as f64 * le as f64;
+    // Per-path sums per bounce, for the standard error.
+    let mut per_path = vec![[0.0f64; 6]; n_paths as usize];
+    for i in 0..vpls.len() {
+        per_path[vpls.path[i] as usize][vpls.bounce[i] as usize - 1] += vpls.power[i].x as f64;
+    }
+    for k in 0..6 {
+        let xs: Vec<f64> = per_path.iter().map(|p| p[k]).collect();
+        let mean: f64 = xs.iter().sum::<f64>();
+        let n = xs.len() as f64;
+        let var = xs.iter().map(|x| (x - mean / n).powi(2)).sum::<f64>() / (n - 1.0);
+        let se = (var * n).sqrt();
+        let expected = phi * (albedo as f64).powi(k as i32);
+        assert!(
+            (mean - expected).abs() < 5.0 * se,
+            "bounce {}: total {mean:.4} expected {expected:.4} (5σ = {:.4})",
+            k + 1,
+            5.0 * se
+        );
+    }
+}
+
+fn render_mean(scene: &Scene, clamp: ClampMode, passes: u32, progressive: Option<f32>) -> (f64, f64) {
+    let config = VplRenderConfig {
+        tracer: LightTracer {
+            n_paths: 256,
+            max_bounce: 256,
+        },
+        passes,
+        emission: VplEmission::Full,
+        clamp,
+        progressive,
+        max_depth: -1,
+        hide_emitters: false,
+    };
+    let settings = RenderSettings {
+        width: 8,
+        height: 8,
+        spp: 1,
+        seed: 17,
+        spp_per_pass: 1,
+    };
+    let out = render_vpl_passes(scene, &config, &settings, &|_, _| {}, &AtomicBool::new(false), &mut |_| true, &mut |_, _| {});
+    let img = out.image;
+    let var: f64 = img.variance.iter().map(|v| (v.x + v.y + v.z) as f64 / 3.0).sum::<f64>() / (img.pixels.len() as f64).powi(2);
+    (img.mean(), var.sqrt())
+}
+
+/// Unclamped VPLs plus direct light converge to L_e/(1 − a) (5 standard errors between passes).
+#[test]
+fn unclamped_vpls_converge_to_furnace_radiance() {
+    let scene = furnace(0.5, 1.0);
+    let (mean, se) = render_mean(&scene, ClampMode::None, 24, None);
+    assert!((mean - 2.0).abs() < 5.0 * se + 1e-4, "mean {mean} expected 2 (se {se})");
+}
+
+/// A geometry clamp below G = 1/(4R²) scales the indirect part (L − L_e − a·L_e direct) by 4R²b.
+#[test]
+fn geometry_clamp_scales_indirect_light_as_predicted_and_is_monotone() {
+    let scene = furnace(0.5, 1.0);
+    let g = 1.0 / (4.0 * R * R) as f64;
+    let mut last = 0.0;
+    for b in [0.05f32, 0.1, 0.2, 1.0, f32::INFINITY] {
+        let (mean, se) = render_mean(&scene, ClampMode::Geometry(b), 24, None);
+        // Direct part: L_e + a L_e; indirect (VPLs): a² L_e/(1 − a) scaled by min(1, b/G).
+        let scale = (b as f64 / g).min(1.0);
+        let expected = 1.0 + 0.5 + 0.25 / 0.5 * scale;
+        assert!((mean - expected).abs() < 5.0 * se + 1e-4, "b {b}: mean {mean} expected {expected} (se {se})");
+        // Same seed, same VPLs: only the clamp differs, so the energy is exactly monotone.
+        assert!(mean >= last * (1.0 - 1e-6), "energy must not decrease with b: {mean} < {last}");
+        last = mean;
+    }
+}
