@@ -1,0 +1,38 @@
+//! The `<integrator>` element: any plugin name is accepted (the CLI decides what it can run);
+//! `max_depth` (default −1), `rr_depth` (5) and `hide_emitters` (false) are read with Mitsuba's
+//! defaults, and every property is also passed on as (name, value text).
+
+use render::scene::IntegratorDesc;
+
+use super::Builder;
+use crate::error::{LoadError, Result};
+
+/// Builds integrator object `i`.
+pub fn build(b: &mut Builder, i: usize) -> Result<IntegratorDesc> {
+    let o = b.object(i)?;
+    let p = &o.props;
+    let max_depth = p.integer_in("max_depth", -1, (-1, i32::MAX as i64), &o.loc)? as i32;
+    let rr_depth = p.integer_in("rr_depth", 5, (1, i32::MAX as i64), &o.loc)? as i32;
+    let hide_emitters = p.boolean("hide_emitters", false)?;
+    if o.plugin.is_empty() {
+        return Err(LoadError::new(&o.loc, "the integrator's type is empty"));
+    }
+    let properties = p.iter().map(|q| (q.name.clone(), q.text.clone())).collect();
+    p.mark_all_used();
+    for (c, ci, co) in b.children(i)? {
+        let loc = c.loc(b.graph).unwrap_or(&co.loc).clone();
+        b.warn(
+            &loc,
+            format!("{} inside the integrator is ignored", co.describe()),
+        );
+        b.finish(ci);
+    }
+    b.finish(i);
+    Ok(IntegratorDesc {
+        kind: o.plugin.clone(),
+        max_depth,
+        rr_depth,
+        hide_emitters,
+        properties,
+    })
+}

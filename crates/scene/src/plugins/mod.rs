@@ -1,0 +1,244 @@
+//! Instantiation: the resolved object graph becomes a [`SceneDescription`]. The XML `type`
+//! name is the plugin registry ([`is_supported`]); one file per plugin kind builds its objects.
+//! Each object's unread properties are reported once it is built, and objects never used are
+//! reported at the end.
+
+pub mod bsdfs;
+pub mod emitters;
+pub mod integrator;
+pub mod materials;
+pub mod sensor;
+pub mod shapes;
+
+use std::collections::{HashMap, HashSet};
+
+use render::bsdf::Bsdf;
+use render::scene::SceneDescription;
+
+use crate::error::{LoadError, Result, warning};
+use crate::graph::{Child, Graph, Kind, Object};
+
+/// Whether `plugin` is a supported plugin of `kind`. Integrators and samplers of any name are
+/// accepted (the CLI decides about integrators; other samplers are rendered as `independent`).
+pub fn is_supported(kind: Kind, plugin: &str) -> bool {
+    match kind {
+        Kind::Scene | Kind::Integrator | Kind::Sampler => true,
+        Kind::Shape => matches!(plugin, "obj" | "rectangle" | "cube" | "disk" | "sphere"),
+        Kind::Bsdf => matches!(
+            plugin,
+            "diffuse" | "twosided" | "conductor" | "roughconductor" | "dielectric"
+        ),
+        Kind::Sensor => plugin == "perspective",
+        Kind::Film => plugin == "hdrfilm",
+        Kind::Rfilter => matches!(plugin, "box" | "tent" | "gaussian"),
+        Kind::Emitter => plugin == "area",
+        Kind::Texture | Kind::Medium | Kind::Phase | Kind::Volume => false,
+    }
+}
+
+/// Rejects the first object (in document order) whose plugin is not supported.
+fn check_supported(g: &Graph) -> Result<()> {
+    for o in &g.objects {
+        if !is_supported(o.kind, &o.plugin) {
+            return Err(LoadError::new(
+                &o.loc,
+                format!("unsupported {} plugin '{}'", o.kind.tag(), o.plugin),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Instantiation state: the graph, warnings, and the BSDFs built so far.
+pub struct Builder<'g> {
+    /// The resolved graph.
+    pub graph: &'g Graph,
+    /// Warnings, formatted.
+    pub warnings: Vec<String>,
+    /// Each BSDF object's model, built once.
+    bsdf_models: HashMap<usize, Bsdf>,
+    /// Index in `bsdfs` of each BSDF object a shape uses.
+    bsdf_index: HashMap<usize, usize>,
+    /// The BSDF list of the description.
+    pub bsdfs: Vec<Bsdf>,
+    default_bsdf: Option<usize>,
+    finished: HashSet<usize>,
+}
+
+impl<'g> Builder<'g> {
+    fn new(graph: &'g Graph) -> Self {
+        Self {
+            graph,
+            warnings: Vec::new(),
+            bsdf_models: HashMap::new(),
+            bsdf_index: HashMap::new(),
+            bsdfs: Vec::new(),
+            default_bsdf: None,
+            finished: HashSet::new(),
+        }
+    }
+
+    /// Object `i` of the graph.
+    pub fn object(&self, i: usize) -> Result<&'g Object> {
+        let g: &'g Graph = self.graph;
+        g.objects.get(i).ok_or_else(|| {
+            let loc = g.objects.first().map(|o| o.loc.clone());
+            match loc {
+                Some(loc) => LoadError::new(&loc, format!("internal error: no object {i}")),
+                None => LoadError::new(
+                    &crate::error::Location::whole_file(&std::sync::Arc::from(
+                        std::path::Path::new("<scene>"),
+                    )),
+                    "internal error: empty graph",
+                ),
+            }
+        })
+    }
+
+    /// Marks object `i` built and reports its unread properties (once).
+    pub fn finish(&mut self, i: usize) {
+        if self.finished.insert(i)
+            && let Some(o) = self.graph.objects.get(i)
+        {
+            let w = o.props.unused_warnings(&o.describe());
+            self.warnings.extend(w);
+        }
+    }
+
+    /// The children of object `i` with the objects they link to.
+    pub fn children(&self, i: usize) -> Result<Vec<(&'g Child, usize, &'g Object)>> {
+        let o = self.object(i)?;
+        o.children
+            .iter()
+            .map(|c| Ok((c, c.object, self.object(c.object)?)))
+            .collect()
+    }
+
+    /// The error for a child of a kind `parent` does not accept.
+    pub fn reject_child(&self, parent: &Object, child: &Child, obj: &Object) -> LoadError {
+        let what = format!("a {} ({})", obj.kind.tag(), obj.describe());
+        match &child.via_ref {
+            Some((id, loc)) => LoadError::new(
+                loc,
+                format!(
+                    "reference '{id}' names {what} defined at {}, which {} cannot contain",
+                    obj.loc,
+                    parent.describe()
+                ),
+            ),
+            None => LoadError::new(
+                &obj.loc,
+                format!("{} cannot contain {what}", parent.describe()),
+            ),
+        }
+    }
+
+    /// Pushes a warning at the location of object `i`.
+    pub fn warn(&mut self, loc: &crate::error::Location, message: impl std::fmt::Display) {
+        self.warnings.push(warning(loc, message));
+    }
+
+    /// The description index of BSDF object `i` (built on first use).
+    pub fn bsdf_index(&mut self, i: usize) -> Result<usize> {
+        if let Some(&k) = self.bsdf_index.get(&i) {
+            return Ok(k);
+        }
+        let model = self.bsdf_model(i)?;
+        self.bsdfs.push(model);
+        let k = self.bsdfs.len() - 1;
+        self.bsdf_index.insert(i, k);
+        Ok(k)
+    }
+
+    /// The BSDF of object `i` (built once).
+    pub fn bsdf_model(&mut self, i: usize) -> Result<Bsdf> {
+        if let Some(b) = self.bsdf_models.get(&i) {
+            return Ok(b.clone());
+        }
+        let b = bsdfs::build(self, i)?;
+        self.finish(i);
+        self.bsdf_models.insert(i, b.clone());
+        Ok(b)
+    }
+
+    /// The index of the default BSDF (diffuse, reflectance 0.5), added on first use.
+    pub fn default_bsdf(&mut self) -> usize {
+        if let Some(k) = self.default_bsdf {
+            return k;
+        }
+        self.bsdfs.push(bsdfs::default_bsdf());
+        let k = self.bsdfs.len() - 1;
+        self.default_bsdf = Some(k);
+        k
+    }
+}
+
+/// Builds the description of a resolved graph (object 0 is the `<scene>`).
+pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
+    check_supported(g)?;
+    let mut b = Builder::new(g);
+    let mut desc = SceneDescription {
+        spp: sensor::DEFAULT_SAMPLE_COUNT,
+        ..Default::default()
+    };
+    let root = b.object(0)?;
+    let mut have_sensor = false;
+    let mut have_integrator = false;
+    for (child, ci, o) in b.children(0)? {
+        match o.kind {
+            Kind::Shape => {
+                if let Some(shape) = shapes::build(&mut b, ci, desc.shapes.len())? {
+                    desc.shapes.push(shape);
+                }
+            }
+            Kind::Bsdf => {
+                b.bsdf_model(ci)?;
+            }
+            Kind::Sensor if !have_sensor => {
+                have_sensor = true;
+                let s = sensor::build(&mut b, ci)?;
+                desc.camera = s.camera;
+                desc.film = s.film;
+                desc.spp = s.spp;
+            }
+            Kind::Sensor => {
+                b.warn(&o.loc, "only the first sensor is used; this one is ignored");
+                b.finished.insert(ci);
+            }
+            Kind::Integrator if !have_integrator => {
+                have_integrator = true;
+                desc.integrator = integrator::build(&mut b, ci)?;
+            }
+            Kind::Integrator => {
+                b.warn(
+                    &o.loc,
+                    "only the first integrator is used; this one is ignored",
+                );
+                b.finished.insert(ci);
+            }
+            Kind::Emitter => {
+                return Err(LoadError::new(
+                    &o.loc,
+                    "an area emitter must be nested inside the <shape> it is attached to",
+                ));
+            }
+            // Definitions (films, samplers, filters) used through references elsewhere.
+            Kind::Film | Kind::Rfilter | Kind::Sampler => {}
+            _ => return Err(b.reject_child(root, child, o)),
+        }
+    }
+    b.finish(0);
+    if !have_sensor {
+        b.warn(
+            &root.loc,
+            "the scene has no sensor; using a default perspective camera",
+        );
+    }
+    for (i, o) in g.objects.iter().enumerate() {
+        if !b.finished.contains(&i) {
+            b.warn(&o.loc, format!("{} is never used", o.describe()));
+        }
+    }
+    desc.bsdfs = std::mem::take(&mut b.bsdfs);
+    Ok((desc, b.warnings))
+}

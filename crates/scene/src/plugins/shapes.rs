@@ -1,0 +1,210 @@
+//! Shape plugins: `obj`, `rectangle`, `cube`, `disk` (meshes in world space) and `sphere`
+//! (analytic; Mitsuba folds `center`, `radius` and `to_world` into one transform, then reads the
+//! centre and radius back from it, warning when it is not a similarity). All take `to_world`,
+//! `flip_normals`, one nested or referenced BSDF (default: diffuse 0.5) and an optional nested
+//! `area` emitter. Meshes take `face_normals`; OBJ meshes without normals get Mitsuba's
+//! angle-weighted vertex normals, computed after the transform to world space.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{DMat4, DVec3};
+use render::geometry::{ShapeGeometry, Sphere, TriangleMesh, primitives};
+use render::scene::ShapeDesc;
+
+use super::{Builder, emitters};
+use crate::error::{LoadError, Location, Result, warning};
+use crate::graph::{Kind, Object};
+use crate::{normals, obj};
+
+/// Builds shape object `i`, the `n`-th shape of the scene; `None` for a shape with nothing to
+/// render (an empty mesh, with a warning).
+pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
+    let o = b.object(i)?;
+    let p = &o.props;
+    let to_world = p.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+    let flip_normals = p.boolean("flip_normals", false)?;
+
+    let mut bsdf = None;
+    let mut area_radiance = None;
+    for (c, ci, co) in b.children(i)? {
+        let loc = c.loc(b.graph).unwrap_or(&co.loc);
+        match co.kind {
+            Kind::Bsdf if bsdf.is_none() => bsdf = Some(b.bsdf_index(ci)?),
+            Kind::Emitter if area_radiance.is_none() => {
+                area_radiance = Some(emitters::area_radiance(b, ci)?)
+            }
+            Kind::Bsdf | Kind::Emitter => {
+                return Err(LoadError::new(
+                    loc,
+                    format!("a shape can have only one {}", co.kind.tag()),
+                ));
+            }
+            _ => return Err(b.reject_child(o, c, co)),
+        }
+    }
+
+    let geometry = match o.plugin.as_str() {
+        "sphere" => ShapeGeometry::Sphere(sphere(b, o, to_world, flip_normals)?),
+        "rectangle" | "cube" | "disk" => {
+            let mut mesh = match o.plugin.as_str() {
+                "rectangle" => primitives::rectangle(),
+                "cube" => primitives::cube(),
+                _ => primitives::disk(),
+            };
+            if p.boolean("face_normals", false)? {
+                mesh.normals.clear();
+            }
+            place(&mut mesh, to_world, flip_normals);
+            ShapeGeometry::Mesh(mesh)
+        }
+        "obj" => match obj_mesh(b, o, to_world, flip_normals)? {
+            Some(mesh) => ShapeGeometry::Mesh(mesh),
+            None => {
+                b.finish(i);
+                return Ok(None);
+            }
+        },
+        other => {
+            return Err(LoadError::new(
+                &o.loc,
+                format!("unsupported shape plugin '{other}'"),
+            ));
+        }
+    };
+    let bsdf = match bsdf {
+        Some(k) => k,
+        None => b.default_bsdf(),
+    };
+    b.finish(i);
+    Ok(Some(ShapeDesc {
+        name: o.id.clone().unwrap_or_else(|| format!("{}_{n}", o.plugin)),
+        geometry,
+        bsdf,
+        area_radiance,
+    }))
+}
+
+/// Transforms a local mesh to world space (skipped for the identity) and sets its flip flag.
+fn place(mesh: &mut TriangleMesh, to_world: DMat4, flip_normals: bool) {
+    if to_world != DMat4::IDENTITY {
+        mesh.transform(to_world.as_mat4());
+    }
+    mesh.flip_normals = flip_normals;
+}
+
+fn sphere(b: &mut Builder, o: &Object, to_world: DMat4, flip_normals: bool) -> Result<Sphere> {
+    let p = &o.props;
+    let center = p.vector("center", DVec3::ZERO)?;
+    let radius = p.float("radius", 1.0)?;
+    if !(radius > 0.0) {
+        let loc = p.get("radius").map(|q| &q.loc).unwrap_or(&o.loc);
+        return Err(LoadError::new(loc, "the sphere's radius must be positive"));
+    }
+    let m = to_world * DMat4::from_translation(center) * DMat4::from_scale(DVec3::splat(radius));
+    let (c0, c1, c2) = (
+        m.x_axis.truncate(),
+        m.y_axis.truncate(),
+        m.z_axis.truncate(),
+    );
+    let r = c0.length();
+    let tol = 1e-5 * r.max(1e-30);
+    let similar = (c1.length() - r).abs() <= tol
+        && (c2.length() - r).abs() <= tol
+        && c0.dot(c1).abs() <= tol * r
+        && c0.dot(c2).abs() <= tol * r
+        && c1.dot(c2).abs() <= tol * r;
+    if !similar {
+        b.warn(
+            &o.loc,
+            "the sphere's to_world has non-uniform scaling or shear; only its x scale is used",
+        );
+    }
+    let c = m.transform_point3(DVec3::ZERO);
+    if !(r > 0.0 && r.is_finite() && c.is_finite()) {
+        return Err(LoadError::new(
+            &o.loc,
+            "the sphere's transform is degenerate",
+        ));
+    }
+    Ok(Sphere {
+        center: c.as_vec3(),
+        radius: r as f32,
+        flip_normals,
+    })
+}
+
+/// Finds a mesh file: relative to the file that names it, else to the main scene file.
+fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
+    let first = named_in.file.parent().unwrap_or(Path::new("")).join(name);
+    if first.exists() {
+        return first;
+    }
+    let second = scene.file.parent().unwrap_or(Path::new("")).join(name);
+    if second.exists() { second } else { first }
+}
+
+fn obj_mesh(
+    b: &mut Builder,
+    o: &Object,
+    to_world: DMat4,
+    flip_normals: bool,
+) -> Result<Option<TriangleMesh>> {
+    let p = &o.props;
+    let face_normals = p.boolean("face_normals", false)?;
+    let flip_tex_coords = p.boolean("flip_tex_coords", true)?;
+    let Some(name) = p.string("filename")? else {
+        return Err(LoadError::new(&o.loc, "an obj shape needs a 'filename'"));
+    };
+    let name_loc = p
+        .get("filename")
+        .map(|q| q.loc.clone())
+        .unwrap_or(o.loc.clone());
+    let scene_loc = b.object(0)?.loc.clone();
+    let path = resolve(name, &name_loc, &scene_loc);
+    let bytes = std::fs::read(&path).map_err(|e| {
+        LoadError::new(
+            &name_loc,
+            format!("cannot read mesh file '{}': {e}", path.display()),
+        )
+    })?;
+    let text = String::from_utf8_lossy(&bytes);
+    let file: Arc<Path> = Arc::from(path.as_path());
+    let out = obj::parse(&text, flip_tex_coords).map_err(|e| {
+        LoadError::new(&Location::new(&file, e.line, e.col), e.message).with_context(&o.loc)
+    })?;
+    for w in &out.warnings {
+        let loc = Location::new(&file, w.line, w.col);
+        b.warnings.push(warning(
+            &loc,
+            format!("{} (named by the element at {})", w.message, o.loc),
+        ));
+    }
+    let m = out.mesh;
+    if m.indices.is_empty() {
+        b.warn(
+            &name_loc,
+            format!("mesh '{}' has no faces; shape skipped", path.display()),
+        );
+        return Ok(None);
+    }
+    let mut mesh = TriangleMesh {
+        positions: m.positions,
+        normals: if face_normals { Vec::new() } else { m.normals },
+        uvs: m.uvs,
+        indices: m.indices,
+        flip_normals: false,
+    };
+    place(&mut mesh, to_world, flip_normals);
+    if mesh.normals.is_empty() && !face_normals {
+        let (n, invalid) = normals::vertex_normals(&mesh.positions, &mesh.indices);
+        if invalid > 0 {
+            b.warn(
+                &name_loc,
+                format!("computed vertex normals ({invalid} invalid vertices)"),
+            );
+        }
+        mesh.normals = n;
+    }
+    Ok(Some(mesh))
+}
