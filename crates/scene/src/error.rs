@@ -75,19 +75,35 @@ impl LoadError {
 
 impl fmt::Display for LoadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.location, self.message)?;
+        let mut s = format!("{}: {}", self.location, self.message);
         if let Some(ctx) = &self.context {
-            write!(f, " (named by the element at {ctx})")?;
+            s.push_str(&format!(" (named by the element at {ctx})"));
         }
-        Ok(())
+        f.write_str(&one_line(&s))
     }
+}
+
+/// Escapes line breaks and other control characters so a diagnostic stays on one line.
+fn one_line(s: &str) -> String {
+    if !s.chars().any(char::is_control) {
+        return s.to_string();
+    }
+    s.chars()
+        .map(|c| match c {
+            '\n' => "\\n".to_string(),
+            '\r' => "\\r".to_string(),
+            '\t' => "\\t".to_string(),
+            c if c.is_control() => c.escape_unicode().to_string(),
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 impl std::error::Error for LoadError {}
 
 /// Formats a warning as `FILE:LINE:COL: warning: message`.
 pub fn warning(location: &Location, message: impl fmt::Display) -> String {
-    format!("{location}: warning: {message}")
+    one_line(&format!("{location}: warning: {message}"))
 }
 
 /// Shorthand for results of this crate.

@@ -1,0 +1,49 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use render::scene::SceneDescription;
+use scene::{LoadError, LoadOptions};
+
+/// Whether the mesh primitives and `TriangleMesh::transform` are implemented in `render` yet
+/// (they are being written in parallel); tests that need them skip until then.
+pub fn primitives_ready() -> bool {
+    let prev = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let ok = std::panic::catch_unwind(|| {
+        let mut m = render::geometry::primitives::rectangle();
+        m.transform(render::math::Mat4::IDENTITY);
+        let _ = render::geometry::primitives::cube();
+        let _ = render::geometry::primitives::disk();
+    })
+    .is_ok();
+    std::panic::set_hook(prev);
+    if !ok {
+        eprintln!("skipped: render's mesh primitives are not implemented yet");
+    }
+    ok
+}
+
+/// Loads `xml` as if it were `dir/name`.
+pub fn load_in(dir: &Path, name: &str, xml: &str) -> Result<SceneDescription, LoadError> {
+    scene::load_str(xml, &dir.join(name), &LoadOptions::default())
+}
+
+/// Loads `xml` as `test.xml` in the current directory.
+pub fn load(xml: &str) -> Result<SceneDescription, LoadError> {
+    scene::load_str(xml, Path::new("test.xml"), &LoadOptions::default())
+}
+
+/// A fresh temporary directory for files a test writes.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("manylight-scene-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("create temp dir");
+    d
+}
+
+/// Wraps body elements in a 3.0 scene.
+pub fn scene(body: &str) -> String {
+    format!("<scene version=\"3.0.0\">\n{body}\n</scene>\n")
+}
