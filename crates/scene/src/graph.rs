@@ -9,18 +9,31 @@ use crate::properties::{PROPERTY_TAGS, Props, parse_property};
 /// The kind of a plugin object: its XML tag.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Kind {
+    /// `<scene>`.
     Scene,
+    /// `<shape>`.
     Shape,
+    /// `<bsdf>`.
     Bsdf,
+    /// `<sensor>`.
     Sensor,
+    /// `<film>`.
     Film,
+    /// `<rfilter>`.
     Rfilter,
+    /// `<sampler>`.
     Sampler,
+    /// `<emitter>`.
     Emitter,
+    /// `<integrator>`.
     Integrator,
+    /// `<texture>`.
     Texture,
+    /// `<medium>`.
     Medium,
+    /// `<phase>`.
     Phase,
+    /// `<volume>`.
     Volume,
 }
 
@@ -89,12 +102,15 @@ impl Child {
 /// One plugin instance as written in the scene.
 #[derive(Clone, Debug)]
 pub struct Object {
+    /// What kind of plugin (the element tag).
     pub kind: Kind,
     /// Plugin name (`type` attribute; `scene` for the root).
     pub plugin: String,
     /// The `id` attribute.
     pub id: Option<String>,
+    /// Its properties.
     pub props: Props,
+    /// Its nested and referenced child objects, in document order.
     pub children: Vec<Child>,
     /// Where the element starts.
     pub loc: Location,
@@ -110,6 +126,7 @@ impl Object {
 /// All objects of a scene; the root `<scene>` is object 0.
 #[derive(Clone, Debug, Default)]
 pub struct Graph {
+    /// Objects in document order (parents before their children).
     pub objects: Vec<Object>,
 }
 

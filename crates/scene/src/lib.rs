@@ -9,6 +9,7 @@
 
 // `!(x > 0.0)` is how input checks here reject NaN along with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![warn(missing_docs)]
 
 pub mod error;
 pub mod graph;

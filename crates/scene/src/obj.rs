@@ -14,26 +14,33 @@ use glam::{Vec2, Vec3};
 /// A mesh as read from an OBJ file, in the file's (local) coordinates.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ObjMesh {
+    /// Vertex positions.
     pub positions: Vec<Vec3>,
     /// One per vertex when every face corner names a normal; empty otherwise.
     pub normals: Vec<Vec3>,
     /// One per vertex when any face corner names a texture coordinate (zero where one does not).
     pub uvs: Vec<Vec2>,
+    /// Triangles as vertex indices.
     pub indices: Vec<[u32; 3]>,
 }
 
 /// A problem at a line and column of the OBJ file.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ObjIssue {
+    /// 1-based line.
     pub line: u32,
+    /// 1-based column.
     pub col: u32,
+    /// What is wrong.
     pub message: String,
 }
 
 /// The reader's result: the mesh and the warnings found on the way.
 #[derive(Clone, Debug, Default)]
 pub struct ObjOutput {
+    /// The mesh.
     pub mesh: ObjMesh,
+    /// Problems that did not stop reading.
     pub warnings: Vec<ObjIssue>,
 }
 

@@ -27,9 +27,13 @@ pub const PROPERTY_TAGS: &[&str] = &[
 /// A property value.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
+    /// `<float>`.
     Float(f64),
+    /// `<integer>`.
     Integer(i64),
+    /// `<boolean>`.
     Boolean(bool),
+    /// `<string>`.
     String(String),
     /// `<rgb>`, or a `<spectrum>` with one value.
     Rgb(DVec3),

@@ -81,3 +81,26 @@ fn mutations_never_panic() {
     }
     assert!(errors > 100, "mutations should mostly fail ({errors})");
 }
+
+#[test]
+fn hostile_shapes_of_input_are_errors() {
+    let deep = format!(
+        "<scene version=\"3.0.0\">{}{}</scene>",
+        "<shape type=\"sphere\">".repeat(20_000),
+        "</shape>".repeat(20_000)
+    );
+    let e = scene::load_str(&deep, Path::new("deep.xml"), &Default::default()).unwrap_err();
+    assert!(e.to_string().starts_with("deep.xml:1:"), "{e}");
+    for bad in [
+        "<scene version=\"x\"/>",
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"99999999999\"/></film></sensor></scene>",
+        "<scene version=\"3.0.0\"><shape type=\"sphere\"><transform name=\"to_world\"><lookat origin=\"0 0 0\" target=\"0 0 0\"/></transform></shape></scene>",
+        "<scene version=\"3.0.0\"><shape type=\"sphere\"><transform name=\"to_world\"><scale value=\"1e300\"/><scale value=\"1e300\"/></transform></shape></scene>",
+        "<scene version=\"3.0.0\"><integrator type=\"path\"><integer name=\"max_depth\" value=\"-7\"/></integrator></scene>",
+        "<!DOCTYPE x [<!ENTITY a \"aaaa\">]><scene version=\"3.0.0\"/>",
+    ] {
+        let r = scene::load_str(bad, Path::new("bad.xml"), &Default::default());
+        let e = r.expect_err(bad);
+        assert!(e.to_string().starts_with("bad.xml:1:"), "{e}");
+    }
+}

@@ -19,8 +19,11 @@ const MAX_FILM_SIDE: i64 = 1 << 15;
 
 /// What a sensor describes.
 pub struct SensorDesc {
+    /// The camera.
     pub camera: PerspectiveCamera,
+    /// Film size and filter.
     pub film: FilmDesc,
+    /// Samples per pixel.
     pub spp: u32,
 }
 
