@@ -40,7 +40,8 @@ pub struct Chi2Test {
     pub significance: f64,
     /// Number of tests in the suite (for the Šidák correction).
     pub test_count: usize,
-    /// Absolute tolerance of the quadrature of the density per cell (probability units).
+    /// Absolute tolerance of the quadrature of the density per cell (probability units). The
+    /// default 10⁻⁹ is 10⁻³ expected samples per cell at 10⁶ samples, far below the Poisson noise.
     pub quadrature_tolerance: f64,
     /// Allowed excess of ∫ pdf over 1 (quadrature error).
     pub integral_epsilon: f64,
@@ -74,7 +75,7 @@ impl Chi2Test {
             sample_count: 1_000_000,
             significance: 0.01,
             test_count,
-            quadrature_tolerance: 1e-10,
+            quadrature_tolerance: 1e-9,
             integral_epsilon: 1e-3,
         }
     }
