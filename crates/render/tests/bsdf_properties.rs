@@ -104,7 +104,7 @@ fn white_furnace_albedo_is_at_most_one() {
                 },
                 50,
                 100,
-                1e-10,
+                1e-9,
             );
             let mut rng = Pcg32::new(23, k as u64);
             let n = 40_000;

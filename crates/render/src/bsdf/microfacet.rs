@@ -255,15 +255,14 @@ impl Microfacet {
 mod tests {
     use super::*;
 
-    /// Integral of f(m) over the upper hemisphere of normals, by Gauss–Legendre in (θ, φ) on
-    /// a grid that is refined where `concentrate` says the function is peaked (near θ = 0).
+    /// Integral of f(m) over the upper hemisphere of normals, by adaptive Gauss–Legendre in
+    /// (θ, φ) (testkit); the horizon lies on a grid line.
     fn integrate_hemisphere(f: impl Fn([f64; 3]) -> f64) -> f64 {
         testkit::quadrature::integrate_sphere_adaptive(
             |w| if w[2] > 0.0 { f(w) } else { 0.0 },
-            64,
-            64,
-            0.5,
-            1e-7,
+            32,
+            32,
+            1e-9,
         )
     }
 
@@ -317,12 +316,13 @@ mod tests {
             let m = Vec3::new(0.8, 0.0, 0.6);
             let v = Vec3::new(-0.9, 0.0, (1.0f32 - 0.81).sqrt());
             assert_eq!(mf.smith_g1(v, m), 0.0);
-            // Monotone decreasing towards grazing.
+            // Monotone decreasing towards grazing, up to Mitsuba's rational Beckmann fit, which
+            // overshoots 1 by at most 6·10⁻⁵ just below a = 1.6 (kept: it is the model we match).
             let mut prev = 1.0;
             for i in 0..=89 {
                 let t = (i as f32).to_radians();
                 let g = mf.smith_g1(Vec3::new(t.sin(), 0.0, t.cos()), n);
-                assert!(g <= prev + 1e-6 && g > 0.0);
+                assert!(g <= prev + 1e-4 && g > 0.0 && g < 1.0001, "θ = {i}°: G1 = {g}");
                 prev = g;
             }
         }
