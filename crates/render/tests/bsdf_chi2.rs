@@ -13,7 +13,9 @@
 //! refining each cell up to 7 times), it just has less power against errors inside the lobe, which
 //! the α ≥ 0.05 cases cover.
 
-use render::bsdf::{Bsdf, BsdfModel, Diffuse, MicrofacetDistribution, RoughConductor, TransportMode};
+use render::bsdf::{
+    Bsdf, BsdfModel, Diffuse, MicrofacetDistribution, RoughConductor, TransportMode,
+};
 use render::math::{Rgb, Vec2, Vec3};
 use render::sampling::Pcg32;
 use testkit::chi2::Chi2Test;

@@ -20,7 +20,13 @@ fn wo_at(theta_deg: f32, phi: f32) -> Vec3 {
     Vec3::new(t.sin() * phi.cos(), t.sin() * phi.sin(), t.cos())
 }
 
-fn rough(d: MicrofacetDistribution, au: f32, av: f32, visible: bool, white: bool) -> RoughConductor {
+fn rough(
+    d: MicrofacetDistribution,
+    au: f32,
+    av: f32,
+    visible: bool,
+    white: bool,
+) -> RoughConductor {
     let (eta, k) = if white {
         (Rgb::ZERO, Rgb::ONE)
     } else {
@@ -41,10 +47,22 @@ fn rough(d: MicrofacetDistribution, au: f32, av: f32, visible: bool, white: bool
 fn glossy_models(white: bool) -> Vec<(String, Bsdf)> {
     let mut v = vec![(
         "diffuse".to_string(),
-        Bsdf::new(BsdfModel::Diffuse(Diffuse { reflectance: Rgb::new(0.2, 0.5, 0.8) })),
+        Bsdf::new(BsdfModel::Diffuse(Diffuse {
+            reflectance: Rgb::new(0.2, 0.5, 0.8),
+        })),
     )];
-    for d in [MicrofacetDistribution::Beckmann, MicrofacetDistribution::Ggx] {
-        for (au, av) in [(0.01, 0.01), (0.05, 0.05), (0.2, 0.2), (0.5, 0.5), (1.0, 1.0), (0.1, 0.4)] {
+    for d in [
+        MicrofacetDistribution::Beckmann,
+        MicrofacetDistribution::Ggx,
+    ] {
+        for (au, av) in [
+            (0.01, 0.01),
+            (0.05, 0.05),
+            (0.2, 0.2),
+            (0.5, 0.5),
+            (1.0, 1.0),
+            (0.1, 0.4),
+        ] {
             for visible in [true, false] {
                 v.push((
                     format!("{d:?} α=({au},{av}) visible={visible}"),
@@ -72,14 +90,23 @@ fn sample_weight_and_pdf_agree_with_eval_and_pdf() {
                     continue;
                 };
                 assert!(!s.is_delta && s.pdf > 0.0 && s.wi.z > 0.0, "{name}");
-                assert!((s.wi.length() - 1.0).abs() < 1e-5, "{name}: |wi| = {}", s.wi.length());
+                assert!(
+                    (s.wi.length() - 1.0).abs() < 1e-5,
+                    "{name}: |wi| = {}",
+                    s.wi.length()
+                );
                 let pdf = bsdf.pdf_solid_angle(wo, s.wi);
-                assert!(rel_err(pdf, s.pdf) < 1e-4, "{name} θo={theta}: pdf {pdf} vs sample {}", s.pdf);
+                assert!(
+                    rel_err(pdf, s.pdf) < 1e-4,
+                    "{name} θo={theta}: pdf {pdf} vs sample {}",
+                    s.pdf
+                );
                 let f = bsdf.eval(wo, s.wi, MODE);
                 let expect = f * s.wi.z.abs() / s.pdf;
                 for c in 0..3 {
                     assert!(
-                        rel_err(expect[c], s.weight[c]) < 1e-4 || (expect[c] - s.weight[c]).abs() < 1e-7,
+                        rel_err(expect[c], s.weight[c]) < 1e-4
+                            || (expect[c] - s.weight[c]).abs() < 1e-7,
                         "{name} θo={theta}: weight {:?} vs eval·cos/pdf {expect:?}",
                         s.weight
                     );
@@ -112,15 +139,24 @@ fn white_furnace_albedo_is_at_most_one() {
                 bsdf.sample(wo, rng.next_f32(), rng.next_2d(), MODE)
                     .map_or(0.0, |s| s.weight.y as f64)
             }));
-            assert!(quad <= 1.0 + 1e-4, "{name} θo={theta}: quadrature albedo {quad}");
-            assert!(mean <= 1.0 + 5.0 * se + 1e-6, "{name} θo={theta}: MC albedo {mean} ± {se}");
+            assert!(
+                quad <= 1.0 + 1e-4,
+                "{name} θo={theta}: quadrature albedo {quad}"
+            );
+            assert!(
+                mean <= 1.0 + 5.0 * se + 1e-6,
+                "{name} θo={theta}: MC albedo {mean} ± {se}"
+            );
             assert!(
                 (mean - quad).abs() <= 5.0 * se + 2e-3,
                 "{name} θo={theta}: MC {mean} ± {se} vs quadrature {quad}"
             );
             if name == "diffuse" {
                 let rho = 0.5f64; // green channel
-                assert!((quad - rho).abs() < 1e-6 && (mean - rho).abs() < 1e-6, "{quad} {mean}");
+                assert!(
+                    (quad - rho).abs() < 1e-6 && (mean - rho).abs() < 1e-6,
+                    "{quad} {mean}"
+                );
             }
         }
     }
@@ -151,19 +187,41 @@ fn glossy_models_are_reciprocal() {
 
 #[test]
 fn diffuse_is_one_sided_unless_wrapped_two_sided() {
-    let model = BsdfModel::Diffuse(Diffuse { reflectance: Rgb::splat(0.6) });
+    let model = BsdfModel::Diffuse(Diffuse {
+        reflectance: Rgb::splat(0.6),
+    });
     let one = Bsdf::new(model.clone());
-    let two = Bsdf { model, two_sided: true };
+    let two = Bsdf {
+        model,
+        two_sided: true,
+    };
     let (wo, wi) = (wo_at(40.0, 0.2), wo_at(70.0, 2.5));
     let flip = |v: Vec3| Vec3::new(v.x, v.y, -v.z);
     let up = one.eval(wo, wi, MODE);
-    assert!((up - Rgb::splat(0.6 / std::f32::consts::PI)).abs().max_element() < 1e-7);
-    assert_eq!(one.eval(flip(wo), flip(wi), MODE), Rgb::ZERO, "black from below");
+    assert!(
+        (up - Rgb::splat(0.6 / std::f32::consts::PI))
+            .abs()
+            .max_element()
+            < 1e-7
+    );
+    assert_eq!(
+        one.eval(flip(wo), flip(wi), MODE),
+        Rgb::ZERO,
+        "black from below"
+    );
     assert_eq!(one.pdf_solid_angle(flip(wo), flip(wi)), 0.0);
-    assert!(one.sample(flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE).is_none());
+    assert!(
+        one.sample(flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE)
+            .is_none()
+    );
     assert_eq!(two.eval(flip(wo), flip(wi), MODE), up);
-    assert_eq!(two.pdf_solid_angle(flip(wo), flip(wi)), one.pdf_solid_angle(wo, wi));
-    let s = two.sample(flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE).unwrap();
+    assert_eq!(
+        two.pdf_solid_angle(flip(wo), flip(wi)),
+        one.pdf_solid_angle(wo, wi)
+    );
+    let s = two
+        .sample(flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE)
+        .unwrap();
     let s_up = one.sample(wo, 0.5, Vec2::new(0.3, 0.7), MODE).unwrap();
     assert_eq!(s.wi, flip(s_up.wi), "sampled below, on the viewer's side");
     assert_eq!(s.weight, s_up.weight);
@@ -173,15 +231,22 @@ fn diffuse_is_one_sided_unless_wrapped_two_sided() {
 
 #[test]
 fn rough_conductor_two_sided_matches_from_below() {
-    let model = BsdfModel::RoughConductor(rough(MicrofacetDistribution::Ggx, 0.1, 0.4, true, false));
+    let model =
+        BsdfModel::RoughConductor(rough(MicrofacetDistribution::Ggx, 0.1, 0.4, true, false));
     let one = Bsdf::new(model.clone());
-    let two = Bsdf { model, two_sided: true };
+    let two = Bsdf {
+        model,
+        two_sided: true,
+    };
     let flip = |v: Vec3| Vec3::new(v.x, v.y, -v.z);
     let (wo, wi) = (wo_at(30.0, 0.2), wo_at(35.0, 3.0));
     assert!(one.eval(wo, wi, MODE).max_element() > 0.0);
     assert_eq!(one.eval(flip(wo), flip(wi), MODE), Rgb::ZERO);
     assert_eq!(two.eval(flip(wo), flip(wi), MODE), one.eval(wo, wi, MODE));
-    assert_eq!(two.pdf_solid_angle(flip(wo), flip(wi)), one.pdf_solid_angle(wo, wi));
+    assert_eq!(
+        two.pdf_solid_angle(flip(wo), flip(wi)),
+        one.pdf_solid_angle(wo, wi)
+    );
 }
 
 #[test]
@@ -202,9 +267,16 @@ fn smooth_conductor_mirror_and_fresnel() {
     }
     assert_eq!(b.eval(wo, s.wi, MODE), Rgb::ZERO);
     assert_eq!(b.pdf_solid_angle(wo, s.wi), 0.0);
-    assert!(b.sample(Vec3::new(wo.x, wo.y, -wo.z), 0.3, Vec2::ZERO, MODE).is_none());
+    assert!(
+        b.sample(Vec3::new(wo.x, wo.y, -wo.z), 0.3, Vec2::ZERO, MODE)
+            .is_none()
+    );
     // Mitsuba's `none` material: eta 0, k 1 is a perfect mirror.
-    let mirror = Conductor { eta: Rgb::ZERO, k: Rgb::ONE, specular_reflectance: Rgb::ONE };
+    let mirror = Conductor {
+        eta: Rgb::ZERO,
+        k: Rgb::ONE,
+        specular_reflectance: Rgb::ONE,
+    };
     for theta in [0.0, 45.0, 89.9] {
         let s = mirror.sample(wo_at(theta, 0.0)).unwrap();
         assert!((s.weight - Rgb::ONE).abs().max_element() < 1e-6);
@@ -212,16 +284,25 @@ fn smooth_conductor_mirror_and_fresnel() {
 }
 
 fn glass(eta: f32) -> Dielectric {
-    Dielectric { eta, specular_reflectance: Rgb::ONE, specular_transmittance: Rgb::ONE }
+    Dielectric {
+        eta,
+        specular_reflectance: Rgb::ONE,
+        specular_transmittance: Rgb::ONE,
+    }
 }
 
 /// Lobe frequencies equal F and 1 − F (2·10⁵ draws, 5σ binomial).
 #[test]
 fn dielectric_lobe_probabilities_are_fresnel() {
     let d = glass(1.5);
-    for (k, wo) in [wo_at(0.0, 0.0), wo_at(60.0, 0.5), wo_at(85.0, 1.0), -wo_at(30.0, 2.0)]
-        .into_iter()
-        .enumerate()
+    for (k, wo) in [
+        wo_at(0.0, 0.0),
+        wo_at(60.0, 0.5),
+        wo_at(85.0, 1.0),
+        -wo_at(30.0, 2.0),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let f = fresnel_dielectric(wo.z, 1.5).reflectance as f64;
         let n = 200_000;
@@ -239,7 +320,10 @@ fn dielectric_lobe_probabilities_are_fresnel() {
         }
         let frac = reflected as f64 / n as f64;
         let sigma = (f * (1.0 - f) / n as f64).sqrt();
-        assert!((frac - f).abs() <= 5.0 * sigma + 1e-9, "wo {wo}: {frac} vs F = {f}");
+        assert!(
+            (frac - f).abs() <= 5.0 * sigma + 1e-9,
+            "wo {wo}: {frac} vs F = {f}"
+        );
     }
 }
 
@@ -247,7 +331,13 @@ fn dielectric_lobe_probabilities_are_fresnel() {
 fn dielectric_refraction_obeys_snell_and_scales_radiance() {
     let eta = 1.5f32;
     let d = glass(eta);
-    for wo in [wo_at(0.0, 0.0), wo_at(40.0, 0.7), wo_at(80.0, 2.0), -wo_at(20.0, 1.0), -wo_at(41.0, 4.0)] {
+    for wo in [
+        wo_at(0.0, 0.0),
+        wo_at(40.0, 0.7),
+        wo_at(80.0, 2.0),
+        -wo_at(20.0, 1.0),
+        -wo_at(41.0, 4.0),
+    ] {
         let f = fresnel_dielectric(wo.z, eta).reflectance;
         // u_lobe just below 1 always refracts when F < 1.
         let s = d.sample(wo, 0.999_999, TransportMode::Radiance).unwrap();
@@ -264,8 +354,14 @@ fn dielectric_refraction_obeys_snell_and_scales_radiance() {
         }
         assert!((s.eta - eta_t / eta_i).abs() < 1e-6);
         let scale = (eta_i / eta_t).powi(2);
-        assert!((s.weight - Rgb::splat(scale)).abs().max_element() < 1e-6, "radiance 1/η²");
-        assert!((imp.weight - Rgb::ONE).abs().max_element() < 1e-7, "no scaling of importance");
+        assert!(
+            (s.weight - Rgb::splat(scale)).abs().max_element() < 1e-6,
+            "radiance 1/η²"
+        );
+        assert!(
+            (imp.weight - Rgb::ONE).abs().max_element() < 1e-7,
+            "no scaling of importance"
+        );
         // Importance mode: expected weight over both lobes, F·1 + (1 − F)·1, is 1.
         let r = d.sample(wo, 0.0, TransportMode::Importance).unwrap();
         assert!((r.pdf * r.weight.x + imp.pdf * imp.weight.x - 1.0).abs() < 1e-6);
@@ -295,10 +391,18 @@ fn dielectric_total_internal_reflection() {
 #[test]
 fn degenerate_directions_give_no_nan() {
     let mut models = glossy_models(false);
-    models.push(("conductor".into(), Bsdf::new(BsdfModel::Conductor(Conductor {
-        eta: Rgb::splat(0.2), k: Rgb::splat(3.0), specular_reflectance: Rgb::ONE,
-    }))));
-    models.push(("dielectric".into(), Bsdf::new(BsdfModel::Dielectric(glass(1.5)))));
+    models.push((
+        "conductor".into(),
+        Bsdf::new(BsdfModel::Conductor(Conductor {
+            eta: Rgb::splat(0.2),
+            k: Rgb::splat(3.0),
+            specular_reflectance: Rgb::ONE,
+        })),
+    ));
+    models.push((
+        "dielectric".into(),
+        Bsdf::new(BsdfModel::Dielectric(glass(1.5))),
+    ));
     let dirs = [
         Vec3::Z,
         Vec3::X,
@@ -310,24 +414,38 @@ fn degenerate_directions_give_no_nan() {
         Vec3::new(0.6, 0.0, 0.8),
         Vec3::new(-0.6, 0.0, 0.8),
     ];
-    let us = [Vec2::ZERO, Vec2::new(0.999_999_9, 0.999_999_9), Vec2::new(0.5, 0.0), Vec2::new(1e-7, 0.25)];
+    let us = [
+        Vec2::ZERO,
+        Vec2::new(0.999_999_9, 0.999_999_9),
+        Vec2::new(0.5, 0.0),
+        Vec2::new(1e-7, 0.25),
+    ];
     for (name, b) in &models {
         for two_sided in [false, true] {
-            let b = Bsdf { model: b.model.clone(), two_sided };
+            let b = Bsdf {
+                model: b.model.clone(),
+                two_sided,
+            };
             for &wo in &dirs {
                 for &wi in &dirs {
                     let f = b.eval(wo, wi, MODE);
                     let p = b.pdf_solid_angle(wo, wi);
                     let finite_input = wo.is_finite() && wi.is_finite();
                     if finite_input {
-                        assert!(f.is_finite() && p.is_finite() && p >= 0.0, "{name}: {wo} {wi} -> {f} {p}");
+                        assert!(
+                            f.is_finite() && p.is_finite() && p >= 0.0,
+                            "{name}: {wo} {wi} -> {f} {p}"
+                        );
                     }
                 }
                 for &u in &us {
                     for u_lobe in [0.0, 0.5, 0.999_999_9] {
                         if let Some(s) = b.sample(wo, u_lobe, u, MODE) {
                             assert!(
-                                s.wi.is_finite() && s.weight.is_finite() && s.pdf.is_finite() && s.pdf > 0.0,
+                                s.wi.is_finite()
+                                    && s.weight.is_finite()
+                                    && s.pdf.is_finite()
+                                    && s.pdf > 0.0,
                                 "{name}: sample({wo}, {u}) = {s:?}"
                             );
                         }

@@ -19,6 +19,9 @@
 //! On failure the observed and expected histograms are written as text matrices (one θ row per
 //! line) into `std::env::temp_dir()` and their paths are part of the error message.
 
+// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::quadrature::{angles, integrate_sphere_grid};
 use crate::stats::sidak;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
@@ -98,7 +101,10 @@ impl Chi2Test {
             let Some(w) = sample(u_lobe, u) else { continue };
             let len = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
             if !(len - 1.0).abs().le(&1e-3) {
-                return Err(format!("{}: sampler returned a non-unit direction {w:?}", self.name));
+                return Err(format!(
+                    "{}: sampler returned a non-unit direction {w:?}",
+                    self.name
+                ));
             }
             returned += 1;
             let (theta, phi) = angles(w);
@@ -117,7 +123,10 @@ impl Chi2Test {
             self.quadrature_tolerance,
         );
         if cell_prob.iter().any(|p| !p.is_finite() || *p < 0.0) {
-            return Err(format!("{}: the pdf is negative or not finite somewhere", self.name));
+            return Err(format!(
+                "{}: the pdf is negative or not finite somewhere",
+                self.name
+            ));
         }
         let expected: Vec<f64> = cell_prob.iter().map(|p| p * n as f64).collect();
         let integral: f64 = cell_prob.iter().sum();
@@ -171,7 +180,9 @@ impl Chi2Test {
             first.1 += pool_e;
         }
         if cells.len() < 2 {
-            return Err(fail("fewer than two cells with enough expected samples".into()));
+            return Err(fail(
+                "fewer than two cells with enough expected samples".into(),
+            ));
         }
         let chi2: f64 = cells.iter().map(|&(o, e)| (o - e) * (o - e) / e).sum();
         let dof = cells.len() - 1;
@@ -202,14 +213,21 @@ impl Chi2Test {
         sample: impl FnMut(f64, [f64; 2]) -> Option<[f64; 3]>,
         pdf: impl Fn([f64; 3]) -> f64,
     ) -> Chi2Report {
-        self.run(uniform, sample, pdf).unwrap_or_else(|e| panic!("{e}"))
+        self.run(uniform, sample, pdf)
+            .unwrap_or_else(|e| panic!("{e}"))
     }
 
     fn write_histograms(&self, observed: &[f64], expected: &[f64]) -> (String, String) {
         let safe: String = self
             .name
             .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
             .collect();
         let dir = std::env::temp_dir();
         let write = |suffix: &str, data: &[f64]| -> String {
@@ -286,7 +304,10 @@ mod tests {
                 |w| if w[2] > 0.0 { 1.0 / (2.0 * PI) } else { 0.0 },
             )
             .unwrap_err();
-        assert!(err.contains("χ²") && err.contains("observed histogram"), "{err}");
+        assert!(
+            err.contains("χ²") && err.contains("observed histogram"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -330,11 +351,18 @@ mod tests {
                 |l, u| {
                     let w = cosine_sample(l, u)?;
                     // A few samples mirrored below the horizon.
-                    if l < 1e-3 { Some([w[0], w[1], -w[2]]) } else { Some(w) }
+                    if l < 1e-3 {
+                        Some([w[0], w[1], -w[2]])
+                    } else {
+                        Some(w)
+                    }
                 },
                 cosine_pdf,
             )
             .unwrap_err();
-        assert!(err.contains("pdf is zero") || err.contains("fraction"), "{err}");
+        assert!(
+            err.contains("pdf is zero") || err.contains("fraction"),
+            "{err}"
+        );
     }
 }

@@ -95,7 +95,14 @@ fn refine(
 }
 
 /// ∫∫ f(ω) dω over the rectangle θ ∈ [t0, t1], φ ∈ [p0, p1], adaptively to about `abs_tol`.
-pub fn integrate_cell(f: &impl Fn([f64; 3]) -> f64, t0: f64, t1: f64, p0: f64, p1: f64, abs_tol: f64) -> f64 {
+pub fn integrate_cell(
+    f: &impl Fn([f64; 3]) -> f64,
+    t0: f64,
+    t1: f64,
+    p0: f64,
+    p1: f64,
+    abs_tol: f64,
+) -> f64 {
     let whole = gl_rect(f, t0, t1, p0, p1);
     refine(f, (t0, t1, p0, p1), whole, abs_tol, 0)
 }
@@ -114,7 +121,14 @@ pub fn integrate_sphere_grid(
     for i in 0..theta_bins {
         for j in 0..phi_bins {
             let (t0, p0) = (i as f64 * dt, j as f64 * dp);
-            out.push(integrate_cell(&f, t0, t0 + dt, p0, p0 + dp, abs_tol_per_cell));
+            out.push(integrate_cell(
+                &f,
+                t0,
+                t0 + dt,
+                p0,
+                p0 + dp,
+                abs_tol_per_cell,
+            ));
         }
     }
     out
@@ -128,7 +142,9 @@ pub fn integrate_sphere_adaptive(
     phi_bins: usize,
     abs_tol_per_cell: f64,
 ) -> f64 {
-    integrate_sphere_grid(f, theta_bins, phi_bins, abs_tol_per_cell).iter().sum()
+    integrate_sphere_grid(f, theta_bins, phi_bins, abs_tol_per_cell)
+        .iter()
+        .sum()
 }
 
 #[cfg(test)]
@@ -161,7 +177,7 @@ mod tests {
 
     #[test]
     fn angles_round_trip() {
-        for (t, p) in [(0.3, 0.1), (2.0, 5.9), (1.5707, 3.2)] {
+        for (t, p) in [(0.3, 0.1), (2.0, 5.9), (1.2, 3.2)] {
             let (t2, p2) = angles(direction(t, p));
             assert!((t - t2).abs() < 1e-12 && (p - p2).abs() < 1e-12);
         }

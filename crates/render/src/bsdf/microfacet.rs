@@ -30,6 +30,9 @@
 //! is exact. The BSDF value (and so the image's expectation) is Mitsuba's; only the variance
 //! differs.
 
+// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::math::{Vec2, Vec3};
 use std::f64::consts::PI;
 
@@ -125,7 +128,11 @@ impl Microfacet {
                 1.0 / (PI * au * av * t * t)
             }
         };
-        if r.is_finite() && r * c > 1e-20 { r } else { 0.0 }
+        if r.is_finite() && r * c > 1e-20 {
+            r
+        } else {
+            0.0
+        }
     }
 
     /// Smith's masking function G1(v, m) for direction `v` and microfacet normal `m`.
@@ -268,7 +275,10 @@ mod tests {
 
     fn models() -> Vec<Microfacet> {
         let mut v = Vec::new();
-        for dist in [MicrofacetDistribution::Beckmann, MicrofacetDistribution::Ggx] {
+        for dist in [
+            MicrofacetDistribution::Beckmann,
+            MicrofacetDistribution::Ggx,
+        ] {
             for (au, av) in [(0.05, 0.05), (0.2, 0.2), (0.5, 0.5), (1.0, 1.0), (0.1, 0.4)] {
                 v.push(Microfacet::new(dist, au, av, true));
             }
@@ -297,7 +307,8 @@ mod tests {
                 let t = theta_deg.to_radians();
                 let phi = 0.7f64;
                 let wo = [t.sin() * phi.cos(), t.sin() * phi.sin(), t.cos()];
-                let i = integrate_hemisphere(|m| mf.g1_64(wo, m) * mf.d64(m) * dot3(wo, m).max(0.0));
+                let i =
+                    integrate_hemisphere(|m| mf.g1_64(wo, m) * mf.d64(m) * dot3(wo, m).max(0.0));
                 let rel = (i - wo[2]).abs() / wo[2];
                 assert!(rel < tol, "{mf:?} θo={theta_deg}: {i} vs {}", wo[2]);
             }
@@ -306,7 +317,10 @@ mod tests {
 
     #[test]
     fn g1_special_cases() {
-        for dist in [MicrofacetDistribution::Beckmann, MicrofacetDistribution::Ggx] {
+        for dist in [
+            MicrofacetDistribution::Beckmann,
+            MicrofacetDistribution::Ggx,
+        ] {
             let mf = Microfacet::new(dist, 0.3, 0.3, true);
             let n = Vec3::Z;
             assert_eq!(mf.smith_g1(Vec3::Z, n), 1.0, "normal incidence");
@@ -322,7 +336,10 @@ mod tests {
             for i in 0..=89 {
                 let t = (i as f32).to_radians();
                 let g = mf.smith_g1(Vec3::new(t.sin(), 0.0, t.cos()), n);
-                assert!(g <= prev + 1e-4 && g > 0.0 && g < 1.0001, "θ = {i}°: G1 = {g}");
+                assert!(
+                    g <= prev + 1e-4 && g > 0.0 && g < 1.0001,
+                    "θ = {i}°: G1 = {g}"
+                );
                 prev = g;
             }
         }
@@ -333,10 +350,20 @@ mod tests {
         let mf = Microfacet::new(MicrofacetDistribution::Ggx, 0.0, f32::NAN, true);
         assert_eq!((mf.alpha_u, mf.alpha_v), (MIN_ALPHA, MIN_ALPHA));
         assert!(mf.d(Vec3::Z).is_finite());
-        assert!(mf.sample_normal(Vec3::new(1.0, 0.0, 0.0), Vec2::splat(0.5)).is_none());
-        for dist in [MicrofacetDistribution::Beckmann, MicrofacetDistribution::Ggx] {
+        assert!(
+            mf.sample_normal(Vec3::new(1.0, 0.0, 0.0), Vec2::splat(0.5))
+                .is_none()
+        );
+        for dist in [
+            MicrofacetDistribution::Beckmann,
+            MicrofacetDistribution::Ggx,
+        ] {
             let mf = Microfacet::new(dist, 0.3, 0.3, true);
-            for u in [Vec2::ZERO, Vec2::new(0.9999999, 0.0), Vec2::new(0.5, 0.9999999)] {
+            for u in [
+                Vec2::ZERO,
+                Vec2::new(0.9999999, 0.0),
+                Vec2::new(0.5, 0.9999999),
+            ] {
                 if let Some((m, pdf)) = mf.sample_normal(Vec3::new(0.0, 0.99999, 0.0045), u) {
                     assert!(m.is_finite() && pdf.is_finite() && pdf > 0.0);
                 }

@@ -12,6 +12,9 @@
 //! surface are discarded (`None`), so ∫ pdf ≤ 1. Weights: F·G1(wi, m) for visible normals,
 //! F·G·(wo·m)/(cos θo cos θm) otherwise (times specular_reflectance).
 
+// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use super::BsdfSample;
 use super::MicrofacetDistribution;
 use super::fresnel::fresnel_conductor_rgb;
@@ -129,7 +132,11 @@ impl RoughConductor {
         if !(om > 0.0) {
             return None;
         }
-        let i = [2.0 * om * m[0] - o[0], 2.0 * om * m[1] - o[1], 2.0 * om * m[2] - o[2]];
+        let i = [
+            2.0 * om * m[0] - o[0],
+            2.0 * om * m[1] - o[1],
+            2.0 * om * m[2] - o[2],
+        ];
         if !(i[2] > 0.0) {
             return None;
         }
