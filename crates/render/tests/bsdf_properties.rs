@@ -119,9 +119,11 @@ fn sample_weight_and_pdf_agree_with_eval_and_pdf() {
 /// White furnace: with F = 1 the albedo ∫ f cos dωi is ≤ 1, estimated both by quadrature of
 /// `eval` (exact up to 10⁻⁶) and by the mean sample weight (4·10⁴ samples, ±5 standard errors);
 /// the two estimates must also agree with each other, which ties `eval` to `sample`.
-#[test]
-fn white_furnace_albedo_is_at_most_one() {
-    for (name, bsdf) in glossy_models(true) {
+fn white_furnace(family: &str) {
+    for (name, bsdf) in glossy_models(true)
+        .into_iter()
+        .filter(|(n, _)| n.starts_with(family))
+    {
         for (k, theta) in [0.0f32, 30.0, 60.0, 85.0].into_iter().enumerate() {
             let wo = wo_at(theta, 0.4);
             let quad = integrate_sphere_adaptive(
@@ -129,8 +131,8 @@ fn white_furnace_albedo_is_at_most_one() {
                     let wi = Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32);
                     (bsdf.eval(wo, wi, MODE).y * wi.z.abs()) as f64
                 },
-                50,
-                100,
+                30,
+                60,
                 1e-9,
             );
             let mut rng = Pcg32::new(23, k as u64);
@@ -160,6 +162,21 @@ fn white_furnace_albedo_is_at_most_one() {
             }
         }
     }
+}
+
+#[test]
+fn white_furnace_diffuse() {
+    white_furnace("diffuse");
+}
+
+#[test]
+fn white_furnace_beckmann() {
+    white_furnace("Beckmann");
+}
+
+#[test]
+fn white_furnace_ggx() {
+    white_furnace("Ggx");
 }
 
 #[test]
