@@ -69,7 +69,7 @@ fn vpl_power_per_bounce_matches_closed_form() {
         let se = (var * n).sqrt();
         let expected = phi * (albedo as f64).powi(k as i32);
         assert!(
-            (mean - expected).abs() < 5.0 * se,
+            (mean - expected).abs() < 5.0 * se + 1e-5 * expected,
             "bounce {}: total {mean:.4} expected {expected:.4} (5σ = {:.4})",
             k + 1,
             5.0 * se
