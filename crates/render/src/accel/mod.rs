@@ -1,7 +1,17 @@
 //! Ray queries over the whole scene: closest hit and occlusion of a segment.
 //!
 //! `Accel` is the only interface integrators use; implementations are built once per scene from
-//! its shapes' geometry.
+//! its shapes' geometry. [`build`] returns the default, [`bvh::Bvh`] (a 4-wide binned-SAH BVH in
+//! pure Rust, see [`build`](mod@build) and [`bvh4`]); [`brute::BruteForce`] tests every primitive
+//! and is the reference in tests; [`obvhs_cwbvh::ObvhsCwBvh`] wraps the `obvhs` crate's CWBVH
+//! for comparison in the benchmark. All of them use the same watertight triangle test
+//! ([`crate::geometry::triangle::intersect_triangle`]) and sphere test, so they agree on hits.
+
+pub mod brute;
+pub mod build;
+pub mod bvh;
+pub mod bvh4;
+pub mod obvhs_cwbvh;
 
 use crate::geometry::{Hit, ShapeGeometry};
 use crate::math::Ray;
@@ -17,6 +27,5 @@ pub trait Accel: Send + Sync {
 /// Builds the default acceleration structure for `shapes` (indices in `Hit::shape` refer to
 /// this slice).
 pub fn build(shapes: &[ShapeGeometry]) -> Box<dyn Accel> {
-    let _ = shapes;
-    todo!("accel::build")
+    Box::new(bvh::Bvh::new(shapes))
 }

@@ -1,1 +1,281 @@
-//! Triangle meshes: surface points from hits, bounds and area.
+//! Triangle meshes: surface points from hits, bounds and area, and the watertight ray/triangle
+//! test.
+//!
+//! The intersection follows Woop, Benthin and Wald, "Watertight Ray/Triangle Intersection", JCGT
+//! 2(1), 2013: the ray is made the +z axis of a sheared space (the dominant direction axis
+//! becomes z, chosen so the winding is preserved), the vertices are projected into that space
+//! once per vertex, and the three 2D edge functions decide inclusion. Because every vertex is
+//! projected by the same operations and an edge function shared by two triangles is computed
+//! from the same two projected vertices (`a·b − c·d` versus `c·d − a·b`, exactly negated in IEEE
+//! arithmetic), a ray through a shared edge or vertex hits at least one of the triangles. Edge
+//! functions that evaluate to exactly zero are recomputed in double precision (section 3 of the
+//! paper).
+
+use super::{Hit, SurfacePoint, TriangleMesh};
+use crate::math::{Frame, Vec2, Vec3};
+use glam::Vec3A;
+
+/// Per-ray data of the watertight test: the origin and the shear that maps the ray to +z.
+#[derive(Clone, Copy, Debug)]
+pub struct WatertightRay {
+    /// Ray origin.
+    pub origin: Vec3A,
+    /// Columns of the 3×3 shear `M`, so `M·a = c0·a.x + c1·a.y + c2·a.z` yields
+    /// `(a[kx] − Sx·a[kz], a[ky] − Sy·a[kz], Sz·a[kz])`.
+    cols: [Vec3A; 3],
+}
+
+impl WatertightRay {
+    /// Precomputes the shear for a ray (`dir` need not be unit; `t` is then in units of `dir`).
+    #[inline]
+    pub fn new(origin: Vec3, dir: Vec3) -> Self {
+        let ad = dir.abs();
+        let kz = if ad.x > ad.y {
+            if ad.x > ad.z { 0 } else { 2 }
+        } else if ad.y > ad.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if dir[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let sz = 1.0 / dir[kz];
+        let sx = dir[kx] * sz;
+        let sy = dir[ky] * sz;
+        // Rows of M: e_kx − Sx e_kz, e_ky − Sy e_kz, Sz e_kz. Store columns.
+        let mut m = [[0.0f32; 3]; 3]; // m[row][col]
+        m[0][kx] = 1.0;
+        m[0][kz] = -sx;
+        m[1][ky] = 1.0;
+        m[1][kz] = -sy;
+        m[2][kz] = sz;
+        let col = |j: usize| Vec3A::new(m[0][j], m[1][j], m[2][j]);
+        Self {
+            origin: Vec3A::from(origin),
+            cols: [col(0), col(1), col(2)],
+        }
+    }
+
+    /// Projects a vertex (relative to the origin) into the sheared ray space.
+    #[inline(always)]
+    fn project(&self, p: Vec3A) -> Vec3A {
+        let a = p - self.origin;
+        self.cols[0] * a.x + self.cols[1] * a.y + self.cols[2] * a.z
+    }
+}
+
+/// Watertight ray/triangle test. Returns `(t, (b1, b2))` for a hit with `0 < t < t_max`; never
+/// hits degenerate (zero-area) or non-finite triangles. Both faces are hit.
+#[inline(always)]
+pub fn intersect_triangle(
+    ray: &WatertightRay,
+    p0: Vec3A,
+    p1: Vec3A,
+    p2: Vec3A,
+    t_max: f32,
+) -> Option<(f32, Vec2)> {
+    let a = ray.project(p0);
+    let b = ray.project(p1);
+    let c = ray.project(p2);
+    let mut u = c.x * b.y - c.y * b.x;
+    let mut v = a.x * c.y - a.y * c.x;
+    let mut w = b.x * a.y - b.y * a.x;
+    if u == 0.0 || v == 0.0 || w == 0.0 {
+        let (ax, ay, bx, by, cx, cy) = (
+            a.x as f64, a.y as f64, b.x as f64, b.y as f64, c.x as f64, c.y as f64,
+        );
+        u = (cx * by - cy * bx) as f32;
+        v = (ax * cy - ay * cx) as f32;
+        w = (bx * ay - by * ax) as f32;
+    }
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 {
+        return None;
+    }
+    let t_scaled = u * a.z + v * b.z + w * c.z;
+    let rcp = 1.0 / det;
+    let t = t_scaled * rcp;
+    // Written so that NaN fails.
+    if t > 0.0 && t < t_max {
+        Some((t, Vec2::new(v * rcp, w * rcp)))
+    } else {
+        None
+    }
+}
+
+impl TriangleMesh {
+    /// The three vertex positions of triangle `i`.
+    #[inline]
+    pub fn triangle(&self, i: usize) -> [Vec3; 3] {
+        let [a, b, c] = self.indices[i];
+        [
+            self.positions[a as usize],
+            self.positions[b as usize],
+            self.positions[c as usize],
+        ]
+    }
+
+    /// Area of triangle `i` (0 for degenerate or non-finite triangles).
+    pub fn triangle_area(&self, i: usize) -> f32 {
+        let [p0, p1, p2] = self.triangle(i);
+        let a = 0.5 * (p1 - p0).cross(p2 - p0).length();
+        if a.is_finite() { a } else { 0.0 }
+    }
+
+    /// Total area of the mesh (sum in double precision).
+    pub fn area(&self) -> f32 {
+        (0..self.indices.len())
+            .map(|i| self.triangle_area(i) as f64)
+            .sum::<f64>() as f32
+    }
+
+    /// Bounds of the referenced, finite vertices (min, max); an empty box (min > max) when none.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for tri in &self.indices {
+            for &i in tri {
+                let p = self.positions[i as usize];
+                if p.is_finite() {
+                    lo = lo.min(p);
+                    hi = hi.max(p);
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Geometric normal of triangle `i` as Mitsuba defines it (flip-aware); zero when degenerate.
+    pub fn geometric_normal(&self, i: usize) -> Vec3 {
+        let [p0, p1, p2] = self.triangle(i);
+        let n = (p1 - p0).cross(p2 - p0).normalize_or_zero();
+        if self.flip_normals { -n } else { n }
+    }
+
+    /// The surface point at barycentrics `bary = (b1, b2)` of triangle `prim` (Mitsuba's
+    /// conventions, see the module docs of [`super`]).
+    pub fn surface_point_at(&self, prim: usize, bary: Vec2) -> SurfacePoint {
+        let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
+        let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
+        let (b1, b2) = (bary.x, bary.y);
+        let b0 = 1.0 - b1 - b2;
+        let p = p0 * b0 + p1 * b1 + p2 * b2;
+        let dp1 = p1 - p0;
+        let dp2 = p2 - p0;
+        let mut ng = dp1.cross(dp2).normalize_or_zero();
+        if ng == Vec3::ZERO {
+            ng = Vec3::Z;
+        }
+        let mut ns = ng;
+        if !self.normals.is_empty() {
+            let n = (self.normals[i0] * b0 + self.normals[i1] * b1 + self.normals[i2] * b2)
+                .normalize_or_zero();
+            if n != Vec3::ZERO {
+                ns = n;
+            }
+        }
+        if self.flip_normals {
+            ng = -ng;
+            ns = -ns;
+        }
+        let mut dpdu = dp1;
+        let uv = if self.uvs.is_empty() {
+            bary
+        } else {
+            let (t0, t1, t2) = (self.uvs[i0], self.uvs[i1], self.uvs[i2]);
+            let duv1 = t1 - t0;
+            let duv2 = t2 - t0;
+            let det = duv1.x * duv2.y - duv1.y * duv2.x;
+            if det != 0.0 {
+                let d = (dp1 * duv2.y - dp2 * duv1.y) / det;
+                if d.is_finite() && d.length_squared() > 0.0 {
+                    dpdu = d;
+                }
+            }
+            t0 * b0 + t1 * b1 + t2 * b2
+        };
+        SurfacePoint {
+            p,
+            ng,
+            shading: Frame::from_normal_tangent(ns, dpdu),
+            uv,
+        }
+    }
+
+    /// The surface point of a hit on this mesh.
+    #[inline]
+    pub fn surface_point(&self, hit: &Hit) -> SurfacePoint {
+        self.surface_point_at(hit.prim as usize, hit.bary)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ray(o: Vec3, d: Vec3) -> WatertightRay {
+        WatertightRay::new(o, d)
+    }
+
+    #[test]
+    fn hits_inside_misses_outside_both_faces() {
+        let (p0, p1, p2) = (
+            Vec3A::new(0.0, 0.0, 0.0),
+            Vec3A::new(1.0, 0.0, 0.0),
+            Vec3A::new(0.0, 1.0, 0.0),
+        );
+        let r = ray(Vec3::new(0.25, 0.5, 2.0), -Vec3::Z);
+        let (t, b) = intersect_triangle(&r, p0, p1, p2, 10.0).unwrap();
+        assert!((t - 2.0).abs() < 1e-6 && (b - Vec2::new(0.25, 0.5)).length() < 1e-6);
+        let r = ray(Vec3::new(0.25, 0.5, -2.0), Vec3::Z);
+        assert!(intersect_triangle(&r, p0, p1, p2, 10.0).is_some(), "back face");
+        assert!(intersect_triangle(&r, p0, p1, p2, 1.5).is_none(), "t_max");
+        let r = ray(Vec3::new(0.75, 0.5, 2.0), -Vec3::Z);
+        assert!(intersect_triangle(&r, p0, p1, p2, 10.0).is_none());
+        let r = ray(Vec3::new(0.25, 0.5, 2.0), Vec3::Z);
+        assert!(intersect_triangle(&r, p0, p1, p2, 10.0).is_none(), "behind");
+    }
+
+    #[test]
+    fn degenerate_and_nan_triangles_never_hit() {
+        let r = ray(Vec3::new(0.1, 0.1, 1.0), -Vec3::Z);
+        let z = Vec3A::ZERO;
+        let x = Vec3A::X;
+        assert!(intersect_triangle(&r, z, x, x * 2.0, 10.0).is_none());
+        assert!(intersect_triangle(&r, z, z, z, 10.0).is_none());
+        let nan = Vec3A::splat(f32::NAN);
+        assert!(intersect_triangle(&r, z, x, nan, 10.0).is_none());
+        assert!(intersect_triangle(&r, nan, nan, nan, 10.0).is_none());
+    }
+
+    #[test]
+    fn surface_point_follows_mitsuba_conventions() {
+        let mut mesh = TriangleMesh {
+            positions: vec![Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)],
+            indices: vec![[0, 1, 2]],
+            ..Default::default()
+        };
+        let sp = mesh.surface_point_at(0, Vec2::new(0.25, 0.5));
+        assert!((sp.p - Vec3::new(0.5, 1.0, 0.0)).length() < 1e-6);
+        assert_eq!(sp.ng, Vec3::Z);
+        assert_eq!(sp.uv, Vec2::new(0.25, 0.5));
+        assert!((sp.shading.s - Vec3::X).length() < 1e-6);
+        mesh.flip_normals = true;
+        mesh.normals = vec![Vec3::Z, Vec3::Z, Vec3::new(0.0, 1.0, 1.0).normalize()];
+        mesh.uvs = vec![Vec2::ZERO, Vec2::new(0.0, 1.0), Vec2::new(1.0, 0.0)];
+        let sp = mesh.surface_point_at(0, Vec2::new(0.0, 1.0));
+        assert_eq!(sp.ng, -Vec3::Z);
+        assert!((sp.shading.n + Vec3::new(0.0, 1.0, 1.0).normalize()).length() < 1e-6);
+        assert_eq!(sp.uv, Vec2::new(1.0, 0.0));
+        // u runs along p2 − p0 (= +y) here, projected onto the shading plane.
+        assert!(sp.shading.s.y > 0.9 && sp.shading.s.dot(sp.shading.n).abs() < 1e-6);
+        assert!((mesh.area() - 2.0).abs() < 1e-6);
+        assert_eq!(mesh.bounds(), (Vec3::ZERO, Vec3::new(2.0, 2.0, 0.0)));
+    }
+}
