@@ -72,8 +72,15 @@ struct Ref {
 }
 
 enum BNode {
-    Leaf { bounds: Aabb, start: u32, count: u32 },
-    Inner { bounds: Aabb, children: Box<[BNode; 2]> },
+    Leaf {
+        bounds: Aabb,
+        start: u32,
+        count: u32,
+    },
+    Inner {
+        bounds: Aabb,
+        children: Box<[BNode; 2]>,
+    },
 }
 
 impl BNode {
@@ -147,7 +154,11 @@ fn build_node(refs: &mut [Ref], offset: u32, depth: usize) -> BNode {
                 let scale = BINS as f32 / extent[axis];
                 let lo = cb.lo[axis];
                 let m = partition(refs, |r| bin_of(r.centroid[axis], lo, scale) < split);
-                if m == 0 || m == n { median_split(refs, extent) } else { m }
+                if m == 0 || m == n {
+                    median_split(refs, extent)
+                } else {
+                    m
+                }
             }
             None if n <= MAX_LEAF => return leaf(),
             None => median_split(refs, extent),
@@ -205,14 +216,22 @@ fn sah_split(refs: &[Ref], cb: Aabb, bounds: Aabb) -> Option<(usize, usize)> {
         for i in (1..BINS).rev() {
             acc = acc.union(bin_box[axis][i]);
             cnt += bin_count[axis][i];
-            right_cost[i] = if cnt > 0 { acc.half_area() * cnt as f32 } else { 0.0 };
+            right_cost[i] = if cnt > 0 {
+                acc.half_area() * cnt as f32
+            } else {
+                0.0
+            };
         }
         let mut acc = Aabb::EMPTY;
         let mut cnt = 0u32;
         for i in 1..BINS {
             acc = acc.union(bin_box[axis][i - 1]);
             cnt += bin_count[axis][i - 1];
-            let cost = if cnt > 0 { acc.half_area() * cnt as f32 } else { 0.0 } + right_cost[i];
+            let cost = if cnt > 0 {
+                acc.half_area() * cnt as f32
+            } else {
+                0.0
+            } + right_cost[i];
             if cnt > 0 && (cnt as usize) < refs.len() && cost < best.0 {
                 best = (cost, axis, i);
             }
@@ -264,7 +283,11 @@ fn collapse(node: &BNode, nodes: &mut Vec<Node4>) -> u32 {
                     .iter()
                     .enumerate()
                     .filter(|(_, k)| matches!(k, BNode::Inner { .. }))
-                    .max_by(|a, b| a.1.bounds().half_area().total_cmp(&b.1.bounds().half_area()))
+                    .max_by(|a, b| {
+                        a.1.bounds()
+                            .half_area()
+                            .total_cmp(&b.1.bounds().half_area())
+                    })
                     .map(|(i, _)| i);
                 let Some(i) = open else { break };
                 let BNode::Inner { children, .. } = kids[i] else {

@@ -118,14 +118,15 @@ impl Accel for Bvh {
         let mut best_sphere = u32::MAX;
         if !self.spheres.is_empty() {
             let (o, d) = (ray.origin, ray.dir);
-            self.sphere_bvh.closest(&box_ray, &mut t, |start, count, t| {
-                for slot in start..start + count {
-                    if let Some(th) = self.spheres[slot as usize].intersect(o, d, *t) {
-                        *t = th;
-                        best_sphere = slot;
+            self.sphere_bvh
+                .closest(&box_ray, &mut t, |start, count, t| {
+                    for slot in start..start + count {
+                        if let Some(th) = self.spheres[slot as usize].intersect(o, d, *t) {
+                            *t = th;
+                            best_sphere = slot;
+                        }
                     }
-                }
-            });
+                });
         }
         if best_sphere != u32::MAX {
             let s = &self.spheres[best_sphere as usize];

@@ -77,7 +77,11 @@ impl BoxRay {
     #[inline]
     pub fn new(origin: Vec3, dir: Vec3) -> Self {
         let inv = |d: f32| {
-            let d = if d.abs() < 1e-30 { 1e-30f32.copysign(d) } else { d };
+            let d = if d.abs() < 1e-30 {
+                1e-30f32.copysign(d)
+            } else {
+                d
+            };
             1.0 / d
         };
         Self {

@@ -29,3 +29,6 @@ pub trait Accel: Send + Sync {
 pub fn build(shapes: &[ShapeGeometry]) -> Box<dyn Accel> {
     Box::new(bvh::Bvh::new(shapes))
 }
+
+#[cfg(test)]
+mod tests;

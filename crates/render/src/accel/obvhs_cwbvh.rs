@@ -46,11 +46,21 @@ impl ObvhsCwBvh {
         }
         let boxes: Vec<TriBox> = tris
             .iter()
-            .map(|(v, _)| TriBox(Aabb::new(v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2]))))
+            .map(|(v, _)| {
+                TriBox(Aabb::new(
+                    v[0].min(v[1]).min(v[2]),
+                    v[0].max(v[1]).max(v[2]),
+                ))
+            })
             .collect();
         let mut time = std::time::Duration::default();
-        let bvh = obvhs::cwbvh::builder::build_cwbvh(&boxes, BvhBuildParams::medium_build(), &mut time);
-        let tris = bvh.primitive_indices.iter().map(|&i| tris[i as usize]).collect();
+        let bvh =
+            obvhs::cwbvh::builder::build_cwbvh(&boxes, BvhBuildParams::medium_build(), &mut time);
+        let tris = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| tris[i as usize])
+            .collect();
         Self { bvh, tris, spheres }
     }
 
@@ -66,16 +76,17 @@ impl Accel for ObvhsCwBvh {
             let wt = WatertightRay::new(ray.origin, ray.dir);
             let mut rh = RayHit::none();
             let mut bary = Vec2::ZERO;
-            self.bvh.ray_traverse(Self::obvhs_ray(ray, t_max), &mut rh, |r, id| {
-                let (v, _) = &self.tris[id];
-                match intersect_triangle(&wt, v[0], v[1], v[2], r.tmax) {
-                    Some((t, b)) => {
-                        bary = b;
-                        t
+            self.bvh
+                .ray_traverse(Self::obvhs_ray(ray, t_max), &mut rh, |r, id| {
+                    let (v, _) = &self.tris[id];
+                    match intersect_triangle(&wt, v[0], v[1], v[2], r.tmax) {
+                        Some((t, b)) => {
+                            bary = b;
+                            t
+                        }
+                        None => f32::INFINITY,
                     }
-                    None => f32::INFINITY,
-                }
-            });
+                });
             if rh.t < t_max {
                 let [shape, prim] = self.tris[rh.primitive_id as usize].1;
                 best = Some(Hit {
@@ -104,10 +115,12 @@ impl Accel for ObvhsCwBvh {
     fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         if !self.tris.is_empty() {
             let wt = WatertightRay::new(ray.origin, ray.dir);
-            let miss = self.bvh.ray_traverse_miss(Self::obvhs_ray(ray, t_max), |r, id| {
-                let (v, _) = &self.tris[id];
-                intersect_triangle(&wt, v[0], v[1], v[2], r.tmax).map_or(f32::INFINITY, |h| h.0)
-            });
+            let miss = self
+                .bvh
+                .ray_traverse_miss(Self::obvhs_ray(ray, t_max), |r, id| {
+                    let (v, _) = &self.tris[id];
+                    intersect_triangle(&wt, v[0], v[1], v[2], r.tmax).map_or(f32::INFINITY, |h| h.0)
+                });
             if !miss {
                 return true;
             }

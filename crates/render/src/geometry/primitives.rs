@@ -94,7 +94,11 @@ impl TriangleMesh {
         let normal_m = linear.inverse().transpose();
         for n in &mut self.normals {
             let m = normal_m * *n;
-            *n = if m.is_finite() { m.normalize_or_zero() } else { Vec3::ZERO };
+            *n = if m.is_finite() {
+                m.normalize_or_zero()
+            } else {
+                Vec3::ZERO
+            };
         }
     }
 }
@@ -109,7 +113,10 @@ mod tests {
             let ng = mesh.geometric_normal(i);
             for &v in &mesh.indices[i] {
                 let n = mesh.normals[v as usize];
-                assert!((n - ng).length() < 1e-5, "triangle {i}: ng {ng:?} vs vertex {n:?}");
+                assert!(
+                    (n - ng).length() < 1e-5,
+                    "triangle {i}: ng {ng:?} vs vertex {n:?}"
+                );
             }
         }
     }
@@ -151,7 +158,10 @@ mod tests {
         check_normals_agree(&m);
         let sp = m.surface_point_at(3, Vec2::new(0.5, 0.5));
         assert!((sp.uv.x - 1.0).abs() < 1e-6, "u = r on the rim");
-        assert!((sp.uv.y - 3.5 / DISK_SEGMENTS as f32).abs() < 1e-6, "v = φ/2π");
+        assert!(
+            (sp.uv.y - 3.5 / DISK_SEGMENTS as f32).abs() < 1e-6,
+            "v = φ/2π"
+        );
     }
 
     #[test]

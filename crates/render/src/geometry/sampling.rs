@@ -56,7 +56,11 @@ fn area_to_solid_angle(pdf_area: f32, ref_p: Vec3, p: Vec3, n: Vec3) -> f32 {
     }
     let cos = n.dot(d).abs() / dist2.sqrt();
     let pdf = pdf_area * dist2 / cos;
-    if cos > 0.0 && pdf.is_finite() { pdf } else { 0.0 }
+    if cos > 0.0 && pdf.is_finite() {
+        pdf
+    } else {
+        0.0
+    }
 }
 
 /// `Some(cos θmax)` of the cone subtended by `s` from `ref_p` when `ref_p` is outside it.
@@ -99,12 +103,21 @@ impl ShapeSampler {
 
     /// Area density of [`Self::sample_position`]: `1/area` (0 for an empty shape).
     pub fn pdf_area(&self) -> f32 {
-        if self.area > 0.0 { 1.0 / self.area } else { 0.0 }
+        if self.area > 0.0 {
+            1.0 / self.area
+        } else {
+            0.0
+        }
     }
 
     /// A point uniformly distributed over the surface (pdf = 1/area). `u_prim` chooses the
     /// primitive; `u` the point within it. A shape of zero area gives `pdf_area = 0`.
-    pub fn sample_position(&self, geometry: &ShapeGeometry, u: Vec2, u_prim: f32) -> PositionSample {
+    pub fn sample_position(
+        &self,
+        geometry: &ShapeGeometry,
+        u: Vec2,
+        u_prim: f32,
+    ) -> PositionSample {
         let pdf_area = self.pdf_area();
         match geometry {
             ShapeGeometry::Mesh(m) => {
@@ -216,11 +229,18 @@ mod tests {
         // (name, shape, crossings of a ray through the shape: 1 for flat and from inside, 2 for
         // a closed shape seen from outside under area sampling, 1 for the sphere's cone).
         let mut rect = primitives::rectangle();
-        rect.transform(Mat4::from_translation(Vec3::new(0.3, -0.2, 2.0)) * Mat4::from_rotation_x(0.4));
+        rect.transform(
+            Mat4::from_translation(Vec3::new(0.3, -0.2, 2.0)) * Mat4::from_rotation_x(0.4),
+        );
         let mut disk = primitives::disk();
-        disk.transform(Mat4::from_translation(Vec3::new(-0.5, 0.1, 1.5)) * Mat4::from_scale(Vec3::splat(0.7)));
+        disk.transform(
+            Mat4::from_translation(Vec3::new(-0.5, 0.1, 1.5)) * Mat4::from_scale(Vec3::splat(0.7)),
+        );
         let mut cube = primitives::cube();
-        cube.transform(Mat4::from_translation(Vec3::new(0.0, 2.5, 0.5)) * Mat4::from_scale(Vec3::new(0.5, 1.0, 0.3)));
+        cube.transform(
+            Mat4::from_translation(Vec3::new(0.0, 2.5, 0.5))
+                * Mat4::from_scale(Vec3::new(0.5, 1.0, 0.3)),
+        );
         let sphere = Sphere {
             center: Vec3::new(1.0, 1.0, -2.0),
             radius: 0.8,
@@ -276,7 +296,8 @@ mod tests {
             }
             let p = hits as f64 / n as f64;
             let omega = 4.0 * std::f64::consts::PI * p * crossings;
-            let var_omega = (4.0 * std::f64::consts::PI * crossings).powi(2) * p * (1.0 - p) / n as f64;
+            let var_omega =
+                (4.0 * std::f64::consts::PI * crossings).powi(2) * p * (1.0 - p) / n as f64;
             let sigma = (var_est + var_omega).sqrt();
             assert!(
                 (est - omega).abs() < 5.0 * sigma + 1e-4 * omega,
@@ -290,14 +311,20 @@ mod tests {
     fn position_sampling_has_uniform_density_on_the_surface() {
         for (name, geom, _) in shapes() {
             let sampler = ShapeSampler::new(&geom);
-            assert!((sampler.area() - geom.area()).abs() < 1e-4 * geom.area(), "{name}");
+            assert!(
+                (sampler.area() - geom.area()).abs() < 1e-4 * geom.area(),
+                "{name}"
+            );
             let mut rng = Pcg32::new(5, 1);
             let (lo, hi) = geom.bounds();
             let mut sum = 0.0f64;
             let n = 10_000;
             for _ in 0..n {
                 let ps = sampler.sample_position(&geom, rng.next_2d(), rng.next_f32());
-                assert!(ps.p.cmpge(lo - 1e-4).all() && ps.p.cmple(hi + 1e-4).all(), "{name}");
+                assert!(
+                    ps.p.cmpge(lo - 1e-4).all() && ps.p.cmple(hi + 1e-4).all(),
+                    "{name}"
+                );
                 assert!((ps.n.length() - 1.0).abs() < 1e-4);
                 sum += 1.0 / ps.pdf_area as f64;
             }
@@ -321,7 +348,13 @@ mod tests {
         let mut rng = Pcg32::new(8, 8);
         let n = 40_000;
         let upper = (0..n)
-            .filter(|_| sampler.sample_position(&geom, rng.next_2d(), rng.next_f32()).p.z > 1.0)
+            .filter(|_| {
+                sampler
+                    .sample_position(&geom, rng.next_2d(), rng.next_f32())
+                    .p
+                    .z
+                    > 1.0
+            })
             .count();
         // Binomial(n, 3/4): σ ≈ 87; 5 σ.
         assert!((upper as f64 - 0.75 * n as f64).abs() < 5.0 * (n as f64 * 0.75 * 0.25).sqrt());
@@ -337,8 +370,14 @@ mod tests {
         let geom = ShapeGeometry::Mesh(mesh);
         let s = ShapeSampler::new(&geom);
         assert_eq!(s.area(), 0.0);
-        assert_eq!(s.sample_position(&geom, Vec2::splat(0.5), 0.5).pdf_area, 0.0);
-        assert!(s.sample_direction(&geom, Vec3::Z, Vec2::splat(0.5), 0.5).is_none());
+        assert_eq!(
+            s.sample_position(&geom, Vec2::splat(0.5), 0.5).pdf_area,
+            0.0
+        );
+        assert!(
+            s.sample_direction(&geom, Vec3::Z, Vec2::splat(0.5), 0.5)
+                .is_none()
+        );
         assert_eq!(s.pdf_direction(&geom, Vec3::Z, Vec3::ZERO, Vec3::Z), 0.0);
     }
 }

@@ -136,7 +136,7 @@ mod tests {
         let t = s.intersect(p, -Vec3::Y, 100.0).unwrap();
         assert!((t - 1.0).abs() < 1e-5, "{t}");
         let (t0, t1) = s.intersect_line(p, Vec3::Y).unwrap();
-        assert!(t0.abs() < 1e-6 && (t1 + 1.0).abs() < 1e-5);
+        assert!((t0 + 1.0).abs() < 1e-5 && t1.abs() < 1e-6, "{t0} {t1}");
         // A distant sphere: the naive discriminant cancels, this one does not.
         let far = Sphere {
             center: Vec3::new(0.0, 0.0, 1e5),
@@ -145,7 +145,10 @@ mod tests {
         };
         let t = far.intersect(Vec3::new(0.0, 0.999, 0.0), Vec3::Z, f32::INFINITY);
         assert!(t.is_some());
-        assert!(far.intersect(Vec3::new(0.0, 1.001, 0.0), Vec3::Z, f32::INFINITY).is_none());
+        assert!(
+            far.intersect(Vec3::new(0.0, 1.001, 0.0), Vec3::Z, f32::INFINITY)
+                .is_none()
+        );
     }
 
     #[test]

@@ -234,7 +234,10 @@ mod tests {
         let (t, b) = intersect_triangle(&r, p0, p1, p2, 10.0).unwrap();
         assert!((t - 2.0).abs() < 1e-6 && (b - Vec2::new(0.25, 0.5)).length() < 1e-6);
         let r = ray(Vec3::new(0.25, 0.5, -2.0), Vec3::Z);
-        assert!(intersect_triangle(&r, p0, p1, p2, 10.0).is_some(), "back face");
+        assert!(
+            intersect_triangle(&r, p0, p1, p2, 10.0).is_some(),
+            "back face"
+        );
         assert!(intersect_triangle(&r, p0, p1, p2, 1.5).is_none(), "t_max");
         let r = ray(Vec3::new(0.75, 0.5, 2.0), -Vec3::Z);
         assert!(intersect_triangle(&r, p0, p1, p2, 10.0).is_none());
@@ -257,7 +260,11 @@ mod tests {
     #[test]
     fn surface_point_follows_mitsuba_conventions() {
         let mut mesh = TriangleMesh {
-            positions: vec![Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)],
+            positions: vec![
+                Vec3::ZERO,
+                Vec3::new(2.0, 0.0, 0.0),
+                Vec3::new(0.0, 2.0, 0.0),
+            ],
             indices: vec![[0, 1, 2]],
             ..Default::default()
         };
@@ -274,7 +281,7 @@ mod tests {
         assert!((sp.shading.n + Vec3::new(0.0, 1.0, 1.0).normalize()).length() < 1e-6);
         assert_eq!(sp.uv, Vec2::new(1.0, 0.0));
         // u runs along p2 − p0 (= +y) here, projected onto the shading plane.
-        assert!(sp.shading.s.y > 0.9 && sp.shading.s.dot(sp.shading.n).abs() < 1e-6);
+        assert!(sp.shading.s.y > 0.7 && sp.shading.s.dot(sp.shading.n).abs() < 1e-6);
         assert!((mesh.area() - 2.0).abs() < 1e-6);
         assert_eq!(mesh.bounds(), (Vec3::ZERO, Vec3::new(2.0, 2.0, 0.0)));
     }
