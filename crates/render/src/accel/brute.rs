@@ -55,10 +55,10 @@ impl Accel for BruteForce {
                 }
             }
         }
-        if let Some(h) = &mut best {
-            if let ShapeGeometry::Sphere(s) = &self.shapes[h.shape as usize] {
-                h.bary = s.hit_uv(ray.origin, ray.dir, h.t);
-            }
+        if let Some(h) = &mut best
+            && let ShapeGeometry::Sphere(s) = &self.shapes[h.shape as usize]
+        {
+            h.bary = s.hit_uv(ray.origin, ray.dir, h.t);
         }
         best
     }

@@ -8,6 +8,9 @@
 //! point is the first intersection of the sampled direction with the sphere. From inside they
 //! use uniform area sampling.
 
+// Comparisons are written `!(x > 0.0)` on purpose: they reject NaN as well.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use super::{DirectionSample, Hit, PositionSample, ShapeGeometry, Sphere, SurfacePoint};
 use crate::math::{Frame, Vec2, Vec3};
 use crate::sampling::{Distribution1D, warp};
@@ -161,32 +164,32 @@ impl ShapeSampler {
         u: Vec2,
         u_prim: f32,
     ) -> Option<DirectionSample> {
-        if let ShapeGeometry::Sphere(s) = geometry {
-            if let Some((cos_max, pdf)) = sphere_cone(s, ref_p) {
-                let to_c = s.center - ref_p;
-                let dc = to_c.length();
-                let frame = Frame::from_normal(to_c / dc);
-                let local = warp::square_to_uniform_cone(u, cos_max);
-                let dir = frame.to_world(local).normalize();
-                // First root of |ref + t·dir − c| = r, clamped at grazing angles.
-                let cos_t = local.z;
-                let sin2_t = (1.0 - cos_t * cos_t).max(0.0);
-                let h = (s.radius * s.radius - dc * dc * sin2_t).max(0.0).sqrt();
-                let dist = dc * cos_t - h;
-                let w = ref_p + dir * dist - s.center;
-                let sp = s.surface_point_at(Sphere::uv_of_direction(w));
-                if !(dist > 0.0) || !pdf.is_finite() {
-                    return None;
-                }
-                return Some(DirectionSample {
-                    p: sp.p,
-                    n: sp.ng,
-                    uv: sp.uv,
-                    dir,
-                    dist,
-                    pdf_solid_angle: pdf,
-                });
+        if let ShapeGeometry::Sphere(s) = geometry
+            && let Some((cos_max, pdf)) = sphere_cone(s, ref_p)
+        {
+            let to_c = s.center - ref_p;
+            let dc = to_c.length();
+            let frame = Frame::from_normal(to_c / dc);
+            let local = warp::square_to_uniform_cone(u, cos_max);
+            let dir = frame.to_world(local).normalize();
+            // First root of |ref + t·dir − c| = r, clamped at grazing angles.
+            let cos_t = local.z;
+            let sin2_t = (1.0 - cos_t * cos_t).max(0.0);
+            let h = (s.radius * s.radius - dc * dc * sin2_t).max(0.0).sqrt();
+            let dist = dc * cos_t - h;
+            let w = ref_p + dir * dist - s.center;
+            let sp = s.surface_point_at(Sphere::uv_of_direction(w));
+            if !(dist > 0.0) || !pdf.is_finite() {
+                return None;
             }
+            return Some(DirectionSample {
+                p: sp.p,
+                n: sp.ng,
+                uv: sp.uv,
+                dir,
+                dist,
+                pdf_solid_angle: pdf,
+            });
         }
         let ps = self.sample_position(geometry, u, u_prim);
         let pdf = area_to_solid_angle(ps.pdf_area, ref_p, ps.p, ps.n);
@@ -208,10 +211,10 @@ impl ShapeSampler {
     /// Solid-angle density at `ref_p` with which `sample_direction` produces the surface point
     /// `p` with normal `n` (the first surface point along the ray from `ref_p`).
     pub fn pdf_direction(&self, geometry: &ShapeGeometry, ref_p: Vec3, p: Vec3, n: Vec3) -> f32 {
-        if let ShapeGeometry::Sphere(s) = geometry {
-            if let Some((_, pdf)) = sphere_cone(s, ref_p) {
-                return if pdf.is_finite() { pdf } else { 0.0 };
-            }
+        if let ShapeGeometry::Sphere(s) = geometry
+            && let Some((_, pdf)) = sphere_cone(s, ref_p)
+        {
+            return if pdf.is_finite() { pdf } else { 0.0 };
         }
         area_to_solid_angle(self.pdf_area(), ref_p, p, n)
     }
