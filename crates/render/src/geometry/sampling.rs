@@ -71,7 +71,9 @@ fn area_to_solid_angle(pdf_area: f32, ref_p: Vec3, p: Vec3, n: Vec3) -> f32 {
 fn sphere_cone(s: &Sphere, ref_p: Vec3) -> Option<(f32, f32)> {
     let dc2 = (s.center - ref_p).length_squared();
     let r2 = s.radius * s.radius;
-    if dc2 > r2 {
+    // Points on or within a hair of the surface use area sampling: the cone degenerates there
+    // (θmax → 90°, the sampled point collapses onto the reference point).
+    if dc2 > r2 * (1.0 + 1e-3) {
         let sin2 = r2 / dc2;
         let cos_max = (1.0 - sin2).max(0.0).sqrt();
         // 1 − cos θmax without cancellation for small cones.
