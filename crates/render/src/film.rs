@@ -4,8 +4,9 @@
 //! Mitsuba's default radii). Instead of splatting each sample into several pixels and dividing by
 //! the summed weights, as Mitsuba does, every sample's film position is drawn from the filter
 //! itself around the pixel centre (filter importance sampling, as pbrt-v4 does), so each sample
-//! has weight 1. Both estimate the same filtered value `∫ w(x) L(x) dx / ∫ w`, and each pixel is
-//! computed independently, which keeps renders deterministic under any thread count.
+//! has weight 1. Both estimate the same filtered value `∫ w(x) L(x) dx / ∫ w` (over the part of
+//! the footprint inside the film), and each pixel is computed independently, which keeps renders
+//! deterministic under any thread count.
 
 use crate::math::{Rgb, Vec2};
 
@@ -53,42 +54,95 @@ impl ReconstructionFilter {
         }
     }
 
-    /// Draws a 1D offset distributed as the filter. `next` supplies uniform numbers; the
-    /// Gaussian uses a few by rejection (bounded; the acceptance rate is above 99%).
-    pub fn sample_1d(&self, mut next: impl FnMut() -> f32) -> f32 {
+    /// Half-width of the filter's support in pixels.
+    pub fn radius(&self) -> f32 {
         match *self {
-            ReconstructionFilter::Box { radius } => radius * (2.0 * next() - 1.0),
-            ReconstructionFilter::Tent { radius } => {
-                crate::sampling::warp::interval_to_tent(next(), radius)
+            ReconstructionFilter::Box { radius }
+            | ReconstructionFilter::Tent { radius }
+            | ReconstructionFilter::Gaussian { radius, .. } => radius,
+        }
+    }
+
+    /// Cumulative distribution of the normalised 1D filter at offset `x`.
+    pub fn cdf_1d(&self, x: f64) -> f64 {
+        let r = self.radius() as f64;
+        if x <= -r {
+            return 0.0;
+        }
+        if x >= r {
+            return 1.0;
+        }
+        match *self {
+            ReconstructionFilter::Box { .. } => (x + r) / (2.0 * r),
+            ReconstructionFilter::Tent { .. } => {
+                let t = x / r;
+                if t < 0.0 { 0.5 * (1.0 + t) * (1.0 + t) } else { 1.0 - 0.5 * (1.0 - t) * (1.0 - t) }
             }
-            ReconstructionFilter::Gaussian { stddev, radius } => {
-                // Proposal: normal truncated to [−r, r] (Box–Muller, rejecting outside);
-                // accept with (g(x) − g(r)) / g(x) to obtain the shifted, clipped Gaussian.
-                let a = -1.0 / (2.0 * stddev * stddev);
-                let bias = (a * radius * radius).exp();
-                for _ in 0..64 {
-                    let u1 = 1.0 - next();
-                    let u2 = next();
-                    let x = stddev * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f32::consts::PI * u2).cos();
-                    if x.abs() > radius {
-                        continue;
-                    }
-                    let g = (a * x * x).exp();
-                    if next() * g <= g - bias {
-                        return x;
-                    }
-                }
-                0.0
+            ReconstructionFilter::Gaussian { stddev, .. } => {
+                // ∫ exp(−x²/2σ²) − exp(−r²/2σ²) from −r to x, normalised.
+                let s = stddev as f64;
+                let k = s * (std::f64::consts::PI / 2.0).sqrt();
+                let bias = (-r * r / (2.0 * s * s)).exp();
+                let z = |x: f64| erf(x / (s * std::f64::consts::SQRT_2));
+                let integral = |x: f64| k * (z(x) + z(r)) - bias * (x + r);
+                integral(x) / integral(r)
             }
         }
     }
 
-    /// A 2D offset (pixels) drawn from the separable filter.
-    pub fn sample(&self, mut next: impl FnMut() -> f32) -> Vec2 {
-        let x = self.sample_1d(&mut next);
-        let y = self.sample_1d(&mut next);
-        Vec2::new(x, y)
+    /// Inverse of [`cdf_1d`](Self::cdf_1d): the offset whose CDF is `u` (closed form for box and
+    /// tent, bisection for the Gaussian).
+    pub fn quantile_1d(&self, u: f64) -> f64 {
+        let r = self.radius() as f64;
+        let u = u.clamp(0.0, 1.0);
+        match *self {
+            ReconstructionFilter::Box { .. } => r * (2.0 * u - 1.0),
+            ReconstructionFilter::Tent { .. } => {
+                if u < 0.5 { r * ((2.0 * u).sqrt() - 1.0) } else { r * (1.0 - (2.0 - 2.0 * u).sqrt()) }
+            }
+            ReconstructionFilter::Gaussian { .. } => {
+                let (mut lo, mut hi) = (-r, r);
+                for _ in 0..40 {
+                    let mid = 0.5 * (lo + hi);
+                    if self.cdf_1d(mid) < u {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                0.5 * (lo + hi)
+            }
+        }
     }
+
+    /// A film position around the centre of pixel (`px`, `py`) drawn from the filter restricted
+    /// to the film [0, width) × [0, height), by inversion of each axis' CDF from the uniform
+    /// pair `u` (so stratified `u` give stratified positions). Mitsuba only takes samples inside
+    /// the film and normalises each pixel by the filter weight that reached it, so border pixels
+    /// average over the part of their footprint inside the image; the truncated filter
+    /// reproduces that.
+    pub fn sample_film_position(&self, px: u32, py: u32, width: u32, height: u32, u: Vec2) -> Vec2 {
+        let axis = |centre: f64, extent: f64, u: f32| -> f32 {
+            let lo = self.cdf_1d(-centre);
+            let hi = self.cdf_1d(extent - centre);
+            let p = centre + self.quantile_1d(lo + (hi - lo) * u as f64);
+            // Stay strictly inside the film.
+            (p.clamp(0.0, extent) as f32).min((extent as f32).next_down())
+        };
+        Vec2::new(
+            axis(px as f64 + 0.5, width as f64, u.x),
+            axis(py as f64 + 0.5, height as f64, u.y),
+        )
+    }
+}
+
+/// The error function, by Abramowitz & Stegun 7.1.26 (absolute error below 1.5·10⁻⁷), enough
+/// for filter sampling where it is inverted numerically against itself.
+fn erf(x: f64) -> f64 {
+    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
+    let poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    let y = 1.0 - poly * (-x * x).exp();
+    if x >= 0.0 { y } else { -y }
 }
 
 /// Film size and filter as described by the scene.
@@ -151,7 +205,8 @@ mod tests {
     use super::*;
     use crate::sampling::Pcg32;
 
-    /// Histogram of filter samples against the normalised filter weight, for each filter.
+    /// Histogram of filter samples (inverted from uniform numbers) against the normalised filter
+    /// weight by quadrature, for each filter.
     #[test]
     fn filter_samples_follow_filter_weights() {
         let filters = [
@@ -163,22 +218,17 @@ mod tests {
             },
         ];
         for f in filters {
-            let r = match f {
-                ReconstructionFilter::Box { radius }
-                | ReconstructionFilter::Tent { radius }
-                | ReconstructionFilter::Gaussian { radius, .. } => radius,
-            };
+            let r = f.radius();
             let bins = 40usize;
             let n = 400_000usize;
             let mut hist = vec![0usize; bins];
             let mut rng = Pcg32::new(11, 5);
             for _ in 0..n {
-                let x = f.sample_1d(|| rng.next_f32());
+                let x = f.quantile_1d(rng.next_f32() as f64) as f32;
                 assert!(x.abs() <= r);
                 let b = (((x + r) / (2.0 * r)) * bins as f32) as usize;
                 hist[b.min(bins - 1)] += 1;
             }
-            // Expected bin probabilities by fine quadrature of the weight.
             let fine = 200;
             let mut expected = vec![0.0f64; bins];
             for (b, e) in expected.iter_mut().enumerate() {
@@ -190,14 +240,24 @@ mod tests {
             let total: f64 = expected.iter().sum();
             let (stat, dof) = expected.iter().zip(&hist).fold((0.0, 0), |(s, d), (e, &o)| {
                 let e = e / total * n as f64;
-                if e < 5.0 {
-                    (s, d)
-                } else {
-                    (s + (o as f64 - e).powi(2) / e, d + 1)
-                }
+                if e < 5.0 { (s, d) } else { (s + (o as f64 - e).powi(2) / e, d + 1) }
             });
             // χ² with ≤ 39 degrees of freedom: the 0.999 quantile is below 73.4.
             assert!(stat < 73.4, "{f:?}: chi2 = {stat} over {dof} bins");
+        }
+    }
+
+    #[test]
+    fn quantile_inverts_cdf_and_film_positions_stay_inside() {
+        let f = ReconstructionFilter::Gaussian { stddev: 0.5, radius: 2.0 };
+        for k in 1..100 {
+            let u = k as f64 / 100.0;
+            assert!((f.cdf_1d(f.quantile_1d(u)) - u).abs() < 1e-6);
+        }
+        for k in 0..1000 {
+            let u = Vec2::new((k as f32 * 0.618).fract(), (k as f32 * 0.371).fract());
+            let p = f.sample_film_position(0, 4, 5, 5, u);
+            assert!((0.0..5.0).contains(&p.x) && (0.0..5.0).contains(&p.y) && p.x < 2.5);
         }
     }
 }

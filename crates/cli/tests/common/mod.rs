@@ -57,6 +57,8 @@ pub struct BlockReport {
     pub z_critical: f64,
     /// Relative difference of the image means, (ours − reference) / reference.
     pub mean_rel_diff: f64,
+    /// Standard error of that relative difference, from both images' variances.
+    pub mean_rel_std_error: f64,
 }
 
 /// Upper-tail quantile of the standard normal: the z with P(Z > z) = p.
@@ -111,6 +113,14 @@ pub fn block_test(ours: &Image, reference: &Image, ref_var: &Image, block: u32) 
             }
         }
     }
+    let n_values = (ours.pixels.len() * 3) as f64;
+    let var_sum: f64 = ours
+        .variance
+        .iter()
+        .chain(&ref_var.pixels)
+        .map(|v| (v.x + v.y + v.z) as f64)
+        .sum();
+    let mean_se = var_sum.sqrt() / n_values;
     let tests = (bx * by * 3) as f64;
     let alpha_each = 1.0 - (1.0f64 - 0.01).powf(1.0 / tests);
     BlockReport {
@@ -119,5 +129,6 @@ pub fn block_test(ours: &Image, reference: &Image, ref_var: &Image, block: u32) 
         worst,
         z_critical: normal_upper_quantile(alpha_each / 2.0),
         mean_rel_diff: (ours.mean() - reference.mean()) / reference.mean(),
+        mean_rel_std_error: mean_se / reference.mean(),
     }
 }

@@ -12,8 +12,10 @@ pub mod path;
 pub use path::PathTracer;
 
 use crate::film::Image;
-use crate::math::{Ray, Rgb, Vec2};
+use crate::math::{Ray, Rgb};
 use crate::sampling::Pcg32;
+use crate::sampling::rng::mix64;
+use crate::sampling::sobol::sobol_2d;
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -111,12 +113,15 @@ pub fn render(
                 for y in ty * TILE..((ty + 1) * TILE).min(h) {
                     for x in tx * TILE..((tx + 1) * TILE).min(w) {
                         let pixel = (y * w + x) as usize;
+                        // Film positions of one pixel follow one scrambled (0,2)-sequence.
+                        let hash = mix64(settings.seed ^ mix64(pixel as u64 ^ 0x5eed_f11e));
+                        let scramble = [hash as u32, (hash >> 32) as u32];
                         let mut s = [0.0f64; 3];
                         let mut s2 = [0.0f64; 3];
                         for sample in s0..s1 {
                             let mut rng = Pcg32::for_item(settings.seed, pixel as u64, sample as u64);
-                            let offset = filter.sample(|| rng.next_f32());
-                            let film = Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + offset;
+                            let u_film = sobol_2d(sample, scramble);
+                            let film = filter.sample_film_position(x, y, w, h, u_film);
                             let (ray, t_max) = camera.ray(film);
                             let l = integrator.radiance(scene, &ray, t_max, &mut rng, &mut local);
                             if !l.is_finite() {

@@ -6,6 +6,7 @@
 
 pub mod distribution;
 pub mod rng;
+pub mod sobol;
 pub mod warp;
 
 pub use distribution::Distribution1D;
