@@ -1,7 +1,9 @@
 //! `manylight`: render Mitsuba scenes, inspect them, and measure the renderer.
 
+mod compare_cmd;
 mod info_cmd;
 mod render_cmd;
+mod report_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,6 +21,10 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Print what a scene file contains and every warning its loading produced.
     Info(info_cmd::InfoArgs),
+    /// Measure an image against a reference: MSE, relMSE, SMAPE, PSNR, FLIP, bias.
+    Compare(compare_cmd::CompareArgs),
+    /// Write a self-contained HTML report comparing images with a reference.
+    Report(report_cmd::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -26,6 +32,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render_cmd::run(args),
         Command::Info(args) => info_cmd::run(args),
+        Command::Compare(args) => compare_cmd::run(args),
+        Command::Report(args) => report_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -96,7 +96,7 @@ pub fn colour_bar(height: u32, max: f32, title: &str, scale: u32) -> Rgb8 {
         .unwrap_or(0);
     let title_w = text_width(title, scale);
     let width = (bar_w + 2 * pad + 2 * scale + label_w).max(title_w + 2 * pad);
-    let top = GLYPH_H * scale + 2 * pad; // room for the title
+    let top = GLYPH_H * scale + 2 * pad + GLYPH_H * scale / 2 + scale; // title + half a label
     let bottom = GLYPH_H * scale / 2 + pad;
     let total_h = height.max(top + bottom + 10);
     let mut img = Rgb8::filled(width, total_h, [255, 255, 255]);
