@@ -25,7 +25,12 @@ pub struct CompareArgs {
     #[arg(long, value_name = "OUT.png")]
     error_map: Option<PathBuf>,
     /// What the error map shows: flip, relmse, se (squared error), abs, smape.
-    #[arg(long, default_value = "flip", requires = "error_map", value_name = "NAME")]
+    #[arg(
+        long,
+        default_value = "flip",
+        requires = "error_map",
+        value_name = "NAME"
+    )]
     error_metric: String,
     /// FLIP variant: auto (LDR-FLIP when both inputs are 8-bit images, HDR-FLIP otherwise), ldr, hdr.
     #[arg(long, default_value = "auto")]
@@ -41,7 +46,10 @@ pub struct CompareArgs {
 /// True for 8-bit, display-referred formats (LDR-FLIP applies).
 fn is_ldr_file(path: &Path) -> bool {
     matches!(
-        path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref(),
+        path.extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref(),
         Some("png" | "jpg" | "jpeg")
     )
 }
@@ -52,15 +60,21 @@ pub(crate) fn read(path: &Path, role: &str) -> Result<Image> {
 }
 
 /// Compare options from the shared flags; `ldr_inputs` says whether every input is 8-bit.
-pub(crate) fn options(flip: &str, ppd: Option<f32>, tone_mapper: &str, ldr_inputs: bool) -> Result<CompareOptions> {
+pub(crate) fn options(
+    flip: &str,
+    ppd: Option<f32>,
+    tone_mapper: &str,
+    ldr_inputs: bool,
+) -> Result<CompareOptions> {
     let flip_mode = match flip.to_ascii_lowercase().as_str() {
         "auto" if ldr_inputs => FlipMode::Ldr,
         "auto" | "hdr" => FlipMode::Hdr,
         "ldr" => FlipMode::Ldr,
         other => bail!("unknown --flip '{other}' (use auto, ldr or hdr)"),
     };
-    let tone_mapper = ToneMapper::parse(tone_mapper)
-        .with_context(|| format!("unknown --tone-mapper '{tone_mapper}' (use aces, hable or reinhard)"))?;
+    let tone_mapper = ToneMapper::parse(tone_mapper).with_context(|| {
+        format!("unknown --tone-mapper '{tone_mapper}' (use aces, hable or reinhard)")
+    })?;
     let mut o = CompareOptions {
         flip_mode,
         tone_mapper,
@@ -79,15 +93,28 @@ pub fn run(args: CompareArgs) -> Result<()> {
     if let Some(name) = &args.metric
         && !METRIC_NAMES.contains(&name.to_ascii_lowercase().replace('_', "-").as_str())
     {
-        bail!("unknown metric '{name}' (one of: {})", METRIC_NAMES.join(", "));
+        bail!(
+            "unknown metric '{name}' (one of: {})",
+            METRIC_NAMES.join(", ")
+        );
     }
     let map_metric = match &args.error_map {
         Some(out) => {
-            if !is_ldr_file(out) || !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
-                bail!("{}: the error map is written as PNG; use a .png name", out.display());
+            if !is_ldr_file(out)
+                || !out
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+            {
+                bail!(
+                    "{}: the error map is written as PNG; use a .png name",
+                    out.display()
+                );
             }
             Some(PixelMetric::parse(&args.error_metric).with_context(|| {
-                format!("unknown --error-metric '{}' (use flip, relmse, se, abs or smape)", args.error_metric)
+                format!(
+                    "unknown --error-metric '{}' (use flip, relmse, se, abs or smape)",
+                    args.error_metric
+                )
             })?)
         }
         None => None,
@@ -101,7 +128,11 @@ pub fn run(args: CompareArgs) -> Result<()> {
         is_ldr_file(&args.image) && is_ldr_file(&args.reference),
     )?;
     let c = metrics::compare(&test, &reference, &opts).map_err(|e| {
-        anyhow::anyhow!("{} vs {}: {e}", args.image.display(), args.reference.display())
+        anyhow::anyhow!(
+            "{} vs {}: {e}",
+            args.image.display(),
+            args.reference.display()
+        )
     })?;
     if let (Some(out), Some(m)) = (&args.error_map, map_metric) {
         let values = if m == PixelMetric::Flip {
@@ -111,7 +142,12 @@ pub fn run(args: CompareArgs) -> Result<()> {
         };
         let max = metrics::errormap::write_error_map(out, &values, test.width, test.height, m)?;
         if args.metric.is_none() && !args.json {
-            println!("error map ({}, scale 0 to {}) written to {}", m.name(), max, out.display());
+            println!(
+                "error map ({}, scale 0 to {}) written to {}",
+                m.name(),
+                max,
+                out.display()
+            );
         }
     }
     let m = &c.metrics;
@@ -121,7 +157,10 @@ pub fn run(args: CompareArgs) -> Result<()> {
         let mut v = serde_json::to_value(m)?;
         if let Some(o) = v.as_object_mut() {
             o.insert("test".into(), args.image.display().to_string().into());
-            o.insert("reference".into(), args.reference.display().to_string().into());
+            o.insert(
+                "reference".into(),
+                args.reference.display().to_string().into(),
+            );
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -149,9 +188,16 @@ pub(crate) fn table(m: &Metrics) -> String {
         (
             "bias, 8×8 block",
             m.bias.block_max,
-            format!("largest relative block-mean difference, block at ({}, {})", m.bias.block_at.0, m.bias.block_at.1),
+            format!(
+                "largest relative block-mean difference, block at ({}, {})",
+                m.bias.block_at.0, m.bias.block_at.1
+            ),
         ),
-        ("bias, mean", m.bias.mean, "relative difference of the image means".into()),
+        (
+            "bias, mean",
+            m.bias.mean,
+            "relative difference of the image means".into(),
+        ),
     ];
     let mut s = format!("{}×{} pixels\n", m.width, m.height);
     for (name, v, note) in rows {
@@ -163,7 +209,11 @@ pub(crate) fn table(m: &Metrics) -> String {
 /// Six significant digits; scientific notation outside [0.001, 10⁵).
 pub(crate) fn num(v: f64) -> String {
     if v == 0.0 || !v.is_finite() || (1e-3..1e5).contains(&v.abs()) {
-        let digits = if v == 0.0 || !v.is_finite() { 0 } else { (5 - v.abs().log10().floor() as i32).max(0) as usize };
+        let digits = if v == 0.0 || !v.is_finite() {
+            0
+        } else {
+            (5 - v.abs().log10().floor() as i32).max(0) as usize
+        };
         format!("{v:.digits$}")
     } else {
         format!("{v:.5e}")

@@ -49,7 +49,11 @@ pub fn run(args: InfoArgs) -> Result<()> {
             BsdfModel::RoughConductor(_) => "roughconductor",
             BsdfModel::Dielectric(_) => "dielectric",
         };
-        let name = if b.two_sided { format!("twosided {name}") } else { name.to_string() };
+        let name = if b.two_sided {
+            format!("twosided {name}")
+        } else {
+            name.to_string()
+        };
         *kinds.entry(name).or_default() += 1;
     }
     let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{n}× {k}")).collect();
@@ -67,8 +71,13 @@ pub fn run(args: InfoArgs) -> Result<()> {
         println!("           {e}");
     }
     let c = &desc.camera;
-    let origin = c.world_from_camera.transform_point3(render::math::Vec3::ZERO);
-    let forward = c.world_from_camera.transform_vector3(render::math::Vec3::Z).normalize();
+    let origin = c
+        .world_from_camera
+        .transform_point3(render::math::Vec3::ZERO);
+    let forward = c
+        .world_from_camera
+        .transform_vector3(render::math::Vec3::Z)
+        .normalize();
     println!(
         "camera     perspective fov {}° ({:?} axis), at ({:.4}, {:.4}, {:.4}) looking ({:.4}, {:.4}, {:.4})",
         c.fov_deg, c.fov_axis, origin.x, origin.y, origin.z, forward.x, forward.y, forward.z

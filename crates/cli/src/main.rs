@@ -9,7 +9,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "manylight", version, about = "A many-light renderer for glossy scenes")]
+#[command(
+    name = "manylight",
+    version,
+    about = "A many-light renderer for glossy scenes"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

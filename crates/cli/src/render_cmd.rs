@@ -56,11 +56,18 @@ const MAX_PIXELS: u64 = 1 << 28;
 
 pub fn run(args: RenderArgs) -> Result<()> {
     let output = args.output.clone().unwrap_or_else(|| {
-        let stem = args.scene.file_stem().map(|s| s.to_os_string()).unwrap_or_else(|| "render".into());
+        let stem = args
+            .scene
+            .file_stem()
+            .map(|s| s.to_os_string())
+            .unwrap_or_else(|| "render".into());
         PathBuf::from(stem).with_extension("exr")
     });
     if ImageFormat::from_path(&output).is_none() {
-        bail!("{}: unsupported output format (use .exr or .png)", output.display());
+        bail!(
+            "{}: unsupported output format (use .exr or .png)",
+            output.display()
+        );
     }
     check_writable(&output)?;
     if let Some(n) = args.threads {
@@ -136,11 +143,16 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
-        let b = ProgressBar::with_draw_target(Some(width as u64 * height as u64 * spp as u64), ProgressDrawTarget::stderr());
+        let b = ProgressBar::with_draw_target(
+            Some(width as u64 * height as u64 * spp as u64),
+            ProgressDrawTarget::stderr(),
+        );
         b.set_style(
-            ProgressStyle::with_template("{spinner} [{elapsed_precise}] [{wide_bar}] {percent:>3}% ETA {eta}")
-                .expect("static template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] [{wide_bar}] {percent:>3}% ETA {eta}",
+            )
+            .expect("static template")
+            .progress_chars("=> "),
         );
         b
     };
@@ -153,7 +165,13 @@ pub fn run(args: RenderArgs) -> Result<()> {
     };
     let integrator: &dyn Integrator = &tracer;
     let t2 = Instant::now();
-    let out = integrator::render(&scene, integrator, &settings, &|done, _| bar.set_position(done), &cancel);
+    let out = integrator::render(
+        &scene,
+        integrator,
+        &settings,
+        &|done, _| bar.set_position(done),
+        &cancel,
+    );
     let render_s = t2.elapsed().as_secs_f64();
     bar.finish_and_clear();
 
@@ -172,10 +190,17 @@ pub fn run(args: RenderArgs) -> Result<()> {
         render_s,
         samples as f64 / render_s / 1e6,
         rays as f64 / render_s / 1e6,
-        if out.spp_done < spp { " — interrupted, partial" } else { "" }
+        if out.spp_done < spp {
+            " — interrupted, partial"
+        } else {
+            ""
+        }
     );
     if out.counters.dropped_nonfinite > 0 {
-        eprintln!("warning: dropped {} non-finite samples", out.counters.dropped_nonfinite);
+        eprintln!(
+            "warning: dropped {} non-finite samples",
+            out.counters.dropped_nonfinite
+        );
     }
     if let Some(path) = &args.stats {
         let stats = serde_json::json!({

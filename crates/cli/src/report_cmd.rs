@@ -43,12 +43,18 @@ pub struct ReportArgs {
 /// Splits `path[:label]`: an existing file name is taken whole; otherwise the text after the
 /// last `:` is the label.
 fn split_test(arg: &str) -> (PathBuf, String) {
-    let stem = |p: &Path| p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| arg.into());
+    let stem = |p: &Path| {
+        p.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| arg.into())
+    };
     if Path::new(arg).exists() {
         return (PathBuf::from(arg), stem(Path::new(arg)));
     }
     match arg.rsplit_once(':') {
-        Some((p, label)) if !p.is_empty() && !label.is_empty() => (PathBuf::from(p), label.to_string()),
+        Some((p, label)) if !p.is_empty() && !label.is_empty() => {
+            (PathBuf::from(p), label.to_string())
+        }
         _ => (PathBuf::from(arg), stem(Path::new(arg))),
     }
 }
@@ -65,7 +71,9 @@ fn parse_times(specs: &[String]) -> Result<HashMap<String, f64>> {
                 .parse()
                 .ok()
                 .filter(|s: &f64| s.is_finite() && *s >= 0.0)
-                .with_context(|| format!("--times: '{secs}' is not a non-negative number of seconds"))?;
+                .with_context(|| {
+                    format!("--times: '{secs}' is not a non-negative number of seconds")
+                })?;
             out.insert(label.trim().to_string(), s);
         }
     }
@@ -78,7 +86,10 @@ pub fn run(args: ReportArgs) -> Result<()> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm"))
     {
-        bail!("{}: the report is HTML; use a .html name", args.output.display());
+        bail!(
+            "{}: the report is HTML; use a .html name",
+            args.output.display()
+        );
     }
     let mut times = parse_times(&args.times)?;
     let reference = read(&args.reference, "reference")?;
@@ -96,7 +107,10 @@ pub fn run(args: ReportArgs) -> Result<()> {
         .chain(specs.iter().map(|(p, _)| p))
         .all(|p| {
             matches!(
-                p.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref(),
+                p.extension()
+                    .and_then(|e| e.to_str())
+                    .map(|e| e.to_ascii_lowercase())
+                    .as_deref(),
                 Some("png" | "jpg" | "jpeg")
             )
         });
@@ -110,7 +124,9 @@ pub fn run(args: ReportArgs) -> Result<()> {
             render_time_s: times.remove(label),
         })
         .collect();
-    let reference_time = times.remove(&ref_label).or_else(|| times.remove("reference"));
+    let reference_time = times
+        .remove(&ref_label)
+        .or_else(|| times.remove("reference"));
     if let Some(unknown) = times.keys().next() {
         bail!("--times: no image is labelled '{unknown}'");
     }
@@ -137,7 +153,10 @@ pub fn run(args: ReportArgs) -> Result<()> {
     report.write(&args.output)?;
     println!("report written to {}", args.output.display());
     for (t, m) in input.tests.iter().zip(&report.metrics) {
-        println!("{:<20} relMSE {:.4e}  FLIP {:.4}", t.label, m.means.relmse, m.flip);
+        println!(
+            "{:<20} relMSE {:.4e}  FLIP {:.4}",
+            t.label, m.means.relmse, m.flip
+        );
     }
     Ok(())
 }

@@ -25,13 +25,24 @@ fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
         r.max_abs_z,
         r.z_critical
     );
-    assert!(r.mean_rel_diff.abs() < 0.01, "{}: image means differ by {:.3}%", scene.display(), 100.0 * r.mean_rel_diff);
+    assert!(
+        r.mean_rel_diff.abs() < 0.01,
+        "{}: image means differ by {:.3}%",
+        scene.display(),
+        100.0 * r.mean_rel_diff
+    );
 }
 
 #[test]
 fn cornell_box_matches_mitsuba() {
     let dir = repo_root().join("scenes/cornell-box");
-    check(&dir.join("scene.xml"), &dir.join("reference"), 128, 128, 256);
+    check(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        128,
+        256,
+    );
 }
 
 #[test]

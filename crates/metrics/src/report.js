@@ -62,32 +62,34 @@
     }
   }
 
-  // Views: every canvas with data-src draws that source with the shared transform.
+  // Views: every canvas with data-src draws that source with the shared transform; view.z is the
+  // zoom relative to fitting the whole image into each canvas.
   const view = { z: 1, cx: W / 2, cy: H / 2 };
+  const showCrops = document.getElementById("show-crops");
+  const zoomOf = (c) => view.z * Math.min(c.width / W, c.height / H);
   const views = Array.from(document.querySelectorAll("canvas[data-src]"));
   const flipCanvas = document.getElementById("flip-view");
   const pickA = document.getElementById("flip-a"), pickB = document.getElementById("flip-b");
   let flipShowsB = false;
   function fit() {
-    const c = views[0];
-    view.z = Math.min(c.width / W, c.height / H);
+    view.z = 1;
     view.cx = W / 2; view.cy = H / 2;
   }
   function drawView(c, s) {
-    const ctx = c.getContext("2d");
+    const ctx = c.getContext("2d"), z = zoomOf(c);
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.fillStyle = "#222";
     ctx.fillRect(0, 0, c.width, c.height);
-    ctx.imageSmoothingEnabled = view.z < 1;
-    ctx.setTransform(view.z, 0, 0, view.z, c.width / 2 - view.cx * view.z, c.height / 2 - view.cy * view.z);
+    ctx.imageSmoothingEnabled = z < 1;
+    ctx.setTransform(z, 0, 0, z, c.width / 2 - view.cx * z, c.height / 2 - view.cy * z);
     ctx.drawImage(s.canvas, 0, 0);
-    ctx.lineWidth = 1.5 / view.z;
-    ctx.strokeStyle = "#3cf";
+    if (!showCrops.checked) return;
+    ctx.lineWidth = 1.5 / z;
+    ctx.strokeStyle = ctx.fillStyle = "#3cf";
+    ctx.font = 12 / z + "px sans-serif";
     D.crops.forEach((r, k) => {
       ctx.strokeRect(r.x, r.y, r.size, r.size);
-      ctx.fillStyle = "#3cf";
-      ctx.font = 12 / view.z + "px sans-serif";
-      ctx.fillText(String(k + 1), r.x + 2 / view.z, r.y + 12 / view.z);
+      ctx.fillText(String(k + 1), r.x + 2 / z, r.y + 12 / z);
     });
   }
   function redraw() {
@@ -108,12 +110,12 @@
     const toImage = (e) => {
       const b = c.getBoundingClientRect();
       const px = (e.clientX - b.left) * (c.width / b.width), py = (e.clientY - b.top) * (c.height / b.height);
-      return [view.cx + (px - c.width / 2) / view.z, view.cy + (py - c.height / 2) / view.z];
+      return [view.cx + (px - c.width / 2) / zoomOf(c), view.cy + (py - c.height / 2) / zoomOf(c)];
     };
     c.addEventListener("wheel", (e) => {
       e.preventDefault();
       const [ix, iy] = toImage(e), f = e.deltaY < 0 ? 1.25 : 0.8;
-      view.z = Math.min(64, Math.max(0.05, view.z * f));
+      view.z = Math.min(256, Math.max(0.05, view.z * f));
       const [jx, jy] = toImage(e);
       view.cx += ix - jx; view.cy += iy - jy;
       redraw();
@@ -126,8 +128,8 @@
   window.addEventListener("mousemove", (e) => {
     if (!drag) return;
     const b = drag.c.getBoundingClientRect(), k = drag.c.width / b.width;
-    view.cx -= ((e.clientX - drag.x) * k) / view.z;
-    view.cy -= ((e.clientY - drag.y) * k) / view.z;
+    view.cx -= ((e.clientX - drag.x) * k) / zoomOf(drag.c);
+    view.cy -= ((e.clientY - drag.y) * k) / zoomOf(drag.c);
     drag.x = e.clientX; drag.y = e.clientY;
     redraw();
   });
@@ -141,6 +143,7 @@
   }
 
   // Controls.
+  showCrops.addEventListener("change", redraw);
   const exposure = document.getElementById("exposure"), expOut = document.getElementById("exposure-value");
   function setExposure() {
     expOut.textContent = (+exposure.value).toFixed(1);
@@ -165,7 +168,7 @@
   document.querySelectorAll("[data-zoom-crop]").forEach((el) => el.addEventListener("click", () => {
     const r = D.crops[+el.dataset.zoomCrop];
     view.cx = r.x + r.size / 2; view.cy = r.y + r.size / 2;
-    view.z = Math.min(views[0].width, views[0].height) / r.size;
+    view.z = Math.min(W, H) / r.size;
     redraw();
   }));
 

@@ -156,9 +156,9 @@ pub fn worst_regions(error: &[f32], width: u32, height: u32, size: u32, count: u
         if out.len() >= count {
             break;
         }
-        let overlaps = out
-            .iter()
-            .any(|o| c.x < o.x + o.size && o.x < c.x + c.size && c.y < o.y + o.size && o.y < c.y + c.size);
+        let overlaps = out.iter().any(|o| {
+            c.x < o.x + o.size && o.x < c.x + c.size && c.y < o.y + o.size && o.y < c.y + c.size
+        });
         if !overlaps {
             out.push(c);
         }
@@ -233,7 +233,8 @@ pub fn build(input: &ReportInput, options: &ReportOptions) -> Result<Report, Met
     let mut maps: Vec<(String, Vec<u8>, Vec<u8>)> = Vec::new(); // label, map png, bar png
     let mut worst = vec![0.0f32; (w * h) as usize];
     for t in &input.tests {
-        validate_pair(t.image, reference).map_err(|e| relabel(e, &t.label, &input.reference.label))?;
+        validate_pair(t.image, reference)
+            .map_err(|e| relabel(e, &t.label, &input.reference.label))?;
         let c = compare(t.image, reference, &options.compare)?;
         for (o, v) in worst.iter_mut().zip(&c.flip_map) {
             *o = o.max(*v);
@@ -251,7 +252,9 @@ pub fn build(input: &ReportInput, options: &ReportOptions) -> Result<Report, Met
         }
         metrics.push(c.metrics);
     }
-    let crop_size = ((w.min(h) as f32 / 5.0).round() as u32).clamp(8, 96).min(w.min(h));
+    let crop_size = ((w.min(h) as f32 / 5.0).round() as u32)
+        .clamp(8, 96)
+        .min(w.min(h));
     let crops = worst_regions(&worst, w, h, crop_size, options.crops);
 
     let mut images = vec![DataImage {
@@ -285,13 +288,21 @@ pub fn build(input: &ReportInput, options: &ReportOptions) -> Result<Report, Met
         .replace("</", "<\\/");
 
     let html = layout(input, &metrics, &maps, &crops, &json, w, h);
-    Ok(Report { html, metrics, crops })
+    Ok(Report {
+        html,
+        metrics,
+        crops,
+    })
 }
 
 fn relabel(e: MetricsError, test: &str, reference: &str) -> MetricsError {
     match e {
         MetricsError::NonFinite { which, count, x, y } => MetricsError::NonFinite {
-            which: if which == "test" { test.into() } else { reference.into() },
+            which: if which == "test" {
+                test.into()
+            } else {
+                reference.into()
+            },
             count,
             x,
             y,
@@ -302,7 +313,11 @@ fn relabel(e: MetricsError, test: &str, reference: &str) -> MetricsError {
             height,
             len,
         } => MetricsError::Malformed {
-            which: if which == "test" { test.into() } else { reference.into() },
+            which: if which == "test" {
+                test.into()
+            } else {
+                reference.into()
+            },
             width,
             height,
             len,
@@ -336,7 +351,10 @@ fn layout(
     let cw = (w.clamp(256, 400)) as f64;
     let (cw, ch) = {
         let s = (cw / w as f64).min(400.0 / h as f64);
-        ((w as f64 * s).round().max(1.0) as u32, (h as f64 * s).round().max(1.0) as u32)
+        (
+            (w as f64 * s).round().max(1.0) as u32,
+            (h as f64 * s).round().max(1.0) as u32,
+        )
     };
     let mut s = String::new();
     let title = escape(&input.title);
@@ -356,6 +374,7 @@ fn layout(
         "<div class=\"controls\"><label>exposure <input id=\"exposure\" type=\"range\" min=\"-10\" \
          max=\"10\" step=\"0.1\" value=\"0\"> <span id=\"exposure-value\">0.0</span> stops</label>\
          <button id=\"exposure-reset\">exposure 0</button><button id=\"fit\">fit view</button>\
+         <label><input id=\"show-crops\" type=\"checkbox\" checked> outline worst regions</label>\
          <span>wheel: zoom · drag: pan · double-click: fit · space: flip</span>\
          <span id=\"status\">loading</span></div>\n<div id=\"probe\"></div>\n<h2>Images</h2><div class=\"row\">"
     );
@@ -427,9 +446,16 @@ fn layout(
                 c.size,
                 c.score
             );
-            for (i, label) in all.iter().enumerate().map(|(i, l)| (i, l.to_string())).chain(
-                flip_maps.iter().map(|&i| (i, maps[i - all.len()].0.clone())),
-            ) {
+            for (i, label) in all
+                .iter()
+                .enumerate()
+                .map(|(i, l)| (i, l.to_string()))
+                .chain(
+                    flip_maps
+                        .iter()
+                        .map(|&i| (i, maps[i - all.len()].0.clone())),
+                )
+            {
                 let _ = write!(
                     s,
                     "<figure><canvas data-crop=\"{k}\" data-of=\"{i}\" width=\"128\" height=\"128\"></canvas>\
@@ -496,7 +522,11 @@ fn metrics_table(input: &ReportInput, metrics: &[Metrics]) -> String {
             let best = metrics.len() > 1
                 && metrics.iter().all(|o| {
                     let ov = f(o);
-                    if *higher_better { ov <= v } else { ov.abs() >= v.abs() }
+                    if *higher_better {
+                        ov <= v
+                    } else {
+                        ov.abs() >= v.abs()
+                    }
                 });
             let class = if best { " class=\"best\"" } else { "" };
             let _ = write!(s, "<td{class}>{}</td>", sig(v));
@@ -521,8 +551,18 @@ pub fn error_plot(series: &[ErrorSeries], metric: &str) -> String {
         return String::new();
     }
     let range = |f: fn(&(f64, f64)) -> f64| {
-        let lo = pts.iter().map(f).fold(f64::INFINITY, f64::min).log10().floor();
-        let hi = pts.iter().map(f).fold(f64::NEG_INFINITY, f64::max).log10().ceil();
+        let lo = pts
+            .iter()
+            .map(f)
+            .fold(f64::INFINITY, f64::min)
+            .log10()
+            .floor();
+        let hi = pts
+            .iter()
+            .map(f)
+            .fold(f64::NEG_INFINITY, f64::max)
+            .log10()
+            .ceil();
         (lo, if hi > lo { hi } else { lo + 1.0 })
     };
     let ((x0, x1), (y0, y1)) = (range(|p| p.0), range(|p| p.1));
@@ -574,7 +614,10 @@ pub fn error_plot(series: &[ErrorSeries], metric: &str) -> String {
             .filter(|(t, e)| *t > 0.0 && *e > 0.0 && t.is_finite() && e.is_finite())
             .collect();
         p.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let coords: Vec<String> = p.iter().map(|&(t, e)| format!("{:.1},{:.1}", px(t), py(e))).collect();
+        let coords: Vec<String> = p
+            .iter()
+            .map(|&(t, e)| format!("{:.1},{:.1}", px(t), py(e)))
+            .collect();
         let _ = write!(
             s,
             "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>",
@@ -582,7 +625,10 @@ pub fn error_plot(series: &[ErrorSeries], metric: &str) -> String {
         );
         for c in &coords {
             let (cx, cy) = c.split_once(',').unwrap_or(("0", "0"));
-            let _ = write!(s, "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"3\" fill=\"{colour}\"/>");
+            let _ = write!(
+                s,
+                "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"3\" fill=\"{colour}\"/>"
+            );
         }
         let ly = mt + 14.0 + 18.0 * k as f64;
         let _ = write!(
@@ -617,12 +663,21 @@ mod tests {
         }
         let c = worst_regions(&e, w, h, 8, 3);
         assert_eq!(c.len(), 3);
-        assert!(c[0].x <= 10 && c[0].x + 8 >= 14 && c[0].y <= 10 && c[0].y + 8 >= 14, "{c:?}");
-        assert!(c[1].x <= 50 && c[1].x + 8 >= 54 && c[1].y <= 30 && c[1].y + 8 >= 34, "{c:?}");
+        assert!(
+            c[0].x <= 10 && c[0].x + 8 >= 14 && c[0].y <= 10 && c[0].y + 8 >= 14,
+            "{c:?}"
+        );
+        assert!(
+            c[1].x <= 50 && c[1].x + 8 >= 54 && c[1].y <= 30 && c[1].y + 8 >= 34,
+            "{c:?}"
+        );
         assert!((c[0].score - 16.0 / 64.0).abs() < 1e-9);
         for (i, a) in c.iter().enumerate() {
             for b in &c[i + 1..] {
-                let overlap = a.x < b.x + b.size && b.x < a.x + a.size && a.y < b.y + b.size && b.y < a.y + a.size;
+                let overlap = a.x < b.x + b.size
+                    && b.x < a.x + a.size
+                    && a.y < b.y + b.size
+                    && b.y < a.y + a.size;
                 assert!(!overlap, "{a:?} {b:?}");
             }
         }

@@ -113,10 +113,7 @@ impl CameraRays {
         // Clip planes are perpendicular to the view axis: scale by the cosine to the axis.
         let t_near = self.near_clip / inv_z;
         let t_far = self.far_clip / inv_z;
-        (
-            Ray::new(self.origin + dir * t_near, dir),
-            t_far - t_near,
-        )
+        (Ray::new(self.origin + dir * t_near, dir), t_far - t_near)
     }
 }
 

@@ -69,7 +69,8 @@ impl ReconstructionFilter {
                 for _ in 0..64 {
                     let u1 = 1.0 - next();
                     let u2 = next();
-                    let x = stddev * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f32::consts::PI * u2).cos();
+                    let x =
+                        stddev * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f32::consts::PI * u2).cos();
                     if x.abs() > radius {
                         continue;
                     }
@@ -137,11 +138,7 @@ impl Image {
 
     /// Mean over all pixels and channels.
     pub fn mean(&self) -> f64 {
-        let s: f64 = self
-            .pixels
-            .iter()
-            .map(|p| (p.x + p.y + p.z) as f64)
-            .sum();
+        let s: f64 = self.pixels.iter().map(|p| (p.x + p.y + p.z) as f64).sum();
         s / (3.0 * self.pixels.len().max(1) as f64)
     }
 }
@@ -183,19 +180,23 @@ mod tests {
             let mut expected = vec![0.0f64; bins];
             for (b, e) in expected.iter_mut().enumerate() {
                 for k in 0..fine {
-                    let x = -r + 2.0 * r * (b as f32 + (k as f32 + 0.5) / fine as f32) / bins as f32;
+                    let x =
+                        -r + 2.0 * r * (b as f32 + (k as f32 + 0.5) / fine as f32) / bins as f32;
                     *e += f.eval_1d(x) as f64;
                 }
             }
             let total: f64 = expected.iter().sum();
-            let (stat, dof) = expected.iter().zip(&hist).fold((0.0, 0), |(s, d), (e, &o)| {
-                let e = e / total * n as f64;
-                if e < 5.0 {
-                    (s, d)
-                } else {
-                    (s + (o as f64 - e).powi(2) / e, d + 1)
-                }
-            });
+            let (stat, dof) = expected
+                .iter()
+                .zip(&hist)
+                .fold((0.0, 0), |(s, d), (e, &o)| {
+                    let e = e / total * n as f64;
+                    if e < 5.0 {
+                        (s, d)
+                    } else {
+                        (s + (o as f64 - e).powi(2) / e, d + 1)
+                    }
+                });
             // χ² with ≤ 39 degrees of freedom: the 0.999 quantile is below 73.4.
             assert!(stat < 73.4, "{f:?}: chi2 = {stat} over {dof} bins");
         }

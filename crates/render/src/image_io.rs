@@ -110,7 +110,12 @@ pub fn write_image(path: &Path, image: &Image) -> Result<(), ImageError> {
 
 /// Writes linear RGB as a scan-line, ZIP-compressed, 32-bit float OpenEXR file (not atomic; see
 /// [`write_image`]).
-pub fn write_exr_rgb(path: &Path, width: u32, height: u32, pixels: &[Rgb]) -> Result<(), ImageError> {
+pub fn write_exr_rgb(
+    path: &Path,
+    width: u32,
+    height: u32,
+    pixels: &[Rgb],
+) -> Result<(), ImageError> {
     use exr::prelude::*;
     let w = width as usize;
     let layer = Layer::new(

@@ -69,12 +69,20 @@ impl Frame {
             return Self::from_normal(n);
         }
         let s = s / len2.sqrt();
-        Self { s, t: n.cross(s), n }
+        Self {
+            s,
+            t: n.cross(s),
+            n,
+        }
     }
 
     #[inline]
     pub fn to_local(&self, v_world: Vec3) -> Vec3 {
-        Vec3::new(v_world.dot(self.s), v_world.dot(self.t), v_world.dot(self.n))
+        Vec3::new(
+            v_world.dot(self.s),
+            v_world.dot(self.t),
+            v_world.dot(self.n),
+        )
     }
 
     #[inline]
@@ -164,7 +172,11 @@ mod tests {
 
     #[test]
     fn offset_moves_to_the_requested_side() {
-        for p in [Vec3::ZERO, Vec3::new(1e4, -3e3, 0.5), Vec3::new(-0.01, 2.0, 1e-8)] {
+        for p in [
+            Vec3::ZERO,
+            Vec3::new(1e4, -3e3, 0.5),
+            Vec3::new(-0.01, 2.0, 1e-8),
+        ] {
             let n = Vec3::new(0.0, 1.0, 0.0);
             let up = offset_ray_origin(p, n, n);
             let down = offset_ray_origin(p, n, -n);

@@ -43,7 +43,12 @@ fn furnace(albedo: f32, le: f32, size: u32) -> SceneDescription {
     }
 }
 
-fn render_image(desc: SceneDescription, tracer: &PathTracer, spp: u32, seed: u64) -> render::film::Image {
+fn render_image(
+    desc: SceneDescription,
+    tracer: &PathTracer,
+    spp: u32,
+    seed: u64,
+) -> render::film::Image {
     let (width, height) = (desc.film.width, desc.film.height);
     let scene = Scene::build(desc);
     let settings = RenderSettings {
@@ -53,7 +58,14 @@ fn render_image(desc: SceneDescription, tracer: &PathTracer, spp: u32, seed: u64
         seed,
         spp_per_pass: 4,
     };
-    integrator::render(&scene, tracer, &settings, &|_, _| {}, &AtomicBool::new(false)).image
+    integrator::render(
+        &scene,
+        tracer,
+        &settings,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    )
+    .image
 }
 
 /// Inside a closed sphere of uniform emission L_e and albedo a, the radiance everywhere is
@@ -61,12 +73,7 @@ fn render_image(desc: SceneDescription, tracer: &PathTracer, spp: u32, seed: u64
 #[test]
 fn camera_inside_emitting_diffuse_sphere() {
     let (albedo, le) = (0.5f32, 1.0f32);
-    for (max_depth, expected) in [
-        (1, 1.0f64),
-        (2, 1.5),
-        (3, 1.75),
-        (-1, 2.0),
-    ] {
+    for (max_depth, expected) in [(1, 1.0f64), (2, 1.5), (3, 1.75), (-1, 2.0)] {
         let tracer = PathTracer {
             max_depth,
             ..Default::default()
@@ -74,7 +81,11 @@ fn camera_inside_emitting_diffuse_sphere() {
         let img = render_image(furnace(albedo, le, 16), &tracer, 64, 3);
         let mean = img.mean();
         // Standard error of the image mean from the per-pixel variances of the mean.
-        let var: f64 = img.variance.iter().map(|v| (v.x + v.y + v.z) as f64 / 3.0).sum::<f64>()
+        let var: f64 = img
+            .variance
+            .iter()
+            .map(|v| (v.x + v.y + v.z) as f64 / 3.0)
+            .sum::<f64>()
             / (img.pixels.len() as f64).powi(2);
         let tol = 5.0 * var.sqrt() + 1e-6;
         assert!(
@@ -87,11 +98,22 @@ fn camera_inside_emitting_diffuse_sphere() {
 #[test]
 fn image_is_identical_for_one_and_two_threads() {
     let tracer = PathTracer::default();
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
     let a = one.install(|| render_image(furnace(0.7, 1.0, 24), &tracer, 8, 11));
     let b = two.install(|| render_image(furnace(0.7, 1.0, 24), &tracer, 8, 11));
-    assert!(a.pixels.iter().zip(&b.pixels).all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits)));
+    assert!(
+        a.pixels
+            .iter()
+            .zip(&b.pixels)
+            .all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits))
+    );
     // And a different seed gives a different image (the test can fail).
     let c = one.install(|| render_image(furnace(0.7, 1.0, 24), &tracer, 8, 12));
     assert_ne!(a.pixels, c.pixels);

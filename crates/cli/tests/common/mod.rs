@@ -10,7 +10,10 @@ use std::sync::atomic::AtomicBool;
 
 /// The repository root.
 pub fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
 }
 
 /// `../shared` beside the repository, if present.
@@ -22,7 +25,10 @@ pub fn shared_dir() -> Option<PathBuf> {
 /// Loads a scene with `-D` style defines.
 pub fn load(path: &Path, defines: &[(&str, &str)]) -> render::scene::SceneDescription {
     let options = scene::LoadOptions {
-        defines: defines.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        defines: defines
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
     };
     scene::load_file(path, &options).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -43,7 +49,14 @@ pub fn render_path(desc: render::scene::SceneDescription, spp: u32, seed: u64) -
         seed,
         spp_per_pass: spp,
     };
-    integrator::render(&scene, &tracer, &settings, &|_, _| {}, &AtomicBool::new(false)).image
+    integrator::render(
+        &scene,
+        &tracer,
+        &settings,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    )
+    .image
 }
 
 /// Result of comparing block means of two images.
@@ -70,8 +83,16 @@ pub fn normal_upper_quantile(p: f64) -> f64 {
 /// sum of its pixels' variances of the mean divided by the pixel count squared (pixels are
 /// independent in our renders; the reference's are nearly so and its variance is small).
 pub fn block_test(ours: &Image, reference: &Image, ref_var: &Image, block: u32) -> BlockReport {
-    assert_eq!((ours.width, ours.height), (reference.width, reference.height), "image sizes");
-    assert_eq!(ours.variance.len(), ours.pixels.len(), "our render must carry its variance");
+    assert_eq!(
+        (ours.width, ours.height),
+        (reference.width, reference.height),
+        "image sizes"
+    );
+    assert_eq!(
+        ours.variance.len(),
+        ours.pixels.len(),
+        "our render must carry its variance"
+    );
     let bx = ours.width / block;
     let by = ours.height / block;
     let mut max_abs_z = 0.0f64;

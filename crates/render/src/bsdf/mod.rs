@@ -78,7 +78,11 @@ impl Bsdf {
     /// Flips a below-surface query to the upper side for two-sided BSDFs.
     #[inline]
     fn side(&self, wo: Vec3) -> f32 {
-        if self.two_sided && wo.z < 0.0 { -1.0 } else { 1.0 }
+        if self.two_sided && wo.z < 0.0 {
+            -1.0
+        } else {
+            1.0
+        }
     }
 
     /// f(wo, wi) without the cosine; zero for delta lobes.
@@ -106,7 +110,13 @@ impl Bsdf {
     }
 
     /// Samples `wi` given `wo` from uniform numbers (`u_lobe` picks a lobe, `u` the direction).
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: Vec2,
+        mode: TransportMode,
+    ) -> Option<BsdfSample> {
         let s = self.side(wo);
         let wo = flip_z(wo, s);
         let mut bs = match &self.model {

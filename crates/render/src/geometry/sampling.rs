@@ -1,6 +1,6 @@
 //! Sampling points on shapes, by area and by solid angle from a reference point.
 
-use super::{DirectionSample, PositionSample, ShapeGeometry, Hit, SurfacePoint};
+use super::{DirectionSample, Hit, PositionSample, ShapeGeometry, SurfacePoint};
 use crate::math::{Vec2, Vec3};
 
 impl ShapeGeometry {
@@ -34,7 +34,12 @@ impl ShapeSampler {
     }
     /// A point uniformly distributed over the surface (pdf = 1/area). `u_prim` chooses the
     /// primitive; `u` the point within it.
-    pub fn sample_position(&self, geometry: &ShapeGeometry, u: Vec2, u_prim: f32) -> PositionSample {
+    pub fn sample_position(
+        &self,
+        geometry: &ShapeGeometry,
+        u: Vec2,
+        u_prim: f32,
+    ) -> PositionSample {
         let _ = (geometry, u, u_prim);
         todo!()
     }

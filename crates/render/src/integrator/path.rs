@@ -40,7 +40,13 @@ impl Default for PathTracer {
 fn mis_power(pdf_a: f32, pdf_b: f32) -> f32 {
     let a = pdf_a * pdf_a;
     let b = pdf_b * pdf_b;
-    if a + b > 0.0 && (a + b).is_finite() { a / (a + b) } else if a.is_infinite() { 1.0 } else { 0.0 }
+    if a + b > 0.0 && (a + b).is_finite() {
+        a / (a + b)
+    } else if a.is_infinite() {
+        1.0
+    } else {
+        0.0
+    }
 }
 
 /// Hard cap on path length when `max_depth` is unbounded: Russian roulette ends paths long before
@@ -48,8 +54,19 @@ fn mis_power(pdf_a: f32, pdf_b: f32) -> f32 {
 const UNBOUNDED_DEPTH_CAP: i32 = 1 << 12;
 
 impl Integrator for PathTracer {
-    fn radiance(&self, scene: &Scene, camera_ray: &Ray, t_max: f32, rng: &mut Pcg32, counters: &mut RayCounters) -> Rgb {
-        let max_depth = if self.max_depth < 0 { UNBOUNDED_DEPTH_CAP } else { self.max_depth };
+    fn radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let max_depth = if self.max_depth < 0 {
+            UNBOUNDED_DEPTH_CAP
+        } else {
+            self.max_depth
+        };
         if max_depth == 0 {
             return Rgb::ZERO;
         }
@@ -79,9 +96,13 @@ impl Integrator for PathTracer {
                     let weight = if depth == 0 || prev_delta {
                         1.0
                     } else {
-                        let sel = emitters.selection.as_ref().map_or(0.0, |d| d.pmf(e as usize));
+                        let sel = emitters
+                            .selection
+                            .as_ref()
+                            .map_or(0.0, |d| d.pmf(e as usize));
                         let geometry = &scene.shapes[hit.shape as usize].geometry;
-                        let pdf_light = sel * emitter.sampler.pdf_direction(geometry, prev_p, sp.p, sp.ng);
+                        let pdf_light =
+                            sel * emitter.sampler.pdf_direction(geometry, prev_p, sp.p, sp.ng);
                         mis_power(prev_bsdf_pdf, pdf_light)
                     };
                     radiance += throughput * emitter.radiance * weight;
@@ -115,7 +136,11 @@ impl Integrator for PathTracer {
                                 let pdf_light = pmf * ds.pdf_solid_angle;
                                 let pdf_bsdf = bsdf.pdf_solid_angle(wo, wi);
                                 let w = mis_power(pdf_light, pdf_bsdf);
-                                radiance += throughput * f * wi.z.abs() * emitter.radiance * (w / pdf_light);
+                                radiance += throughput
+                                    * f
+                                    * wi.z.abs()
+                                    * emitter.radiance
+                                    * (w / pdf_light);
                             }
                         }
                     }

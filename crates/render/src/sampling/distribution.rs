@@ -62,7 +62,11 @@ impl Distribution1D {
     pub fn sample(&self, u: f32) -> (usize, f32, f32) {
         // Largest i with cdf[i] <= u, restricted to items of non-zero weight.
         let n = self.weights.len();
-        let mut i = self.cdf.partition_point(|&c| c <= u).saturating_sub(1).min(n - 1);
+        let mut i = self
+            .cdf
+            .partition_point(|&c| c <= u)
+            .saturating_sub(1)
+            .min(n - 1);
         while self.weights[i] == 0.0 && i > 0 {
             i -= 1;
         }
