@@ -121,15 +121,13 @@ pub fn colour_bar(height: u32, max: f32, title: &str, scale: u32) -> Rgb8 {
     for (k, label) in labels.iter().enumerate() {
         let y =
             top + bar_h - 1 - ((bar_h - 1) as f32 * k as f32 / (ticks - 1) as f32).round() as u32;
-        for x in 0..scale * 2 {
-            img.set(pad + bar_w + x, y, [0, 0, 0]);
-        }
+        // The label's middle row sits at the value's height (no tick: it would read as a minus).
         let ty = y as i64 - (GLYPH_H * scale / 2) as i64;
         draw_text(
             &mut img.data,
             width,
             total_h,
-            (pad + bar_w + 3 * scale) as i64,
+            (pad + bar_w + 2 * scale) as i64,
             ty,
             label,
             scale,

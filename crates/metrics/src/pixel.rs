@@ -7,9 +7,9 @@
 //! - relMSE = mean (x − r)² / (r² + 0.01) (Rousselle et al. 2011's relative MSE, ε = 0.01);
 //! - SMAPE = mean 2|x − r| / (|x| + |r| + 0.01), in [0, 2) (symmetric mean absolute percentage
 //!   error; ε = 0.01 keeps black pixels finite);
-//! - PSNR = 10·log₁₀(1 / MSE(T(x), T(r))) dB with the display tone map T(v) = clamp(sRGB(v), 0,
-//!   1) at exposure 0 (sRGB encoding of the linear value, then clamped to [0, 1]; peak 1);
-//!   +∞ when the tone-mapped images are equal;
+//! - PSNR = 10·log₁₀(1 / MSE(T(x), T(r))) dB with the display tone map
+//!   T(v) = clamp(sRGB(v), 0, 1) at exposure 0 (sRGB encoding of the linear value, then clamped
+//!   to [0, 1]; peak 1); +∞ when the tone-mapped images are equal;
 //! - block bias: the image is cut into 8×8-pixel blocks (partial blocks at the right and bottom
 //!   edges included); for each block the relative difference of its means over pixels and
 //!   channels, (m_x − m_r) / (|m_r| + 0.01); reported is the one of largest magnitude (signed)

@@ -7,6 +7,10 @@
     status.textContent = "report-error: " + e.message;
     status.className = "bad";
   });
+  window.addEventListener("unhandledrejection", (e) => {
+    status.textContent = "report-error: " + (e.reason && e.reason.message ? e.reason.message : e.reason);
+    status.className = "bad";
+  });
   const D = JSON.parse(document.getElementById("report-data").textContent);
   const W = D.width, H = D.height, N = W * H;
 
@@ -172,12 +176,31 @@
     redraw();
   }));
 
+  // With #selftest in the address, exercise the controls once (used by the browser test).
+  function selfTest() {
+    const check = (ok, what) => { if (!ok) throw new Error("selftest: " + what); };
+    const label = document.getElementById("flip-label").textContent;
+    toggle();
+    check(document.getElementById("flip-label").textContent !== label, "flip did not change the image");
+    toggle();
+    exposure.value = 2; setExposure();
+    check(expOut.textContent === "2.0", "exposure display");
+    const z = view.z;
+    views[0].dispatchEvent(new WheelEvent("wheel", { deltaY: -100, clientX: 10, clientY: 10, cancelable: true }));
+    check(view.z > z, "wheel did not zoom");
+    const crop = document.querySelector("[data-zoom-crop]");
+    if (crop) { crop.click(); check(view.z > 1, "crop zoom"); }
+    fit(); exposure.value = 0; setExposure();
+    return " selftest";
+  }
+
   fit();
   setExposure();
   Promise.all(pending).then(() => {
     redraw();
+    const extra = location.hash === "#selftest" ? selfTest() : "";
     if (!status.textContent.startsWith("report-error")) {
-      status.textContent = "report-ok";
+      status.textContent = "report-ok" + extra;
       status.className = "ok";
     }
   });

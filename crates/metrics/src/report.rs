@@ -379,7 +379,11 @@ fn layout(
          <span id=\"status\">loading</span></div>\n<div id=\"probe\"></div>\n<h2>Images</h2><div class=\"row\">"
     );
     for (i, label) in all.iter().enumerate() {
-        let tag = if i == 0 { " (reference)" } else { "" };
+        let tag = if i == 0 && !label.to_ascii_lowercase().contains("reference") {
+            " (reference)"
+        } else {
+            ""
+        };
         let _ = write!(
             s,
             "<figure><canvas data-src=\"{i}\" width=\"{cw}\" height=\"{ch}\"></canvas>\
@@ -406,11 +410,11 @@ fn layout(
         }
         o
     };
-    let _ = write!(
+    let _ = writeln!(
         s,
         "<p>A <select id=\"flip-a\">{}</select></p><p>B <select id=\"flip-b\">{}</select></p>\
          <p><button id=\"flip-toggle\">flip A/B (space)</button> <label><input id=\"flip-auto\" \
-         type=\"checkbox\"> flip every 0.5 s</label></p></div></div>\n",
+         type=\"checkbox\"> flip every 0.5 s</label></p></div></div>",
         options(1),
         options(0)
     );
@@ -437,7 +441,7 @@ fn layout(
         for (k, c) in crops.iter().enumerate() {
             let _ = write!(
                 s,
-                "<div class=\"row crop\"><div><b>region {}</b><br>x {}, y {}, {}×{}<br>mean FLIP {:.3}<br>\
+                "<div class=\"row crop\"><div style=\"min-width:110px\"><b>region {}</b><br>x {}, y {}, {}×{}<br>mean FLIP {:.3}<br>\
                  <button data-zoom-crop=\"{k}\">zoom views here</button></div>",
                 k + 1,
                 c.x,
@@ -482,6 +486,9 @@ fn layout(
     s
 }
 
+/// A table column: heading, value, whether higher is better.
+type Column = (&'static str, fn(&Metrics) -> f64, bool);
+
 fn metrics_table(input: &ReportInput, metrics: &[Metrics]) -> String {
     let mut s = String::from("<h2>Metrics</h2><table><tr><th>image</th><th>time (s)</th>");
     let mode = metrics.first().map(|m| m.flip_mode);
@@ -489,7 +496,7 @@ fn metrics_table(input: &ReportInput, metrics: &[Metrics]) -> String {
         Some(crate::FlipMode::Ldr) => "LDR-FLIP",
         _ => "HDR-FLIP",
     };
-    let cols: [(&str, fn(&Metrics) -> f64, bool); 8] = [
+    let cols: [Column; 8] = [
         ("MSE", |m| m.means.mse, false),
         ("RMSE", |m| m.means.rmse, false),
         ("relMSE", |m| m.means.relmse, false),
@@ -505,8 +512,18 @@ fn metrics_table(input: &ReportInput, metrics: &[Metrics]) -> String {
     s.push_str("</tr>");
     let _ = write!(
         s,
-        "<tr><td>{} (reference)</td><td>{}</td><td colspan=\"8\"></td></tr>",
+        "<tr><td>{}{}</td><td>{}</td><td colspan=\"8\"></td></tr>",
         escape(&input.reference.label),
+        if input
+            .reference
+            .label
+            .to_ascii_lowercase()
+            .contains("reference")
+        {
+            ""
+        } else {
+            " (reference)"
+        },
         input.reference.render_time_s.map(sig).unwrap_or_default()
     );
     for (t, m) in input.tests.iter().zip(metrics) {
