@@ -9,6 +9,7 @@ use metrics::{CompareOptions, FlipMode, METRIC_NAMES, Metrics};
 use render::film::Image;
 use std::path::{Path, PathBuf};
 
+/// Arguments of `manylight compare`.
 #[derive(Args)]
 pub struct CompareArgs {
     /// The image to measure (.exr linear float, .png/.jpg sRGB).
@@ -89,6 +90,7 @@ pub(crate) fn options(
     Ok(o)
 }
 
+/// Runs `manylight compare`: reads both images, prints the metrics, writes the error map.
 pub fn run(args: CompareArgs) -> Result<()> {
     if let Some(name) = &args.metric
         && !METRIC_NAMES.contains(&name.to_ascii_lowercase().replace('_', "-").as_str())

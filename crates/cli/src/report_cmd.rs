@@ -8,6 +8,7 @@ use metrics::report::{ReportImage, ReportInput, ReportOptions};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+/// Arguments of `manylight report`.
 #[derive(Args)]
 pub struct ReportArgs {
     /// The reference image (.exr linear float, .png sRGB).
@@ -80,6 +81,7 @@ fn parse_times(specs: &[String]) -> Result<HashMap<String, f64>> {
     Ok(out)
 }
 
+/// Runs `manylight report`: reads the images, builds the page and writes it.
 pub fn run(args: ReportArgs) -> Result<()> {
     if !args
         .output

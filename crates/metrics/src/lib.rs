@@ -12,6 +12,8 @@
 //!
 //! [`compare`] validates a pair (same size, finite values) and computes every metric at once.
 
+#![deny(missing_docs)]
+
 pub mod color;
 pub mod colormap;
 pub mod encode;
