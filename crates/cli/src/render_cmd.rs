@@ -6,13 +6,13 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use render::image_io::{self, ImageFormat};
 use render::integrator::{self, Integrator, PathTracer, RenderSettings};
 use render::scene::Scene;
-use virtual_lights::light_tracer::LightTracer;
-use virtual_lights::passes::{VplRenderConfig, max_bounce_for_depth, render_vpl_passes};
-use virtual_lights::{ClampMode, VplEmission};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+use virtual_lights::light_tracer::LightTracer;
+use virtual_lights::passes::{VplRenderConfig, max_bounce_for_depth, render_vpl_passes};
+use virtual_lights::{ClampMode, VplEmission};
 
 #[derive(Args)]
 pub struct RenderArgs {
@@ -94,11 +94,18 @@ const MAX_PIXELS: u64 = 1 << 28;
 
 pub fn run(args: RenderArgs) -> Result<()> {
     let output = args.output.clone().unwrap_or_else(|| {
-        let stem = args.scene.file_stem().map(|s| s.to_os_string()).unwrap_or_else(|| "render".into());
+        let stem = args
+            .scene
+            .file_stem()
+            .map(|s| s.to_os_string())
+            .unwrap_or_else(|| "render".into());
         PathBuf::from(stem).with_extension("exr")
     });
     if ImageFormat::from_path(&output).is_none() {
-        bail!("{}: unsupported output format (use .exr or .png)", output.display());
+        bail!(
+            "{}: unsupported output format (use .exr or .png)",
+            output.display()
+        );
     }
     check_writable(&output)?;
     if let Some(n) = args.threads {
@@ -153,19 +160,33 @@ pub fn run(args: RenderArgs) -> Result<()> {
         rr_depth: desc.integrator.rr_depth,
         hide_emitters: desc.integrator.hide_emitters,
     };
-    let file_props = if desc.integrator.kind == kind { desc.integrator.properties.clone() } else { Vec::new() };
+    let file_props = if desc.integrator.kind == kind {
+        desc.integrator.properties.clone()
+    } else {
+        Vec::new()
+    };
     let hide_emitters = desc.integrator.hide_emitters;
 
     let t1 = Instant::now();
     let scene = Scene::build(desc);
     let build_s = t1.elapsed().as_secs_f64();
     let vpl_config = if kind == "vpl" {
-        Some(vpl_config(&args.vpl, &file_props, &scene, max_depth, hide_emitters)?)
+        Some(vpl_config(
+            &args.vpl,
+            &file_props,
+            &scene,
+            max_depth,
+            hide_emitters,
+        )?)
     } else {
         None
     };
     // For `vpl`, --spp counts camera samples per pixel per pass (default 1).
-    let spp = if vpl_config.is_some() { args.spp.unwrap_or(1).max(1) } else { spp };
+    let spp = if vpl_config.is_some() {
+        args.spp.unwrap_or(1).max(1)
+    } else {
+        spp
+    };
 
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -189,9 +210,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
             ProgressDrawTarget::stderr(),
         );
         b.set_style(
-            ProgressStyle::with_template("{spinner} [{elapsed_precise}] [{wide_bar}] {percent:>3}% ETA {eta}")
-                .expect("static template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] [{wide_bar}] {percent:>3}% ETA {eta}",
+            )
+            .expect("static template")
+            .progress_chars("=> "),
         );
         b
     };
@@ -206,7 +229,13 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let out = match &vpl_config {
         None => {
             let integrator: &dyn Integrator = &tracer;
-            integrator::render(&scene, integrator, &settings, &|done, _| bar.set_position(done), &cancel)
+            integrator::render(
+                &scene,
+                integrator,
+                &settings,
+                &|done, _| bar.set_position(done),
+                &cancel,
+            )
         }
         Some(config) => {
             let time_limit = args.vpl.time_limit;
@@ -254,10 +283,17 @@ pub fn run(args: RenderArgs) -> Result<()> {
         render_s,
         samples as f64 / render_s / 1e6,
         rays as f64 / render_s / 1e6,
-        if out.spp_done < spp { " — interrupted, partial" } else { "" }
+        if out.spp_done < spp {
+            " — interrupted, partial"
+        } else {
+            ""
+        }
     );
     if out.counters.dropped_nonfinite > 0 {
-        eprintln!("warning: dropped {} non-finite samples", out.counters.dropped_nonfinite);
+        eprintln!(
+            "warning: dropped {} non-finite samples",
+            out.counters.dropped_nonfinite
+        );
     }
     if let Some(path) = &args.stats {
         let stats = serde_json::json!({
@@ -290,7 +326,11 @@ fn is_supported(kind: &str) -> bool {
 }
 
 /// Reads a `vpl` option from the command line, else from the scene file's integrator properties.
-fn option<T: std::str::FromStr>(cli: Option<T>, props: &[(String, String)], name: &str) -> Result<Option<T>> {
+fn option<T: std::str::FromStr>(
+    cli: Option<T>,
+    props: &[(String, String)],
+    name: &str,
+) -> Result<Option<T>> {
     if cli.is_some() {
         return Ok(cli);
     }
@@ -318,27 +358,44 @@ pub fn default_contribution_clamp(scene: &Scene, n_paths: u32) -> f32 {
     10.0 * power / (std::f32::consts::PI * area.max(1e-12)) / n_paths.max(1) as f32
 }
 
-fn vpl_config(a: &VplArgs, props: &[(String, String)], scene: &Scene, max_depth: i32, hide_emitters: bool) -> Result<VplRenderConfig> {
+fn vpl_config(
+    a: &VplArgs,
+    props: &[(String, String)],
+    scene: &Scene,
+    max_depth: i32,
+    hide_emitters: bool,
+) -> Result<VplRenderConfig> {
     let n_paths = option(a.vpls, props, "vpls")?.unwrap_or(1024);
     let passes = option(a.passes, props, "passes")?.unwrap_or(1).max(1);
-    let emission = match option(a.emission.clone(), props, "emission")?.as_deref().unwrap_or("full") {
+    let emission = match option(a.emission.clone(), props, "emission")?
+        .as_deref()
+        .unwrap_or("full")
+    {
         "full" => VplEmission::Full,
         "diffuse" => VplEmission::DiffuseOnly,
         other => bail!("--emission: unknown value '{other}' (expected full or diffuse)"),
     };
     let value = option(a.clamp_value, props, "clamp_value")?;
-    let clamp = match option(a.clamp.clone(), props, "clamp")?.as_deref().unwrap_or("none") {
+    let clamp = match option(a.clamp.clone(), props, "clamp")?
+        .as_deref()
+        .unwrap_or("none")
+    {
         "none" => ClampMode::None,
         "geometry" => ClampMode::Geometry(value.unwrap_or_else(|| default_geometry_clamp(scene))),
-        "contribution" => ClampMode::Contribution(value.unwrap_or_else(|| default_contribution_clamp(scene, n_paths))),
-        other => bail!("--clamp: unknown value '{other}' (expected none, geometry or contribution)"),
+        "contribution" => ClampMode::Contribution(
+            value.unwrap_or_else(|| default_contribution_clamp(scene, n_paths)),
+        ),
+        other => {
+            bail!("--clamp: unknown value '{other}' (expected none, geometry or contribution)")
+        }
     };
     if let Some(b) = value
         && !(b > 0.0)
     {
         bail!("--clamp-value must be positive, got {b}");
     }
-    let progressive_flag = a.progressive || option(None::<bool>, props, "progressive")?.unwrap_or(false);
+    let progressive_flag =
+        a.progressive || option(None::<bool>, props, "progressive")?.unwrap_or(false);
     let beta = option(a.clamp_growth, props, "clamp_growth")?.unwrap_or(2.0 / 3.0);
     Ok(VplRenderConfig {
         tracer: LightTracer {

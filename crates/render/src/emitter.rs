@@ -1,9 +1,9 @@
 //! Emitters. For now: `area` lights attached to shapes, emitting uniform radiance from the front
 //! side (the side the geometric normal points to), as Mitsuba's `area` emitter.
 
+use crate::geometry::PositionSample;
 use crate::geometry::ShapeGeometry;
 use crate::geometry::sampling::ShapeSampler;
-use crate::geometry::PositionSample;
 use crate::math::{Frame, Rgb, Vec2, Vec3, luminance};
 use crate::sampling::Distribution1D;
 use crate::sampling::warp::square_to_cosine_hemisphere;

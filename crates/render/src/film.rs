@@ -76,7 +76,11 @@ impl ReconstructionFilter {
             ReconstructionFilter::Box { .. } => (x + r) / (2.0 * r),
             ReconstructionFilter::Tent { .. } => {
                 let t = x / r;
-                if t < 0.0 { 0.5 * (1.0 + t) * (1.0 + t) } else { 1.0 - 0.5 * (1.0 - t) * (1.0 - t) }
+                if t < 0.0 {
+                    0.5 * (1.0 + t) * (1.0 + t)
+                } else {
+                    1.0 - 0.5 * (1.0 - t) * (1.0 - t)
+                }
             }
             ReconstructionFilter::Gaussian { stddev, .. } => {
                 // ∫ exp(−x²/2σ²) − exp(−r²/2σ²) from −r to x, normalised.
@@ -98,7 +102,11 @@ impl ReconstructionFilter {
         match *self {
             ReconstructionFilter::Box { .. } => r * (2.0 * u - 1.0),
             ReconstructionFilter::Tent { .. } => {
-                if u < 0.5 { r * ((2.0 * u).sqrt() - 1.0) } else { r * (1.0 - (2.0 - 2.0 * u).sqrt()) }
+                if u < 0.5 {
+                    r * ((2.0 * u).sqrt() - 1.0)
+                } else {
+                    r * (1.0 - (2.0 - 2.0 * u).sqrt())
+                }
             }
             ReconstructionFilter::Gaussian { .. } => {
                 let (mut lo, mut hi) = (-r, r);
@@ -140,7 +148,9 @@ impl ReconstructionFilter {
 /// for filter sampling where it is inverted numerically against itself.
 fn erf(x: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.3275911 * x.abs());
-    let poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    let poly = t
+        * (0.254829592
+            + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
     let y = 1.0 - poly * (-x * x).exp();
     if x >= 0.0 { y } else { -y }
 }
@@ -191,11 +201,7 @@ impl Image {
 
     /// Mean over all pixels and channels.
     pub fn mean(&self) -> f64 {
-        let s: f64 = self
-            .pixels
-            .iter()
-            .map(|p| (p.x + p.y + p.z) as f64)
-            .sum();
+        let s: f64 = self.pixels.iter().map(|p| (p.x + p.y + p.z) as f64).sum();
         s / (3.0 * self.pixels.len().max(1) as f64)
     }
 }
@@ -233,15 +239,23 @@ mod tests {
             let mut expected = vec![0.0f64; bins];
             for (b, e) in expected.iter_mut().enumerate() {
                 for k in 0..fine {
-                    let x = -r + 2.0 * r * (b as f32 + (k as f32 + 0.5) / fine as f32) / bins as f32;
+                    let x =
+                        -r + 2.0 * r * (b as f32 + (k as f32 + 0.5) / fine as f32) / bins as f32;
                     *e += f.eval_1d(x) as f64;
                 }
             }
             let total: f64 = expected.iter().sum();
-            let (stat, dof) = expected.iter().zip(&hist).fold((0.0, 0), |(s, d), (e, &o)| {
-                let e = e / total * n as f64;
-                if e < 5.0 { (s, d) } else { (s + (o as f64 - e).powi(2) / e, d + 1) }
-            });
+            let (stat, dof) = expected
+                .iter()
+                .zip(&hist)
+                .fold((0.0, 0), |(s, d), (e, &o)| {
+                    let e = e / total * n as f64;
+                    if e < 5.0 {
+                        (s, d)
+                    } else {
+                        (s + (o as f64 - e).powi(2) / e, d + 1)
+                    }
+                });
             // χ² with ≤ 39 degrees of freedom: the 0.999 quantile is below 73.4.
             assert!(stat < 73.4, "{f:?}: chi2 = {stat} over {dof} bins");
         }
@@ -249,7 +263,10 @@ mod tests {
 
     #[test]
     fn quantile_inverts_cdf_and_film_positions_stay_inside() {
-        let f = ReconstructionFilter::Gaussian { stddev: 0.5, radius: 2.0 };
+        let f = ReconstructionFilter::Gaussian {
+            stddev: 0.5,
+            radius: 2.0,
+        };
         for k in 1..100 {
             let u = k as f64 / 100.0;
             assert!((f.cdf_1d(f.quantile_1d(u)) - u).abs() < 1e-6);

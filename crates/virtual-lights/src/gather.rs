@@ -32,7 +32,14 @@ pub struct PairTerms {
 /// Evaluates the pair terms for receiver `x` (BSDF `bsdf_x`, `wo_x` in its shading frame) and VPL
 /// `v` (BSDF `bsdf_y`).
 #[inline]
-pub fn pair_terms(x: &SurfacePoint, bsdf_x: &Bsdf, wo_x: Vec3, v: &Vpl, bsdf_y: &Bsdf, emission: VplEmission) -> Option<PairTerms> {
+pub fn pair_terms(
+    x: &SurfacePoint,
+    bsdf_x: &Bsdf,
+    wo_x: Vec3,
+    v: &Vpl,
+    bsdf_y: &Bsdf,
+    emission: VplEmission,
+) -> Option<PairTerms> {
     let d = v.position - x.p;
     let dist2 = d.length_squared();
     if !(dist2 > 0.0) {
@@ -56,7 +63,11 @@ pub fn pair_terms(x: &SurfacePoint, bsdf_x: &Bsdf, wo_x: Vec3, v: &Vpl, bsdf_y: 
         VplEmission::Full => bsdf_y.eval(out_y, in_y, TransportMode::Importance),
         VplEmission::DiffuseOnly => {
             let same_side = out_y.z * in_y.z > 0.0 && (bsdf_y.two_sided || in_y.z > 0.0);
-            if same_side { bsdf_y.diffuse_reflectance() * std::f32::consts::FRAC_1_PI } else { Rgb::ZERO }
+            if same_side {
+                bsdf_y.diffuse_reflectance() * std::f32::consts::FRAC_1_PI
+            } else {
+                Rgb::ZERO
+            }
         }
     };
     if f_y == Rgb::ZERO {

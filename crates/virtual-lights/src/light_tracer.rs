@@ -8,11 +8,11 @@
 //! survival q = min(1, lum(m)) of the step's multiplier m.
 
 use crate::vpl::{Vpl, VplSet};
+use rayon::prelude::*;
 use render::bsdf::TransportMode;
 use render::math::{Rgb, luminance, spawn_ray};
 use render::sampling::Pcg32;
 use render::scene::Scene;
-use rayon::prelude::*;
 
 /// Settings of VPL generation.
 #[derive(Clone, Copy, Debug)]

@@ -28,7 +28,11 @@ pub struct VplRenderConfig {
 /// Largest VPL bounce that can contribute under `max_depth` (a VPL at bounce k completes paths of
 /// at least k + 2 segments).
 pub fn max_bounce_for_depth(max_depth: i32) -> u32 {
-    if max_depth < 0 { 256 } else { (max_depth - 2).max(0) as u32 }
+    if max_depth < 0 {
+        256
+    } else {
+        (max_depth - 2).max(0) as u32
+    }
 }
 
 /// The clamp bound used in pass `t` (1-based).
@@ -79,7 +83,13 @@ pub fn render_vpl_passes(
             ..settings.clone()
         };
         let offset = per_pass * (t as u64 - 1);
-        let out = integrator::render(scene, &integrator, &pass_settings, &|d, _| progress(offset + d, total), cancel);
+        let out = integrator::render(
+            scene,
+            &integrator,
+            &pass_settings,
+            &|d, _| progress(offset + d, total),
+            cancel,
+        );
         if out.spp_done < settings.spp {
             break; // interrupted inside the pass: keep only complete passes
         }
@@ -94,7 +104,11 @@ pub fn render_vpl_passes(
         done = t;
         let n = done as f64;
         for (p, px) in image.pixels.iter_mut().enumerate() {
-            *px = Rgb::new((sum[p][0] / n) as f32, (sum[p][1] / n) as f32, (sum[p][2] / n) as f32);
+            *px = Rgb::new(
+                (sum[p][0] / n) as f32,
+                (sum[p][1] / n) as f32,
+                (sum[p][2] / n) as f32,
+            );
         }
         on_pass(t, &image);
     }

@@ -7,8 +7,8 @@
 //! (§2.5). Path lengths respect `max_depth` as the path tracer counts them: a VPL at bounce k
 //! seen from x completes a path of (segments to x) + 1 + k segments.
 
-use crate::gather::pair_terms;
 pub use crate::gather::VplEmission;
+use crate::gather::pair_terms;
 use crate::vpl::VplSet;
 use render::bsdf::TransportMode;
 use render::integrator::direct::{emitted, next_event};
@@ -59,8 +59,20 @@ pub struct VplIntegrator<'a> {
 
 impl VplIntegrator<'_> {
     /// Sum of VPL contributions at the non-delta point reached after `segments` segments.
-    fn gather(&self, scene: &Scene, sp: &render::geometry::SurfacePoint, bsdf: &render::bsdf::Bsdf, wo: render::math::Vec3, segments: i32, counters: &mut RayCounters) -> Rgb {
-        let max_depth = if self.max_depth < 0 { UNBOUNDED_DEPTH_CAP } else { self.max_depth };
+    fn gather(
+        &self,
+        scene: &Scene,
+        sp: &render::geometry::SurfacePoint,
+        bsdf: &render::bsdf::Bsdf,
+        wo: render::math::Vec3,
+        segments: i32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let max_depth = if self.max_depth < 0 {
+            UNBOUNDED_DEPTH_CAP
+        } else {
+            self.max_depth
+        };
         let mut sum = Rgb::ZERO;
         for i in 0..self.vpls.len() {
             let bounce = self.vpls.bounce[i] as i32;
@@ -87,8 +99,19 @@ impl VplIntegrator<'_> {
 }
 
 impl Integrator for VplIntegrator<'_> {
-    fn radiance(&self, scene: &Scene, camera_ray: &Ray, t_max: f32, rng: &mut Pcg32, counters: &mut RayCounters) -> Rgb {
-        let max_depth = if self.max_depth < 0 { UNBOUNDED_DEPTH_CAP } else { self.max_depth };
+    fn radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let max_depth = if self.max_depth < 0 {
+            UNBOUNDED_DEPTH_CAP
+        } else {
+            self.max_depth
+        };
         let mut radiance = Rgb::ZERO;
         let mut throughput = Rgb::ONE;
         let mut ray = *camera_ray;
@@ -136,8 +159,13 @@ impl Integrator for VplIntegrator<'_> {
                 counters.closest += 1;
                 if let Some(h2) = scene.accel.closest_hit(&r, f32::INFINITY) {
                     let sp2 = scene.surface_point(&h2);
-                    let prev = if bs.is_delta { None } else { Some((sp.p, bs.pdf)) };
-                    radiance += throughput * bs.weight * emitted(scene, h2.shape, &sp2, -r.dir, prev);
+                    let prev = if bs.is_delta {
+                        None
+                    } else {
+                        Some((sp.p, bs.pdf))
+                    };
+                    radiance +=
+                        throughput * bs.weight * emitted(scene, h2.shape, &sp2, -r.dir, prev);
                 }
             }
 

@@ -54,7 +54,15 @@ fn vpl_power_per_bounce_matches_closed_form() {
     let (albedo, le) = (0.6f32, 2.0f32);
     let scene = furnace(albedo, le);
     let n_paths = 20_000;
-    let vpls = trace_vpls(&scene, &LightTracer { n_paths, max_bounce: 6 }, 5, 1);
+    let vpls = trace_vpls(
+        &scene,
+        &LightTracer {
+            n_paths,
+            max_bounce: 6,
+        },
+        5,
+        1,
+    );
     let phi = std::f64::consts::PI * 4.0 * std::f64::consts::PI * (R * R) as f64 * le as f64;
     // Per-path sums per bounce, for the standard error.
     let mut per_path = vec![[0.0f64; 6]; n_paths as usize];
@@ -77,7 +85,12 @@ fn vpl_power_per_bounce_matches_closed_form() {
     }
 }
 
-fn render_mean(scene: &Scene, clamp: ClampMode, passes: u32, progressive: Option<f32>) -> (f64, f64) {
+fn render_mean(
+    scene: &Scene,
+    clamp: ClampMode,
+    passes: u32,
+    progressive: Option<f32>,
+) -> (f64, f64) {
     let config = VplRenderConfig {
         tracer: LightTracer {
             n_paths: 256,
@@ -97,9 +110,22 @@ fn render_mean(scene: &Scene, clamp: ClampMode, passes: u32, progressive: Option
         seed: 17,
         spp_per_pass: 1,
     };
-    let out = render_vpl_passes(scene, &config, &settings, &|_, _| {}, &AtomicBool::new(false), &mut |_| true, &mut |_, _| {});
+    let out = render_vpl_passes(
+        scene,
+        &config,
+        &settings,
+        &|_, _| {},
+        &AtomicBool::new(false),
+        &mut |_| true,
+        &mut |_, _| {},
+    );
     let img = out.image;
-    let var: f64 = img.variance.iter().map(|v| (v.x + v.y + v.z) as f64 / 3.0).sum::<f64>() / (img.pixels.len() as f64).powi(2);
+    let var: f64 = img
+        .variance
+        .iter()
+        .map(|v| (v.x + v.y + v.z) as f64 / 3.0)
+        .sum::<f64>()
+        / (img.pixels.len() as f64).powi(2);
     (img.mean(), var.sqrt())
 }
 
@@ -108,7 +134,10 @@ fn render_mean(scene: &Scene, clamp: ClampMode, passes: u32, progressive: Option
 fn unclamped_vpls_converge_to_furnace_radiance() {
     let scene = furnace(0.5, 1.0);
     let (mean, se) = render_mean(&scene, ClampMode::None, 24, None);
-    assert!((mean - 2.0).abs() < 5.0 * se + 1e-4, "mean {mean} expected 2 (se {se})");
+    assert!(
+        (mean - 2.0).abs() < 5.0 * se + 1e-4,
+        "mean {mean} expected 2 (se {se})"
+    );
 }
 
 /// A geometry clamp below G = 1/(4R²) scales the indirect part (L − L_e − a·L_e direct) by 4R²b.
@@ -122,9 +151,15 @@ fn geometry_clamp_scales_indirect_light_as_predicted_and_is_monotone() {
         // Direct part: L_e + a L_e; indirect (VPLs): a² L_e/(1 − a) scaled by min(1, b/G).
         let scale = (b as f64 / g).min(1.0);
         let expected = 1.0 + 0.5 + 0.25 / 0.5 * scale;
-        assert!((mean - expected).abs() < 5.0 * se + 1e-4, "b {b}: mean {mean} expected {expected} (se {se})");
+        assert!(
+            (mean - expected).abs() < 5.0 * se + 1e-4,
+            "b {b}: mean {mean} expected {expected} (se {se})"
+        );
         // Same seed, same VPLs: only the clamp differs, so the energy is exactly monotone.
-        assert!(mean >= last * (1.0 - 1e-6), "energy must not decrease with b: {mean} < {last}");
+        assert!(
+            mean >= last * (1.0 - 1e-6),
+            "energy must not decrease with b: {mean} < {last}"
+        );
         last = mean;
     }
 }

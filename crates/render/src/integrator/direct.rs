@@ -26,7 +26,14 @@ pub fn mis_power(pdf_a: f32, pdf_b: f32) -> f32 {
 /// Next-event estimate of reflected direct light at `sp` towards `wo` (local shading frame):
 /// one emitter picked by power, one point on it sampled by solid angle, one shadow ray; weighted
 /// against BSDF sampling. Uses four uniform numbers. Returns zero for delta BSDFs.
-pub fn next_event(scene: &Scene, sp: &SurfacePoint, bsdf: &Bsdf, wo: Vec3, rng: &mut Pcg32, counters: &mut RayCounters) -> Rgb {
+pub fn next_event(
+    scene: &Scene,
+    sp: &SurfacePoint,
+    bsdf: &Bsdf,
+    wo: Vec3,
+    rng: &mut Pcg32,
+    counters: &mut RayCounters,
+) -> Rgb {
     let emitters = &scene.emitters;
     let Some(sel) = &emitters.selection else {
         return Rgb::ZERO;
@@ -63,7 +70,13 @@ pub fn next_event(scene: &Scene, sp: &SurfacePoint, bsdf: &Bsdf, wo: Vec3, rng: 
 /// Radiance emitted by the emitter of shape `shape` at `sp` towards `wo_world`, weighted for a
 /// hit reached by BSDF sampling from `prev_p` with density `prev_bsdf_pdf` (pass `None` when the
 /// hit was reached by a camera ray or a delta lobe, which light sampling cannot produce).
-pub fn emitted(scene: &Scene, shape: u32, sp: &SurfacePoint, wo_world: Vec3, prev: Option<(Vec3, f32)>) -> Rgb {
+pub fn emitted(
+    scene: &Scene,
+    shape: u32,
+    sp: &SurfacePoint,
+    wo_world: Vec3,
+    prev: Option<(Vec3, f32)>,
+) -> Rgb {
     let Some(e) = scene.shape_emitter[shape as usize] else {
         return Rgb::ZERO;
     };
@@ -75,7 +88,10 @@ pub fn emitted(scene: &Scene, shape: u32, sp: &SurfacePoint, wo_world: Vec3, pre
     let weight = match prev {
         None => 1.0,
         Some((prev_p, prev_bsdf_pdf)) => {
-            let sel = emitters.selection.as_ref().map_or(0.0, |d| d.pmf(e as usize));
+            let sel = emitters
+                .selection
+                .as_ref()
+                .map_or(0.0, |d| d.pmf(e as usize));
             let geometry = &scene.shapes[shape as usize].geometry;
             let pdf_light = sel * emitter.sampler.pdf_direction(geometry, prev_p, sp.p, sp.ng);
             mis_power(prev_bsdf_pdf, pdf_light)

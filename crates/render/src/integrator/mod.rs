@@ -45,7 +45,14 @@ impl RayCounters {
 /// Radiance along camera rays.
 pub trait Integrator: Sync {
     /// Estimates the radiance arriving at the camera along `ray` (valid for t in (0, t_max)).
-    fn radiance(&self, scene: &Scene, ray: &Ray, t_max: f32, rng: &mut Pcg32, counters: &mut RayCounters) -> Rgb;
+    fn radiance(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb;
 }
 
 /// Film-level settings of one render.
@@ -119,7 +126,8 @@ pub fn render(
                         let mut s = [0.0f64; 3];
                         let mut s2 = [0.0f64; 3];
                         for sample in s0..s1 {
-                            let mut rng = Pcg32::for_item(settings.seed, pixel as u64, sample as u64);
+                            let mut rng =
+                                Pcg32::for_item(settings.seed, pixel as u64, sample as u64);
                             let u_film = sobol_2d(sample, scramble);
                             let film = filter.sample_film_position(x, y, w, h, u_film);
                             let (ray, t_max) = camera.ray(film);
@@ -163,7 +171,9 @@ pub fn render(
             let mean = [sum[p][0] / n, sum[p][1] / n, sum[p][2] / n];
             image.pixels[p] = Rgb::new(mean[0] as f32, mean[1] as f32, mean[2] as f32);
             if spp_done > 1 {
-                let var = |k: usize| (((sum_sq[p][k] / n) - mean[k] * mean[k]).max(0.0) / (n - 1.0)) as f32;
+                let var = |k: usize| {
+                    (((sum_sq[p][k] / n) - mean[k] * mean[k]).max(0.0) / (n - 1.0)) as f32
+                };
                 image.variance[p] = Rgb::new(var(0), var(1), var(2));
             }
         }

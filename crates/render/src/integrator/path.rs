@@ -41,8 +41,19 @@ impl Default for PathTracer {
 pub const UNBOUNDED_DEPTH_CAP: i32 = 1 << 12;
 
 impl Integrator for PathTracer {
-    fn radiance(&self, scene: &Scene, camera_ray: &Ray, t_max: f32, rng: &mut Pcg32, counters: &mut RayCounters) -> Rgb {
-        let max_depth = if self.max_depth < 0 { UNBOUNDED_DEPTH_CAP } else { self.max_depth };
+    fn radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let max_depth = if self.max_depth < 0 {
+            UNBOUNDED_DEPTH_CAP
+        } else {
+            self.max_depth
+        };
         if max_depth == 0 {
             return Rgb::ZERO;
         }
@@ -82,7 +93,11 @@ impl Integrator for PathTracer {
             }
             throughput *= bs.weight;
             eta_scale *= bs.eta * bs.eta;
-            prev = if bs.is_delta { None } else { Some((sp.p, bs.pdf)) };
+            prev = if bs.is_delta {
+                None
+            } else {
+                Some((sp.p, bs.pdf))
+            };
             ray = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
             ray_t_max = f32::INFINITY;
             depth += 1;

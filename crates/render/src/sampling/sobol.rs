@@ -33,7 +33,10 @@ pub fn sobol_2d(index: u32, scramble: [u32; 2]) -> Vec2 {
     let x = index.reverse_bits() ^ scramble[0];
     let y = sobol_dim1_bits(index) ^ scramble[1];
     // Keep 24 bits so the float is strictly below 1.
-    Vec2::new((x >> 8 << 8) as f32 * TO_UNIT, (y >> 8 << 8) as f32 * TO_UNIT)
+    Vec2::new(
+        (x >> 8 << 8) as f32 * TO_UNIT,
+        (y >> 8 << 8) as f32 * TO_UNIT,
+    )
 }
 
 #[cfg(test)]
@@ -55,7 +58,10 @@ mod tests {
                     let cy = (p.y * ny as f32) as u32;
                     count[(cy * nx + cx) as usize] += 1;
                 }
-                assert!(count.iter().all(|&c| c == 1), "{scramble:?} {nx}x{ny}: {count:?}");
+                assert!(
+                    count.iter().all(|&c| c == 1),
+                    "{scramble:?} {nx}x{ny}: {count:?}"
+                );
             }
         }
     }
