@@ -248,10 +248,12 @@ pub fn run(args: RenderArgs) -> Result<()> {
                 t == 1 || elapsed + mean <= limit
             };
             let mut on_pass = |t: u32, image: &render::film::Image| {
-                if checkpoint > 0 && t % checkpoint == 0 && t < config.passes {
-                    if let Err(e) = image_io::write_image(&output, image) {
-                        eprintln!("warning: checkpoint after pass {t}: {e}");
-                    }
+                if checkpoint > 0
+                    && t.is_multiple_of(checkpoint)
+                    && t < config.passes
+                    && let Err(e) = image_io::write_image(&output, image)
+                {
+                    eprintln!("warning: checkpoint after pass {t}: {e}");
                 }
             };
             render_vpl_passes(

@@ -7,8 +7,6 @@
 //! is instantiated into a [`render::scene::SceneDescription`] ([`plugins`]). Errors and warnings
 //! are single lines starting with `FILE:LINE:COL:` ([`error`]); no input makes the loader panic.
 
-// `!(x > 0.0)` is how input checks here reject NaN along with the out-of-range values.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 #![warn(missing_docs)]
 
 pub mod error;

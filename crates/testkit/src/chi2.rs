@@ -19,9 +19,6 @@
 //! On failure the observed and expected histograms are written as text matrices (one θ row per
 //! line) into `std::env::temp_dir()` and their paths are part of the error message.
 
-// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use crate::quadrature::{angles, integrate_sphere_grid};
 use crate::stats::sidak;
 use statrs::distribution::{ChiSquared, ContinuousCDF};

@@ -10,9 +10,6 @@
 //! in the BVH4 construction of Dammertz, Hanika and Keller, "Shallow Bounding Volume
 //! Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays", EGSR 2008).
 
-// Comparisons are written `!(x > 0.0)` on purpose: they reject NaN as well.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use super::bvh4::{Bvh4, EMPTY, Node4, encode_leaf};
 use glam::{Vec3A, Vec4};
 

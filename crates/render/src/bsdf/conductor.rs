@@ -6,9 +6,6 @@
 //! Fresnel, unpolarised), pdf 1 (the only lobe) and `is_delta`. From below it is black (one-sided,
 //! as in Mitsuba). `eta = 0, k = 1` (Mitsuba's `none` material) is a perfect mirror, F = 1.
 
-// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use super::BsdfSample;
 use super::fresnel::fresnel_conductor_rgb;
 use crate::math::{Rgb, Vec3};

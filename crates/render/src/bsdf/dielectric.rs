@@ -16,9 +16,6 @@
 //! interface (F = 0) never selects a zero-probability lobe. The two differ on a set of measure
 //! zero.
 
-// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use super::fresnel::fresnel_dielectric;
 use super::{BsdfSample, TransportMode};
 use crate::math::{Rgb, Vec3};

@@ -4,9 +4,6 @@
 //! 0; `wi` is drawn cosine-weighted (Malley's method, [`square_to_cosine_hemisphere`]) so the
 //! sample weight f·cos θi / pdf is ρ exactly.
 
-// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use super::BsdfSample;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};

@@ -13,9 +13,6 @@
 //!
 //! Everything is computed in `f64` internally (cheap, and it keeps grazing angles accurate).
 
-// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use crate::math::Rgb;
 
 /// Result of [`fresnel_dielectric`].

@@ -30,9 +30,6 @@
 //! is exact. The BSDF value (and so the image's expectation) is Mitsuba's; only the variance
 //! differs.
 
-// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use crate::math::{Vec2, Vec3};
 use std::f64::consts::PI;
 

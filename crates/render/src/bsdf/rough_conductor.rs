@@ -12,9 +12,6 @@
 //! surface are discarded (`None`), so ∫ pdf ≤ 1. Weights: F·G1(wi, m) for visible normals,
 //! F·G·(wo·m)/(cos θo cos θm) otherwise (times specular_reflectance).
 
-// `!(x > 0.0)` is used on purpose throughout: it also rejects NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use super::BsdfSample;
 use super::MicrofacetDistribution;
 use super::fresnel::fresnel_conductor_rgb;

@@ -8,9 +8,6 @@
 //! point is the first intersection of the sampled direction with the sphere. From inside they
 //! use uniform area sampling.
 
-// Comparisons are written `!(x > 0.0)` on purpose: they reject NaN as well.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use super::{DirectionSample, Hit, PositionSample, ShapeGeometry, Sphere, SurfacePoint};
 use crate::math::{Frame, Vec2, Vec3};
 use crate::sampling::{Distribution1D, warp};

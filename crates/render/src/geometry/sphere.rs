@@ -12,9 +12,6 @@
 //! `(φ/2π, θ/π)`, which is also Mitsuba's uv. [`Sphere::surface_point`] rebuilds the point from
 //! them, which puts it exactly on the sphere (as Mitsuba reprojects sphere hits).
 
-// Comparisons are written `!(x > 0.0)` on purpose: they reject NaN as well.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use super::{Hit, Sphere, SurfacePoint};
 use crate::math::{Frame, Vec2, Vec3};
 use std::f32::consts::PI;

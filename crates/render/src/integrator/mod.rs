@@ -78,6 +78,9 @@ pub struct RenderOutput {
 
 const TILE: u32 = 16;
 
+/// Per-pixel sums of one tile for one pass: (pixel index, Σ L, Σ L²).
+type TileSums = Vec<(usize, [f64; 3], [f64; 3])>;
+
 /// Renders `scene` with `integrator`. `progress(done, total)` is called with sample counts as
 /// tiles finish; setting `cancel` stops after the pass under way, and the output holds the
 /// completed passes.
@@ -112,7 +115,7 @@ pub fn render(
         let s0 = spp_done;
         let s1 = (spp_done + per_pass).min(settings.spp);
         // Each tile returns its pixels' sums for samples [s0, s1).
-        let results: Vec<(Vec<(usize, [f64; 3], [f64; 3])>, RayCounters)> = tiles
+        let results: Vec<(TileSums, RayCounters)> = tiles
             .par_iter()
             .map(|&(tx, ty)| {
                 let mut local = RayCounters::default();
