@@ -49,6 +49,10 @@ pub struct RenderArgs {
     /// Write timings and counters as JSON to this file.
     #[arg(long)]
     stats: Option<PathBuf>,
+    /// Also write the per-pixel variance of the mean as OUT.var.exr (as Mitsuba references
+    /// carry), for block tests against a reference.
+    #[arg(long)]
+    variance: bool,
     /// Do not draw the progress bar.
     #[arg(long)]
     quiet: bool,
@@ -274,6 +278,12 @@ pub fn run(args: RenderArgs) -> Result<()> {
         bail!("interrupted before any sample was completed; nothing written");
     }
     image_io::write_image(&output, &out.image)?;
+    if args.variance {
+        let path = variance_path(&output);
+        let mut var = render::film::Image::new(width, height);
+        var.pixels = out.image.variance.clone();
+        image_io::write_image(&path, &var)?;
+    }
     let samples = width as u64 * height as u64 * out.spp_done as u64;
     let rays = out.counters.rays();
     eprintln!(
@@ -321,6 +331,15 @@ pub fn run(args: RenderArgs) -> Result<()> {
             .with_context(|| format!("{}: writing stats", path.display()))?;
     }
     Ok(())
+}
+
+/// `out.exr` → `out.var.exr`.
+fn variance_path(output: &Path) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    output.with_file_name(format!("{stem}.var.exr"))
 }
 
 fn is_supported(kind: &str) -> bool {

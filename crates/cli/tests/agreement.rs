@@ -1,22 +1,38 @@
 //! Agreement of the path tracer with Mitsuba 3: each scene is rendered at its reference's size
 //! with a fixed seed, and compared over 8×8-pixel blocks with a z-test derived from the measured
-//! variance of both images (significance 0.01, Šidák-corrected over all blocks and channels);
-//! the image means must also agree within 1%.
+//! variance of both images (significance 0.01, Šidák-corrected over all blocks and channels; see
+//! `common::block_test`); the image means must also agree within 1%. Negative controls show the
+//! test rejects a render that is wrong by one bounce or 3% in brightness.
 
 mod common;
 
 use common::*;
+use render::film::Image;
 use render::image_io::read_exr;
 use std::path::Path;
 
-fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
+fn render_and_compare(
+    scene: &Path,
+    reference_dir: &Path,
+    w: u32,
+    h: u32,
+    spp: u32,
+    defines: &[(&str, &str)],
+) -> (BlockReport, Image, Image, Image) {
     let (ws, hs) = (w.to_string(), h.to_string());
-    let desc = load(scene, &[("resx", &ws), ("resy", &hs)]);
+    let mut all = vec![("resx", ws.as_str()), ("resy", hs.as_str())];
+    all.extend_from_slice(defines);
+    let desc = load(scene, &all);
     let ours = render_path(desc, spp, 7);
     let reference = read_exr(&reference_dir.join(format!("ref-{w}x{h}.exr"))).unwrap();
     let ref_var = read_exr(&reference_dir.join(format!("ref-{w}x{h}.var.exr"))).unwrap();
     let r = block_test(&ours, &reference, &ref_var, 8);
     println!("{}: {r:?}", scene.display());
+    (r, ours, reference, ref_var)
+}
+
+fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
+    let (r, ..) = render_and_compare(scene, reference_dir, w, h, spp, &[]);
     assert!(
         r.max_abs_z < r.z_critical,
         "{}: block {:?} differs: |z| = {:.2} > {:.2}",
@@ -27,9 +43,10 @@ fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
     );
     assert!(
         r.mean_rel_diff.abs() < 0.01,
-        "{}: image means differ by {:.3}%",
+        "{}: image means differ by {:.3}% (standard error {:.3}%)",
         scene.display(),
-        100.0 * r.mean_rel_diff
+        100.0 * r.mean_rel_diff,
+        100.0 * r.mean_rel_std_error
     );
 }
 
@@ -46,9 +63,47 @@ fn cornell_box_matches_mitsuba() {
 }
 
 #[test]
+fn cornell_box_three_percent_darker_is_rejected() {
+    let dir = repo_root().join("scenes/cornell-box");
+    let (_, mut ours, reference, ref_var) = render_and_compare(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        128,
+        64,
+        &[],
+    );
+    for p in ours.pixels.iter_mut() {
+        *p *= 0.97;
+    }
+    let r = block_test(&ours, &reference, &ref_var, 8);
+    assert!(
+        r.max_abs_z > r.z_critical,
+        "a 3% darker image passed: {r:?}"
+    );
+}
+
+#[test]
 fn veach_mis_matches_mitsuba() {
     let dir = repo_root().join("scenes/veach-mis");
     check(&dir.join("scene.xml"), &dir.join("reference"), 128, 72, 256);
+}
+
+#[test]
+fn veach_mis_missing_a_bounce_is_rejected() {
+    let dir = repo_root().join("scenes/veach-mis");
+    let (r, ..) = render_and_compare(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        72,
+        64,
+        &[("max_depth", "2")],
+    );
+    assert!(
+        r.max_abs_z > r.z_critical,
+        "max_depth 2 instead of 3 passed: {r:?}"
+    );
 }
 
 #[test]

@@ -81,9 +81,16 @@ pub fn normal_upper_quantile(p: f64) -> f64 {
 }
 
 /// Compares `ours` with `reference` over `block`×`block` pixel blocks: for each block and channel,
-/// z = (mean_ours − mean_ref) / sqrt(var_ours + var_ref), where each block mean's variance is the
-/// sum of its pixels' variances of the mean divided by the pixel count squared (pixels are
-/// independent in our renders; the reference's are nearly so and its variance is small).
+/// z = (mean_ours − mean_ref) / sqrt(var), where a block mean's variance is the sum of its
+/// pixels' variances of the mean (ours plus the reference's) divided by the pixel count squared.
+///
+/// Path-traced noise is heavy-tailed (rare, very bright paths): in a block that happened to draw
+/// none, the sample variance underestimates the true one, and the mean sits below the expectation
+/// — the z-scores skew negative. So the variance used for each block is the larger of its own and
+/// the mean over its 3×3 block neighbourhood: noise is locally stationary away from edges, and a
+/// bright path that landed next door is evidence of the tail this block missed. This is
+/// conservative at edges (where the neighbourhood variance is larger) and leaves a bias that
+/// shifts a block by several of its standard deviations detectable.
 pub fn block_test(ours: &Image, reference: &Image, ref_var: &Image, block: u32) -> BlockReport {
     assert_eq!(
         (ours.width, ours.height),
@@ -95,41 +102,51 @@ pub fn block_test(ours: &Image, reference: &Image, ref_var: &Image, block: u32) 
         ours.pixels.len(),
         "our render must carry its variance"
     );
-    let bx = ours.width / block;
-    let by = ours.height / block;
+    let bx = (ours.width / block) as usize;
+    let by = (ours.height / block) as usize;
+    let n = (block * block) as f64;
+    // Per block and channel: mean difference and variance of that difference.
+    let mut diff = vec![[0.0f64; 3]; bx * by];
+    let mut var = vec![[0.0f64; 3]; bx * by];
+    for j in 0..by {
+        for i in 0..bx {
+            for y in j as u32 * block..(j as u32 + 1) * block {
+                for x in i as u32 * block..(i as u32 + 1) * block {
+                    let p = (y * ours.width + x) as usize;
+                    for c in 0..3 {
+                        diff[j * bx + i][c] +=
+                            (ours.pixels[p][c] as f64 - reference.pixels[p][c] as f64) / n;
+                        var[j * bx + i][c] +=
+                            (ours.variance[p][c] as f64 + ref_var.pixels[p][c] as f64) / (n * n);
+                    }
+                }
+            }
+        }
+    }
     let mut max_abs_z = 0.0f64;
     let mut worst = (0, 0, 0);
     for j in 0..by {
         for i in 0..bx {
-            let mut m = [0.0f64; 3];
-            let mut mr = [0.0f64; 3];
-            let mut v = [0.0f64; 3];
-            let mut vr = [0.0f64; 3];
-            for y in j * block..(j + 1) * block {
-                for x in i * block..(i + 1) * block {
-                    let p = (y * ours.width + x) as usize;
-                    for c in 0..3 {
-                        m[c] += ours.pixels[p][c] as f64;
-                        mr[c] += reference.pixels[p][c] as f64;
-                        v[c] += ours.variance[p][c] as f64;
-                        vr[c] += ref_var.pixels[p][c] as f64;
+            for c in 0..3 {
+                let (mut sum, mut count) = (0.0, 0.0);
+                for jj in j.saturating_sub(1)..(j + 2).min(by) {
+                    for ii in i.saturating_sub(1)..(i + 2).min(bx) {
+                        sum += var[jj * bx + ii][c];
+                        count += 1.0;
                     }
                 }
-            }
-            let n = (block * block) as f64;
-            for c in 0..3 {
-                let var = (v[c] + vr[c]) / (n * n);
-                let diff = (m[c] - mr[c]) / n;
-                let z = if var > 0.0 {
-                    diff / var.sqrt()
-                } else if diff == 0.0 {
+                let v = var[j * bx + i][c].max(sum / count);
+                let d = diff[j * bx + i][c];
+                let z = if v > 0.0 {
+                    d / v.sqrt()
+                } else if d == 0.0 {
                     0.0
                 } else {
                     f64::INFINITY
                 };
                 if z.abs() > max_abs_z {
                     max_abs_z = z.abs();
-                    worst = (i as usize, j as usize, c);
+                    worst = (i, j, c);
                 }
             }
         }
@@ -145,7 +162,7 @@ pub fn block_test(ours: &Image, reference: &Image, ref_var: &Image, block: u32) 
     let tests = (bx * by * 3) as f64;
     let alpha_each = 1.0 - (1.0f64 - 0.01).powf(1.0 / tests);
     BlockReport {
-        blocks: (bx * by) as usize,
+        blocks: bx * by,
         max_abs_z,
         worst,
         z_critical: normal_upper_quantile(alpha_each / 2.0),
