@@ -42,6 +42,14 @@ pub struct CompareArgs {
     /// HDR-FLIP tone mapper: aces, hable, reinhard.
     #[arg(long, default_value = "aces")]
     tone_mapper: String,
+    /// Per-pixel variance of the test image's mean (from `render --variance`): with
+    /// --reference-variance, runs the 8×8 block z-test (significance 0.01, Šidák-corrected) and
+    /// exits with status 2 when a block disagrees beyond the noise.
+    #[arg(long, value_name = "IMAGE.var.exr", requires = "reference_variance")]
+    variance: Option<PathBuf>,
+    /// Per-pixel variance of the reference's mean (Mitsuba references ship `ref-WxH.var.exr`).
+    #[arg(long, value_name = "REF.var.exr", requires = "variance")]
+    reference_variance: Option<PathBuf>,
 }
 
 /// True for 8-bit, display-referred formats (LDR-FLIP applies).
@@ -152,6 +160,18 @@ pub fn run(args: CompareArgs) -> Result<()> {
             );
         }
     }
+    let block = match (&args.variance, &args.reference_variance) {
+        (Some(v), Some(rv)) => {
+            let mut with_var = test.clone();
+            with_var.variance = read(v, "test variance")?.pixels;
+            let ref_var = read(rv, "reference variance")?;
+            Some(
+                metrics::block_test::block_test(&with_var, &reference, &ref_var, 8)
+                    .map_err(|e| anyhow::anyhow!("block test: {e}"))?,
+            )
+        }
+        _ => None,
+    };
     let m = &c.metrics;
     if let Some(name) = &args.metric {
         println!("{}", m.get(name).unwrap_or(f64::NAN));
@@ -163,10 +183,28 @@ pub fn run(args: CompareArgs) -> Result<()> {
                 "reference".into(),
                 args.reference.display().to_string().into(),
             );
+            if let Some(b) = &block {
+                o.insert("block_test".into(), serde_json::to_value(b)?);
+            }
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!("{}", table(m));
+        if let Some(b) = &block {
+            println!(
+                "block test {}: max |z| {:.2} at block {:?} (critical {:.2}, {} blocks × 3 channels); image means differ by {:.3}% ± {:.3}%",
+                if b.passed() { "passed" } else { "FAILED" },
+                b.max_abs_z,
+                (b.worst.0, b.worst.1),
+                b.z_critical,
+                b.blocks,
+                100.0 * b.mean_rel_diff,
+                100.0 * b.mean_rel_std_error
+            );
+        }
+    }
+    if block.as_ref().is_some_and(|b| !b.passed()) {
+        std::process::exit(2);
     }
     Ok(())
 }

@@ -26,7 +26,7 @@ fn render_and_compare(
     let ours = render_path(desc, spp, 7);
     let reference = read_exr(&reference_dir.join(format!("ref-{w}x{h}.exr"))).unwrap();
     let ref_var = read_exr(&reference_dir.join(format!("ref-{w}x{h}.var.exr"))).unwrap();
-    let r = block_test(&ours, &reference, &ref_var, 8);
+    let r = block_test(&ours, &reference, &ref_var, 8).unwrap();
     println!("{}: {r:?}", scene.display());
     (r, ours, reference, ref_var)
 }
@@ -76,7 +76,7 @@ fn cornell_box_three_percent_darker_is_rejected() {
     for p in ours.pixels.iter_mut() {
         *p *= 0.97;
     }
-    let r = block_test(&ours, &reference, &ref_var, 8);
+    let r = block_test(&ours, &reference, &ref_var, 8).unwrap();
     assert!(
         r.max_abs_z > r.z_critical,
         "a 3% darker image passed: {r:?}"

@@ -14,6 +14,7 @@
 
 #![deny(missing_docs)]
 
+pub mod block_test;
 pub mod color;
 pub mod colormap;
 pub mod encode;

@@ -1,0 +1,172 @@
+//! The `manylight` binary as a user runs it: bad scenes give one clear line naming file and line,
+//! exit status 1 and no output file; `--width/--height` agree with `-D resx/resy`; `--stats`
+//! writes the documented fields; `info` summarises a scene.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_manylight"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("manylight-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn cornell() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box/scene.xml")
+}
+
+/// Runs `render` on `xml` written to a file and checks the failure contract.
+fn expect_scene_error(name: &str, xml: &str, expected: &[&str]) {
+    let dir = temp_dir(name);
+    let scene = dir.join("scene.xml");
+    std::fs::write(&scene, xml).unwrap();
+    let out = dir.join("out.exr");
+    let o = bin()
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{name}: status {:?}, stderr: {stderr}",
+        o.status
+    );
+    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{name}: expected one line, got: {stderr}");
+    for e in expected {
+        assert!(lines[0].contains(e), "{name}: '{}' lacks '{e}'", lines[0]);
+    }
+    assert!(!out.exists(), "{name}: an output file was written");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn malformed_xml_is_one_line_with_file_and_line() {
+    expect_scene_error(
+        "malformed",
+        "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    <float name=\"radius\" value=\"1\">\n  </shape>\n</scene>\n",
+        &["scene.xml:", ":4:"],
+    );
+}
+
+#[test]
+fn missing_mesh_file_names_the_file_and_line() {
+    expect_scene_error(
+        "missing",
+        "<scene version=\"3.0.0\">\n  <shape type=\"obj\">\n    <string name=\"filename\" value=\"nowhere.obj\"/>\n  </shape>\n</scene>\n",
+        &["scene.xml:3:", "nowhere.obj"],
+    );
+}
+
+#[test]
+fn unsupported_plugin_is_named_with_its_line() {
+    expect_scene_error(
+        "plugin",
+        "<scene version=\"3.0.0\">\n\n  <emitter type=\"sunsky\"/>\n</scene>\n",
+        &["scene.xml:3:", "sunsky"],
+    );
+}
+
+#[test]
+fn bad_number_is_reported_with_its_line() {
+    expect_scene_error(
+        "number",
+        "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    <float name=\"radius\" value=\"1.5x\"/>\n  </shape>\n</scene>\n",
+        &["scene.xml:3:", "1.5x"],
+    );
+}
+
+#[test]
+fn width_and_height_agree_with_resx_resy_defines() {
+    let dir = temp_dir("size");
+    let a = dir.join("a.exr");
+    let b = dir.join("b.exr");
+    let stats = dir.join("stats.json");
+    let run = |args: &[&str]| {
+        let o = bin().args(args).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let scene = cornell();
+    let s = scene.to_str().unwrap();
+    run(&[
+        "render",
+        s,
+        "-o",
+        a.to_str().unwrap(),
+        "--width",
+        "24",
+        "--height",
+        "16",
+        "--spp",
+        "2",
+        "--quiet",
+        "--stats",
+        stats.to_str().unwrap(),
+    ]);
+    run(&[
+        "render",
+        s,
+        "-o",
+        b.to_str().unwrap(),
+        "-D",
+        "resx=24",
+        "-D",
+        "resy=16",
+        "--spp",
+        "2",
+        "--quiet",
+        "--threads",
+        "1",
+    ]);
+    let ia = render::image_io::read_exr(&a).unwrap();
+    let ib = render::image_io::read_exr(&b).unwrap();
+    assert_eq!((ia.width, ia.height), (24, 16));
+    assert_eq!(
+        ia.pixels, ib.pixels,
+        "same image for --width/--height and -D resx/resy, any thread count"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    for key in [
+        "load_s", "build_s", "render_s", "width", "height", "spp", "rays",
+    ] {
+        assert!(json.get(key).is_some(), "stats lack {key}: {json}");
+    }
+    assert_eq!(json["spp"], 2);
+    assert!(json["rays"].as_u64().unwrap() >= 24 * 16 * 2);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn info_lists_what_was_loaded() {
+    let o = bin()
+        .args(["info", cornell().to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for needle in [
+        "shapes     8",
+        "triangles",
+        "twosided diffuse",
+        "emitters   1",
+        "camera     perspective fov 19.5",
+        "warnings",
+    ] {
+        assert!(
+            text.contains(needle),
+            "info output lacks '{needle}':\n{text}"
+        );
+    }
+}

@@ -1,0 +1,143 @@
+//! The block z-test of a render against a reference with known per-pixel variance, as Mitsuba's
+//! render regression tests do per pixel, here over blocks: it shows a render is unbiased
+//! relative to the reference up to the measured noise.
+
+use render::film::Image;
+
+/// Result of comparing block means of two images.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BlockReport {
+    /// Number of blocks compared.
+    pub blocks: usize,
+    /// Largest |z| over blocks and channels.
+    pub max_abs_z: f64,
+    /// Where it occurred: (block x, block y, channel).
+    pub worst: (usize, usize, usize),
+    /// Two-sided critical |z| for significance 0.01, Šidák-corrected over all block channels.
+    pub z_critical: f64,
+    /// Relative difference of the image means, (ours − reference) / reference.
+    pub mean_rel_diff: f64,
+    /// Standard error of that relative difference, from both images' variances.
+    pub mean_rel_std_error: f64,
+}
+
+/// Upper-tail quantile of the standard normal: the z with P(Z > z) = p.
+pub fn normal_upper_quantile(p: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    Normal::standard().inverse_cdf(1.0 - p)
+}
+
+/// Compares `ours` with `reference` over `block`×`block` pixel blocks: for each block and channel,
+/// z = (mean_ours − mean_ref) / sqrt(var), where a block mean's variance is the sum of its
+/// pixels' variances of the mean (ours plus the reference's) divided by the pixel count squared.
+///
+/// Path-traced noise is heavy-tailed (rare, very bright paths): in a block that happened to draw
+/// none, the sample variance underestimates the true one, and the mean sits below the expectation
+/// — the z-scores skew negative. So the variance used for each block is the larger of its own and
+/// the mean over its 3×3 block neighbourhood: noise is locally stationary away from edges, and a
+/// bright path that landed next door is evidence of the tail this block missed. This is
+/// conservative at edges (where the neighbourhood variance is larger) and leaves a bias that
+/// shifts a block by several of its standard deviations detectable.
+pub fn block_test(
+    ours: &Image,
+    reference: &Image,
+    ref_var: &Image,
+    block: u32,
+) -> Result<BlockReport, String> {
+    if (ours.width, ours.height) != (reference.width, reference.height)
+        || (ref_var.width, ref_var.height) != (reference.width, reference.height)
+    {
+        return Err(format!(
+            "image sizes differ: {}×{}, reference {}×{}, reference variance {}×{}",
+            ours.width,
+            ours.height,
+            reference.width,
+            reference.height,
+            ref_var.width,
+            ref_var.height
+        ));
+    }
+    if ours.variance.len() != ours.pixels.len() {
+        return Err("the test image carries no variance".into());
+    }
+    if block == 0 || ours.width < block || ours.height < block {
+        return Err(format!(
+            "block size {block} does not fit a {}×{} image",
+            ours.width, ours.height
+        ));
+    }
+    let bx = (ours.width / block) as usize;
+    let by = (ours.height / block) as usize;
+    let n = (block * block) as f64;
+    // Per block and channel: mean difference and variance of that difference.
+    let mut diff = vec![[0.0f64; 3]; bx * by];
+    let mut var = vec![[0.0f64; 3]; bx * by];
+    for j in 0..by {
+        for i in 0..bx {
+            for y in j as u32 * block..(j as u32 + 1) * block {
+                for x in i as u32 * block..(i as u32 + 1) * block {
+                    let p = (y * ours.width + x) as usize;
+                    for c in 0..3 {
+                        diff[j * bx + i][c] +=
+                            (ours.pixels[p][c] as f64 - reference.pixels[p][c] as f64) / n;
+                        var[j * bx + i][c] +=
+                            (ours.variance[p][c] as f64 + ref_var.pixels[p][c] as f64) / (n * n);
+                    }
+                }
+            }
+        }
+    }
+    let mut max_abs_z = 0.0f64;
+    let mut worst = (0, 0, 0);
+    for j in 0..by {
+        for i in 0..bx {
+            for c in 0..3 {
+                let (mut sum, mut count) = (0.0, 0.0);
+                for jj in j.saturating_sub(1)..(j + 2).min(by) {
+                    for ii in i.saturating_sub(1)..(i + 2).min(bx) {
+                        sum += var[jj * bx + ii][c];
+                        count += 1.0;
+                    }
+                }
+                let v = var[j * bx + i][c].max(sum / count);
+                let d = diff[j * bx + i][c];
+                let z = if v > 0.0 {
+                    d / v.sqrt()
+                } else if d == 0.0 {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
+                if z.abs() > max_abs_z {
+                    max_abs_z = z.abs();
+                    worst = (i, j, c);
+                }
+            }
+        }
+    }
+    let n_values = (ours.pixels.len() * 3) as f64;
+    let var_sum: f64 = ours
+        .variance
+        .iter()
+        .chain(&ref_var.pixels)
+        .map(|v| (v.x + v.y + v.z) as f64)
+        .sum();
+    let mean_se = var_sum.sqrt() / n_values;
+    let tests = (bx * by * 3) as f64;
+    let alpha_each = 1.0 - (1.0f64 - 0.01).powf(1.0 / tests);
+    Ok(BlockReport {
+        blocks: bx * by,
+        max_abs_z,
+        worst,
+        z_critical: normal_upper_quantile(alpha_each / 2.0),
+        mean_rel_diff: (ours.mean() - reference.mean()) / reference.mean(),
+        mean_rel_std_error: mean_se / reference.mean(),
+    })
+}
+
+impl BlockReport {
+    /// Whether every block agrees within the critical value.
+    pub fn passed(&self) -> bool {
+        self.max_abs_z < self.z_critical
+    }
+}
