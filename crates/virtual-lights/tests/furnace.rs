@@ -163,3 +163,54 @@ fn geometry_clamp_scales_indirect_light_as_predicted_and_is_monotone() {
         last = mean;
     }
 }
+
+/// VPL generation and gathering give bit-identical images on 1 and 2 threads.
+#[test]
+fn vpl_render_is_identical_for_one_and_two_threads() {
+    let scene = furnace(0.5, 1.0);
+    let config = VplRenderConfig {
+        tracer: LightTracer {
+            n_paths: 300,
+            max_bounce: 8,
+        },
+        passes: 2,
+        emission: VplEmission::Full,
+        clamp: ClampMode::Geometry(0.1),
+        progressive: Some(2.0 / 3.0),
+        max_depth: -1,
+        hide_emitters: false,
+    };
+    let settings = RenderSettings {
+        width: 8,
+        height: 8,
+        spp: 1,
+        seed: 99,
+        spp_per_pass: 1,
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            render_vpl_passes(
+                &scene,
+                &config,
+                &settings,
+                &|_, _| {},
+                &AtomicBool::new(false),
+                &mut |_| true,
+                &mut |_, _| {},
+            )
+            .image
+            .pixels
+        })
+    };
+    let one = run(1);
+    let two = run(2);
+    assert!(
+        one.iter()
+            .zip(&two)
+            .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
+    );
+}
