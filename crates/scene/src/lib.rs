@@ -12,11 +12,14 @@
 pub mod error;
 pub mod graph;
 pub mod ir;
+pub mod meshfile;
 pub mod normals;
 pub mod obj;
 pub mod passes;
 pub mod plugins;
+pub mod ply;
 pub mod properties;
+pub mod serialized;
 pub mod transform;
 pub mod xml;
 
