@@ -49,12 +49,12 @@ fn unknown_plugin() {
     check(&e, "test.xml", 4, "unsupported texture plugin 'bitmap'");
     let e = err(&scene("\n<emitter type=\"constant\"/>"));
     check(&e, "test.xml", 3, "unsupported emitter plugin 'constant'");
-    let e = err(&scene("<shape type=\"ply\"/>"));
-    check(&e, "test.xml", 2, "unsupported shape plugin 'ply'");
+    let e = err(&scene("<shape type=\"cylinder\"/>"));
+    check(&e, "test.xml", 2, "unsupported shape plugin 'cylinder'");
     let e = err(&scene(
-        "<sensor type=\"perspective\"><film type=\"ldrfilm\"/></sensor>",
+        "<sensor type=\"perspective\"><film type=\"specfilm\"/></sensor>",
     ));
-    check(&e, "test.xml", 2, "unsupported film plugin 'ldrfilm'");
+    check(&e, "test.xml", 2, "unsupported film plugin 'specfilm'");
     let e = err(&scene("<frobnicate/>"));
     check(&e, "test.xml", 2, "unexpected element <frobnicate>");
 }

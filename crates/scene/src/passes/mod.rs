@@ -1,8 +1,10 @@
 //! The passes that run over the intermediate tree of each file, in Mitsuba's order: parse,
-//! read the version, substitute `$name` parameters, upgrade old vocabulary, expand includes.
-//! Reference resolution runs afterwards on the object graph ([`refs`]).
+//! read the version, substitute `$name` parameters, upgrade old vocabulary, expand includes;
+//! then participating media are dropped ([`media`]). Reference resolution runs afterwards on
+//! the object graph ([`refs`]).
 
 pub mod include;
+pub mod media;
 pub mod refs;
 pub mod substitute;
 pub mod upgrade;
@@ -25,6 +27,8 @@ pub struct Context {
     pub warnings: Vec<String>,
     /// Files being read, outermost first (for include cycles).
     pub include_stack: Vec<PathBuf>,
+    /// Ids of the `<medium>` elements removed so far (references to them are dropped too).
+    pub removed_media: Vec<String>,
 }
 
 /// Reads one scene file's text through all tree passes; returns its `<scene>` element with
@@ -39,7 +43,8 @@ pub fn load_document(text: &str, file: Arc<Path>, ctx: &mut Context) -> Result<E
     }
     let version = upgrade::version(&root)?;
     substitute::run(&mut root, &mut ctx.params)?;
-    upgrade::run(&mut root, version);
+    upgrade::run(&mut root, version, &mut ctx.warnings)?;
     include::run(&mut root, &file, ctx)?;
+    media::run(&mut root, ctx);
     Ok(root)
 }

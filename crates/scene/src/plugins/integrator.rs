@@ -1,6 +1,12 @@
-//! The `<integrator>` element: any plugin name is accepted (the CLI decides what it can run);
-//! `max_depth` (default −1), `rr_depth` (5) and `hide_emitters` (false) are read with Mitsuba's
-//! defaults, and every property is also passed on as (name, value text).
+//! The `<integrator>` element: any plugin name is accepted (the CLI decides what it can run and
+//! warns about the rest, e.g. 0.5's `volpath`, which is then read for its `max_depth` and
+//! rendered by the path tracer); `max_depth` (default −1), `rr_depth` (5) and `hide_emitters`
+//! (false) are read with Mitsuba's defaults, and every property is also passed on as
+//! (name, value text).
+//!
+//! Mitsuba 0.5's `strict_normals` (`strictNormals`: treat light leaks between shading and
+//! geometric normals as absorption) is accepted; `true` gets a warning, because Mitsuba 3 has no
+//! such option and manylight renders as Mitsuba 3 does.
 
 use render::scene::IntegratorDesc;
 
@@ -14,6 +20,13 @@ pub fn build(b: &mut Builder, i: usize) -> Result<IntegratorDesc> {
     let max_depth = p.integer_in("max_depth", -1, (-1, i32::MAX as i64), &o.loc)? as i32;
     let rr_depth = p.integer_in("rr_depth", 5, (1, i32::MAX as i64), &o.loc)? as i32;
     let hide_emitters = p.boolean("hide_emitters", false)?;
+    if p.boolean("strict_normals", false)? {
+        let loc = p.get("strict_normals").map(|q| &q.loc).unwrap_or(&o.loc);
+        b.warn(
+            loc,
+            "strict_normals = true is not supported (Mitsuba 3 has no such option); rendered as Mitsuba 3 does",
+        );
+    }
     if o.plugin.is_empty() {
         return Err(LoadError::new(&o.loc, "the integrator's type is empty"));
     }

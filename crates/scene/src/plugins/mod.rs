@@ -23,13 +23,13 @@ use crate::graph::{Child, Graph, Kind, Object};
 pub fn is_supported(kind: Kind, plugin: &str) -> bool {
     match kind {
         Kind::Scene | Kind::Integrator | Kind::Sampler => true,
-        Kind::Shape => matches!(plugin, "obj" | "rectangle" | "cube" | "disk" | "sphere"),
+        Kind::Shape => shapes::is_supported(plugin),
         Kind::Bsdf => matches!(
             plugin,
             "diffuse" | "twosided" | "conductor" | "roughconductor" | "dielectric"
         ),
         Kind::Sensor => plugin == "perspective",
-        Kind::Film => plugin == "hdrfilm",
+        Kind::Film => sensor::is_supported_film(plugin),
         Kind::Rfilter => matches!(plugin, "box" | "tent" | "gaussian"),
         Kind::Emitter => plugin == "area",
         Kind::Texture | Kind::Medium | Kind::Phase | Kind::Volume => false,

@@ -3,6 +3,23 @@
 //! parameters and defaults: `fov` along `fov_axis` (or a 35 mm `focal_length`, default 50mm,
 //! along the diagonal), `near_clip` 1e-2, `far_clip` 1e4; film 768×576; box radius 0.5, tent
 //! radius 1, gaussian σ 0.5 cut at 4σ; 4 samples per pixel.
+//!
+//! Mitsuba 0.5's `ldrfilm` is read like an `hdrfilm` (`width`, `height`, `rfilter`; the same
+//! defaults in 0.5): its tone-mapping options (`gamma`, `exposure`, `tonemap_method`, `key`,
+//! `burn`, `file_format`, `pixel_format`) are accepted and ignored with one warning, since the
+//! output is linear EXR or sRGB PNG as the output name says. The 0.5 film options `banner` and
+//! `attach_log` are accepted on both films (they do not change the rendered pixels);
+//! `high_quality_edges = true` is accepted with a warning (Mitsuba 3 has no such option).
+//! Samplers other than `independent` (0.5's `sobol`, `ldsampler`, …) are read for their
+//! `sample_count` with a warning: manylight uses its own sample sequence for every sampler.
+
+/// The film plugins [`build`] reads.
+pub const FILMS: &[&str] = &["hdrfilm", "ldrfilm"];
+
+/// Whether `plugin` is a film plugin [`build`] reads.
+pub fn is_supported_film(plugin: &str) -> bool {
+    FILMS.contains(&plugin)
+}
 
 use render::camera::{FovAxis, PerspectiveCamera};
 use render::film::{FilmDesc, ReconstructionFilter};
@@ -125,7 +142,7 @@ pub fn build(b: &mut Builder, i: usize) -> Result<SensorDesc> {
 
 fn build_film(b: &mut Builder, i: usize) -> Result<FilmDesc> {
     let o = b.object(i)?;
-    if o.plugin != "hdrfilm" {
+    if !is_supported_film(&o.plugin) {
         return Err(LoadError::new(
             &o.loc,
             format!("unsupported film plugin '{}'", o.plugin),
@@ -137,6 +154,29 @@ fn build_film(b: &mut Builder, i: usize) -> Result<FilmDesc> {
     // Output options the renderer's writer decides on; accepted as Mitsuba's are.
     for name in ["file_format", "pixel_format", "component_format"] {
         p.string(name)?;
+    }
+    // Mitsuba 0.5 film options that do not change the pixels.
+    p.boolean("banner", false)?;
+    p.boolean("attach_log", false)?;
+    if p.boolean("high_quality_edges", false)? {
+        let loc = p
+            .get("high_quality_edges")
+            .map(|q| &q.loc)
+            .unwrap_or(&o.loc);
+        b.warn(
+            loc,
+            "high_quality_edges is not supported (Mitsuba 3 has no such option); ignored",
+        );
+    }
+    if o.plugin == "ldrfilm" {
+        p.string("tonemap_method")?;
+        for name in ["gamma", "exposure", "key", "burn"] {
+            p.float(name, 0.0)?;
+        }
+        b.warn(
+            &o.loc,
+            "ldrfilm is read as an hdrfilm (size and filter); its tone mapping (gamma, exposure, tonemap_method) is ignored: the output is linear EXR or sRGB PNG, as its file name says",
+        );
     }
     let mut filter = None;
     for (c, ci, co) in b.children(i)? {
@@ -206,7 +246,7 @@ fn build_sampler(b: &mut Builder, i: usize) -> Result<u32> {
         b.warn(
             &o.loc,
             format!(
-                "sampler '{}' is not supported; using 'independent' with its sample_count",
+                "sampler '{}' is read for its sample_count only; manylight uses its own sample sequence",
                 o.plugin
             ),
         );

@@ -1,9 +1,16 @@
-//! Shape plugins: `obj`, `rectangle`, `cube`, `disk` (meshes in world space) and `sphere`
+//! Shape plugins: `obj`, `ply`, `serialized` (mesh files: [`crate::obj`], [`crate::ply`],
+//! [`crate::serialized`]), `rectangle`, `cube`, `disk` (meshes in world space) and `sphere`
 //! (analytic; Mitsuba folds `center`, `radius` and `to_world` into one transform, then reads the
 //! centre and radius back from it, warning when it is not a similarity). All take `to_world`,
 //! `flip_normals`, one nested or referenced BSDF (default: diffuse 0.5) and an optional nested
-//! `area` emitter. Meshes take `face_normals`; OBJ meshes without normals get Mitsuba's
-//! angle-weighted vertex normals, computed after the transform to world space.
+//! `area` emitter. Meshes take `face_normals`; `obj` takes `flip_tex_coords` (default true),
+//! `serialized` takes `shape_index` (default 0). Mesh files without normals get Mitsuba's
+//! angle-weighted vertex normals, computed after the transform to world space; normals read
+//! from a file are normalised after the transform, as Mitsuba does.
+//!
+//! Texture coordinates and tangents: a mesh's uvs are kept per vertex, and the renderer's
+//! shading frame takes its first axis `s` from dp/du (`render::geometry::triangle`), which is
+//! Mitsuba's convention: anisotropic BSDFs' `alpha_u` runs along dp/du.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -15,7 +22,24 @@ use render::scene::ShapeDesc;
 use super::{Builder, emitters};
 use crate::error::{LoadError, Location, Result, warning};
 use crate::graph::{Kind, Object};
-use crate::{normals, obj};
+use crate::meshfile::{self, FilePos, MeshData, MeshFileError};
+use crate::{normals, obj, ply, serialized};
+
+/// The shape plugins this module builds.
+pub const PLUGINS: &[&str] = &[
+    "obj",
+    "ply",
+    "serialized",
+    "rectangle",
+    "cube",
+    "disk",
+    "sphere",
+];
+
+/// Whether `plugin` is a shape plugin this module builds.
+pub fn is_supported(plugin: &str) -> bool {
+    PLUGINS.contains(&plugin)
+}
 
 /// Builds shape object `i`, the `n`-th shape of the scene; `None` for a shape with nothing to
 /// render (an empty mesh, with a warning).
@@ -58,7 +82,7 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
             place(&mut mesh, to_world, flip_normals);
             ShapeGeometry::Mesh(mesh)
         }
-        "obj" => match obj_mesh(b, o, to_world, flip_normals)? {
+        "obj" | "ply" | "serialized" => match file_mesh(b, o, to_world, flip_normals)? {
             Some(mesh) => ShapeGeometry::Mesh(mesh),
             None => {
                 b.finish(i);
@@ -144,7 +168,9 @@ fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
     if second.exists() { second } else { first }
 }
 
-fn obj_mesh(
+/// Reads the mesh file of an `obj`, `ply` or `serialized` shape and places it in world space;
+/// `None` (with a warning) for a mesh without faces.
+fn file_mesh(
     b: &mut Builder,
     o: &Object,
     to_world: DMat4,
@@ -152,9 +178,11 @@ fn obj_mesh(
 ) -> Result<Option<TriangleMesh>> {
     let p = &o.props;
     let face_normals = p.boolean("face_normals", false)?;
-    let flip_tex_coords = p.boolean("flip_tex_coords", true)?;
     let Some(name) = p.string("filename")? else {
-        return Err(LoadError::new(&o.loc, "an obj shape needs a 'filename'"));
+        return Err(LoadError::new(
+            &o.loc,
+            format!("a {} shape needs a 'filename'", o.plugin),
+        ));
     };
     let name_loc = p
         .get("filename")
@@ -162,26 +190,75 @@ fn obj_mesh(
         .unwrap_or(o.loc.clone());
     let scene_loc = b.object(0)?.loc.clone();
     let path = resolve(name, &name_loc, &scene_loc);
-    let bytes = std::fs::read(&path).map_err(|e| {
-        LoadError::new(
-            &name_loc,
-            format!("cannot read mesh file '{}': {e}", path.display()),
-        )
-    })?;
-    let text = String::from_utf8_lossy(&bytes);
     let file: Arc<Path> = Arc::from(path.as_path());
-    let out = obj::parse(&text, flip_tex_coords).map_err(|e| {
-        LoadError::new(&Location::new(&file, e.line, e.col), e.message).with_context(&o.loc)
-    })?;
-    for w in &out.warnings {
-        let loc = Location::new(&file, w.line, w.col);
-        b.warnings.push(warning(
-            &loc,
-            format!("{} (named by the element at {})", w.message, o.loc),
-        ));
-    }
-    let m = out.mesh;
-    if m.indices.is_empty() {
+    let read = || -> Result<Vec<u8>> {
+        std::fs::read(&path).map_err(|e| {
+            LoadError::new(
+                &name_loc,
+                format!("cannot read mesh file '{}': {e}", path.display()),
+            )
+        })
+    };
+    let file_error = |e: MeshFileError| -> LoadError {
+        let loc = match e.pos {
+            FilePos::Text { line, col } => Location::new(&file, line, col),
+            _ => Location::whole_file(&file),
+        };
+        LoadError::new(&loc, e.message_with_offset()).with_context(&o.loc)
+    };
+    let file_warnings = |b: &mut Builder, warnings: &[String]| {
+        for w in warnings {
+            b.warnings.push(warning(
+                &Location::whole_file(&file),
+                format!("{w} (named by the element at {})", o.loc),
+            ));
+        }
+    };
+    let data: MeshData = match o.plugin.as_str() {
+        "obj" => {
+            let flip_tex_coords = p.boolean("flip_tex_coords", true)?;
+            let bytes = read()?;
+            let text = String::from_utf8_lossy(&bytes);
+            let out = obj::parse(&text, flip_tex_coords).map_err(|e| {
+                LoadError::new(&Location::new(&file, e.line, e.col), e.message).with_context(&o.loc)
+            })?;
+            for w in &out.warnings {
+                let loc = Location::new(&file, w.line, w.col);
+                b.warnings.push(warning(
+                    &loc,
+                    format!("{} (named by the element at {})", w.message, o.loc),
+                ));
+            }
+            let m = out.mesh;
+            MeshData {
+                positions: m.positions,
+                normals: m.normals,
+                uvs: m.uvs,
+                indices: m.indices,
+            }
+        }
+        "ply" => {
+            let bytes = read()?;
+            let out = ply::parse(&bytes).map_err(file_error)?;
+            file_warnings(b, &out.warnings);
+            out.mesh
+        }
+        "serialized" => {
+            let index = p.integer_in("shape_index", 0, (0, u32::MAX as i64 - 1), &o.loc)?;
+            let bytes = read()?;
+            let out = serialized::parse(&bytes, index as u32).map_err(file_error)?;
+            file_warnings(b, &out.warnings);
+            out.mesh
+        }
+        other => {
+            return Err(LoadError::new(
+                &o.loc,
+                format!("internal error: '{other}' is not a mesh file shape"),
+            ));
+        }
+    };
+    meshfile::validate(&data, |_| FilePos::File, |_| FilePos::File).map_err(file_error)?;
+    if data.indices.is_empty() {
         b.warn(
             &name_loc,
             format!("mesh '{}' has no faces; shape skipped", path.display()),
@@ -189,13 +266,30 @@ fn obj_mesh(
         return Ok(None);
     }
     let mut mesh = TriangleMesh {
-        positions: m.positions,
-        normals: if face_normals { Vec::new() } else { m.normals },
-        uvs: m.uvs,
-        indices: m.indices,
+        positions: data.positions,
+        normals: if face_normals {
+            Vec::new()
+        } else {
+            // Mitsuba normalises the normals it reads (after the transform, which does it too).
+            data.normals
+                .into_iter()
+                .map(|n| n.normalize_or_zero())
+                .collect()
+        },
+        uvs: data.uvs,
+        indices: data.indices,
         flip_normals: false,
     };
     place(&mut mesh, to_world, flip_normals);
+    if let Some(i) = mesh.positions.iter().position(|q| !q.is_finite()) {
+        return Err(LoadError::new(
+            &o.loc,
+            format!(
+                "to_world maps vertex {i} of '{}' to a non-finite position",
+                path.display()
+            ),
+        ));
+    }
     if mesh.normals.is_empty() && !face_normals {
         let (n, invalid) = normals::vertex_normals(&mesh.positions, &mesh.indices);
         if invalid > 0 {
