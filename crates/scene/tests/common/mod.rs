@@ -47,3 +47,12 @@ pub fn temp_dir(name: &str) -> PathBuf {
 pub fn scene(body: &str) -> String {
     format!("<scene version=\"3.0.0\">\n{body}\n</scene>\n")
 }
+
+/// The warnings of a scene other than the one about a missing sensor (for scenes that hold
+/// only what a test is about).
+pub fn own_warnings(d: &SceneDescription) -> Vec<&String> {
+    d.warnings
+        .iter()
+        .filter(|w| !w.contains("the scene has no sensor"))
+        .collect()
+}
