@@ -87,7 +87,10 @@ fn camera_inside_emitting_diffuse_sphere() {
             .map(|v| (v.x + v.y + v.z) as f64 / 3.0)
             .sum::<f64>()
             / (img.pixels.len() as f64).powi(2);
-        let tol = 5.0 * var.sqrt() + 1e-6;
+        // Here NEE and BSDF sampling are both exact (on a sphere f·cos·L/pdf is constant), so the
+        // variance nearly vanishes; the floor of 1e-4 relative allows for float rounding and for
+        // the odd grazing shadow ray between two nearby points of the sphere.
+        let tol = 5.0 * var.sqrt() + 1e-4 * expected;
         assert!(
             (mean - expected).abs() < tol,
             "max_depth {max_depth}: mean {mean} expected {expected} (5σ = {tol})"
