@@ -2,7 +2,6 @@
 
 use anyhow::Result;
 use clap::Args;
-use render::bsdf::BsdfModel;
 use render::geometry::ShapeGeometry;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -43,17 +42,7 @@ pub fn run(args: InfoArgs) -> Result<()> {
     );
     let mut kinds: BTreeMap<String, usize> = BTreeMap::new();
     for b in &desc.bsdfs {
-        let name = match &b.model {
-            BsdfModel::Diffuse(_) => "diffuse",
-            BsdfModel::Conductor(_) => "conductor",
-            BsdfModel::RoughConductor(_) => "roughconductor",
-            BsdfModel::Dielectric(_) => "dielectric",
-        };
-        let name = if b.two_sided {
-            format!("twosided {name}")
-        } else {
-            name.to_string()
-        };
+        let name = b.describe();
         *kinds.entry(name).or_default() += 1;
     }
     let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{n}× {k}")).collect();

@@ -17,3 +17,4 @@ pub mod integrator;
 pub mod math;
 pub mod sampling;
 pub mod scene;
+pub mod texture;

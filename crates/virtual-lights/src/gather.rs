@@ -4,7 +4,7 @@
 //! geometric normal times the adjoint shading correction |ω_in·n_s| / |ω_in·n_g|.
 
 use crate::vpl::Vpl;
-use render::bsdf::{Bsdf, TransportMode};
+use render::bsdf::{Bsdf, ShadingContext, TransportMode};
 use render::geometry::SurfacePoint;
 use render::math::{Frame, Rgb, Vec3};
 
@@ -52,19 +52,26 @@ pub fn pair_terms(
     if cos_x == 0.0 {
         return None;
     }
-    let f_x = bsdf_x.eval(wo_x, wi_x, TransportMode::Radiance);
+    let f_x = bsdf_x.eval(
+        &ShadingContext::from(x),
+        wo_x,
+        wi_x,
+        TransportMode::Radiance,
+    );
     if f_x == Rgb::ZERO {
         return None;
     }
     let frame_y = Frame::from_normal_tangent(v.normal_shading, v.tangent_shading);
     let out_y = frame_y.to_local(-dir);
     let in_y = frame_y.to_local(v.w_in);
+    let ctx_y = ShadingContext::new(v.uv);
     let f_y = match emission {
-        VplEmission::Full => bsdf_y.eval(out_y, in_y, TransportMode::Importance),
+        VplEmission::Full => bsdf_y.eval(&ctx_y, out_y, in_y, TransportMode::Importance),
         VplEmission::DiffuseOnly => {
-            let same_side = out_y.z * in_y.z > 0.0 && (bsdf_y.two_sided || in_y.z > 0.0);
+            // The diffuse albedo is zero on a one-sided BSDF's black side.
+            let same_side = out_y.z * in_y.z > 0.0;
             if same_side {
-                bsdf_y.diffuse_reflectance() * std::f32::consts::FRAC_1_PI
+                bsdf_y.diffuse_reflectance(&ctx_y, in_y) * std::f32::consts::FRAC_1_PI
             } else {
                 Rgb::ZERO
             }

@@ -9,7 +9,7 @@
 
 use crate::vpl::{Vpl, VplSet};
 use rayon::prelude::*;
-use render::bsdf::TransportMode;
+use render::bsdf::{ShadingContext, TransportMode};
 use render::math::{Rgb, luminance, spawn_ray};
 use render::sampling::Pcg32;
 use render::scene::Scene;
@@ -98,7 +98,13 @@ fn trace_one(scene: &Scene, tracer: &LightTracer, path: u32, rng: &mut Pcg32, ou
         let w_in_local = sp.shading.to_local(w_in);
         let u_lobe = rng.next_f32();
         let u = rng.next_2d();
-        let Some(bs) = bsdf.sample(w_in_local, u_lobe, u, TransportMode::Importance) else {
+        let Some(bs) = bsdf.sample(
+            &ShadingContext::from(&sp),
+            w_in_local,
+            u_lobe,
+            u,
+            TransportMode::Importance,
+        ) else {
             return;
         };
         let w_out = sp.shading.to_world(bs.wi);

@@ -10,7 +10,7 @@
 pub use crate::gather::VplEmission;
 use crate::gather::pair_terms;
 use crate::vpl::VplSet;
-use render::bsdf::TransportMode;
+use render::bsdf::{ShadingContext, TransportMode};
 use render::integrator::direct::{emitted, next_event};
 use render::integrator::path::UNBOUNDED_DEPTH_CAP;
 use render::integrator::{Integrator, RayCounters};
@@ -138,7 +138,13 @@ impl Integrator for VplIntegrator<'_> {
                 }
                 let u_lobe = rng.next_f32();
                 let u = rng.next_2d();
-                let Some(bs) = bsdf.sample(wo, u_lobe, u, TransportMode::Radiance) else {
+                let Some(bs) = bsdf.sample(
+                    &ShadingContext::from(&sp),
+                    wo,
+                    u_lobe,
+                    u,
+                    TransportMode::Radiance,
+                ) else {
                     return radiance;
                 };
                 throughput *= bs.weight;
@@ -152,8 +158,13 @@ impl Integrator for VplIntegrator<'_> {
             radiance += throughput * next_event(scene, &sp, bsdf, wo, rng, counters);
             let u_lobe = rng.next_f32();
             let u = rng.next_2d();
-            if let Some(bs) = bsdf.sample(wo, u_lobe, u, TransportMode::Radiance)
-                && bs.weight != Rgb::ZERO
+            if let Some(bs) = bsdf.sample(
+                &ShadingContext::from(&sp),
+                wo,
+                u_lobe,
+                u,
+                TransportMode::Radiance,
+            ) && bs.weight != Rgb::ZERO
             {
                 let r = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
                 counters.closest += 1;

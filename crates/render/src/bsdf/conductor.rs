@@ -8,7 +8,8 @@
 
 use super::BsdfSample;
 use super::fresnel::fresnel_conductor_rgb;
-use crate::math::{Rgb, Vec3};
+use crate::math::{Rgb, Vec2, Vec3};
+use crate::texture::Texture;
 
 /// Perfectly smooth metal with complex index of refraction η + iκ (per RGB channel).
 #[derive(Clone, Debug)]
@@ -17,20 +18,20 @@ pub struct Conductor {
     pub eta: Rgb,
     /// Imaginary part κ (absorption) of the relative index of refraction.
     pub k: Rgb,
-    /// Factor on the reflectance (1 for physical realism).
-    pub specular_reflectance: Rgb,
+    /// Factor on the reflectance (1 for physical realism; textured).
+    pub specular_reflectance: Texture,
 }
 
 impl Conductor {
     /// The mirror direction with weight F·specular_reflectance; `None` from below the surface.
-    pub fn sample(&self, wo: Vec3) -> Option<BsdfSample> {
+    pub fn sample(&self, uv: Vec2, wo: Vec3) -> Option<BsdfSample> {
         if !(wo.z > 0.0) || !wo.is_finite() {
             return None;
         }
         let f = fresnel_conductor_rgb(wo.z, self.eta, self.k);
         Some(BsdfSample {
             wi: Vec3::new(-wo.x, -wo.y, wo.z),
-            weight: self.specular_reflectance * f,
+            weight: self.specular_reflectance.eval(uv) * f,
             pdf: 1.0,
             is_delta: true,
             eta: 1.0,

@@ -18,17 +18,18 @@
 
 use super::fresnel::fresnel_dielectric;
 use super::{BsdfSample, TransportMode};
-use crate::math::{Rgb, Vec3};
+use crate::math::{Rgb, Vec2, Vec3};
+use crate::texture::Texture;
 
 /// Smooth dielectric boundary; `eta` = interior IOR / exterior IOR.
 #[derive(Clone, Debug)]
 pub struct Dielectric {
     /// Relative index of refraction, interior over exterior.
     pub eta: f32,
-    /// Factor on the reflected lobe (1 for physical realism).
-    pub specular_reflectance: Rgb,
-    /// Factor on the transmitted lobe (1 for physical realism).
-    pub specular_transmittance: Rgb,
+    /// Factor on the reflected lobe (1 for physical realism; textured).
+    pub specular_reflectance: Texture,
+    /// Factor on the transmitted lobe (1 for physical realism; textured).
+    pub specular_transmittance: Texture,
 }
 
 impl Dielectric {
@@ -51,7 +52,13 @@ impl Dielectric {
 
     /// Chooses reflection (probability F) or refraction (1 − F) with `u_lobe`; see the module
     /// documentation for the weights. `None` for a non-finite `wo` or an invalid `eta`.
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, mode: TransportMode) -> Option<BsdfSample> {
+    pub fn sample(
+        &self,
+        uv: Vec2,
+        wo: Vec3,
+        u_lobe: f32,
+        mode: TransportMode,
+    ) -> Option<BsdfSample> {
         if !wo.is_finite() || !(self.eta > 0.0) || !self.eta.is_finite() {
             return None;
         }
@@ -60,7 +67,7 @@ impl Dielectric {
         if u_lobe < r {
             Some(BsdfSample {
                 wi: Vec3::new(-wo.x, -wo.y, wo.z),
-                weight: self.specular_reflectance,
+                weight: self.specular_reflectance.eval(uv),
                 pdf: r,
                 is_delta: true,
                 eta: 1.0,
@@ -77,7 +84,7 @@ impl Dielectric {
             };
             Some(BsdfSample {
                 wi,
-                weight: self.specular_transmittance * scale,
+                weight: self.specular_transmittance.eval(uv) * scale,
                 pdf: t,
                 is_delta: true,
                 eta: fr.eta_it,

@@ -7,20 +7,21 @@
 use super::BsdfSample;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};
+use crate::texture::Texture;
 use std::f32::consts::FRAC_1_PI;
 
 /// Ideal diffuse reflector: f = ρ/π on the upper hemisphere.
 #[derive(Clone, Debug)]
 pub struct Diffuse {
-    /// Albedo ρ per RGB channel.
-    pub reflectance: Rgb,
+    /// Albedo ρ per RGB channel (textured).
+    pub reflectance: Texture,
 }
 
 impl Diffuse {
     /// f(wo, wi) without the cosine: ρ/π when both directions are above the surface.
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+    pub fn eval(&self, uv: Vec2, wo: Vec3, wi: Vec3) -> Rgb {
         if wo.z > 0.0 && wi.z > 0.0 {
-            self.reflectance * FRAC_1_PI
+            self.reflectance.eval(uv) * FRAC_1_PI
         } else {
             Rgb::ZERO
         }
@@ -36,7 +37,7 @@ impl Diffuse {
     }
 
     /// Cosine-weighted `wi`; weight ρ. `None` from below the surface or on a grazing draw.
-    pub fn sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, uv: Vec2, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
         if !(wo.z > 0.0) {
             return None;
         }
@@ -47,7 +48,7 @@ impl Diffuse {
         }
         Some(BsdfSample {
             wi,
-            weight: self.reflectance,
+            weight: self.reflectance.eval(uv),
             pdf,
             is_delta: false,
             eta: 1.0,

@@ -117,6 +117,26 @@ pub fn fresnel_conductor_rgb(cos_theta_i: f32, eta: Rgb, k: Rgb) -> Rgb {
     )
 }
 
+/// Diffuse Fresnel reflectance F_dr(η): the fraction of uniformly diffuse (cosine-weighted)
+/// light reflected by a dielectric boundary of relative index `eta`, by the polynomial fits
+/// Mitsuba 3 uses (`fresnel_diffuse_reflectance` in `fresnel.h`): Egan & Hilgeman (1973),
+/// F_dr ≈ −1.4399η² + 0.7099η + 0.6681 + 0.0636/η for η < 1, and d'Eon & Irving (2011), a quintic
+/// in 1/η (coefficients 0.919317, −3.4793, 6.75335, −7.80989, 4.98554, −1.36881), for η ≥ 1.
+pub fn fresnel_diffuse_reflectance(eta: f32) -> f32 {
+    let eta = eta as f64;
+    if !(eta > 0.0) || !eta.is_finite() {
+        return 1.0;
+    }
+    let r = if eta < 1.0 {
+        -1.4399 * eta * eta + 0.7099 * eta + 0.6681 + 0.0636 / eta
+    } else {
+        let x = 1.0 / eta;
+        let c = [0.919317, -3.4793, 6.75335, -7.80989, 4.98554, -1.36881];
+        c.iter().rev().fold(0.0, |acc, &k| acc * x + k)
+    };
+    r as f32
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -188,6 +208,22 @@ mod tests {
                 let fd = fresnel_dielectric(c, eta).reflectance;
                 assert!((fc - fd).abs() < 1e-5, "eta {eta} cos {c}: {fc} vs {fd}");
             }
+        }
+    }
+
+    #[test]
+    fn diffuse_fresnel_reflectance_matches_the_hemispherical_integral() {
+        // F_dr(η) = 2 ∫₀¹ F(μ, η) μ dμ (light arriving from the side with index 1 onto η).
+        for eta in [0.5f32, 1.0 / 1.5, 1.33, 1.5, 2.0] {
+            let n = 20_000;
+            let mut acc = 0.0f64;
+            for i in 0..n {
+                let mu = (i as f64 + 0.5) / n as f64;
+                acc += fresnel_dielectric(mu as f32, eta).reflectance as f64 * mu;
+            }
+            let exact = 2.0 * acc / n as f64;
+            let fit = fresnel_diffuse_reflectance(eta) as f64;
+            assert!((fit - exact).abs() < 0.01, "η {eta}: fit {fit} vs {exact}");
         }
     }
 

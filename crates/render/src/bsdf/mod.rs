@@ -5,33 +5,83 @@
 //! radiance leaves), `wi` towards the light side (where it arrives); both point away from the
 //! surface. `eval` returns the BSDF value f(wo, wi) *without* the cosine; `sample` returns the
 //! weight f·|cos θi| / pdf. Densities are per unit solid angle. Delta lobes (smooth conductor and
-//! dielectric) evaluate to zero and are reached only by sampling.
+//! dielectric, the plastic coating, the pass-through of `mask`) evaluate to zero and are reached
+//! only by sampling.
 //!
-//! `two_sided` mirrors Mitsuba's `twosided` plugin: a query from below the surface is answered
-//! by flipping both directions to the upper side. A one-sided reflective model is black from
-//! below, as in Mitsuba.
+//! Every query takes a [`ShadingContext`] (the surface uv) so that textured parameters
+//! ([`crate::texture`]) are looked up where the surface is hit.
+//!
+//! `two_sided` mirrors Mitsuba's `twosided` plugin with one nested BSDF: a query from below the
+//! surface is answered by flipping both directions to the upper side. A one-sided reflective
+//! model is black from below, as in Mitsuba. `twosided` with two different BSDFs is
+//! [`BsdfModel::TwoSided`].
+//!
+//! Nesting (`mask`, `blendbsdf`, two-sided pairs) holds the nested BSDFs in `Box`es: the model
+//! stays a closed enum dispatched by `match`, the boxes are allocated once when the scene is
+//! built, and a query only follows pointers — no allocation, no arena to thread through every
+//! call, and nested BSDFs are cloned with their parent.
+//!
+//! Mixtures (`mask`, `blendbsdf`) sample one component with its selection probability and report
+//! the density and weight of the whole mixture for non-delta samples (so `sample`, `pdf` and
+//! `eval` stay mutually consistent for MIS); Mitsuba 3 reports the chosen component's own density
+//! and weight instead. Both estimators have the same expectation.
 
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
 pub mod fresnel;
 pub mod microfacet;
+pub mod plastic;
+pub mod quadrature;
 pub mod rough_conductor;
+pub mod rough_dielectric;
+pub mod rough_plastic;
+pub mod thin_dielectric;
+pub mod ward;
 
+use crate::geometry::SurfacePoint;
 use crate::math::{Rgb, Vec2, Vec3};
+use crate::texture::Texture;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use microfacet::MicrofacetDistribution;
+pub use plastic::Plastic;
 pub use rough_conductor::RoughConductor;
+pub use rough_dielectric::RoughDielectric;
+pub use rough_plastic::RoughPlastic;
+pub use thin_dielectric::ThinDielectric;
+pub use ward::Ward;
 
 /// Whether a path carries radiance (camera paths) or importance (light paths). Only refraction
 /// treats them differently (the η² factor of non-symmetric scattering, Veach 1997 §5.2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TransportMode {
+    /// Camera paths.
     Radiance,
+    /// Light paths.
     Importance,
+}
+
+/// Where on the surface a BSDF is queried: what textures need.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ShadingContext {
+    /// Surface texture coordinates (Mitsuba's uv convention).
+    pub uv: Vec2,
+}
+
+impl ShadingContext {
+    /// A context at texture coordinates `uv`.
+    pub fn new(uv: Vec2) -> Self {
+        Self { uv }
+    }
+}
+
+impl From<&SurfacePoint> for ShadingContext {
+    fn from(sp: &SurfacePoint) -> Self {
+        Self { uv: sp.uv }
+    }
 }
 
 /// The result of sampling a BSDF.
@@ -50,24 +100,81 @@ pub struct BsdfSample {
     pub eta: f32,
 }
 
+/// Mitsuba's `mask`: the nested BSDF with probability `opacity`, a pass-through (wi = −wo,
+/// weight 1, a delta lobe) otherwise. Opacity is clamped to [0, 1].
+#[derive(Clone, Debug)]
+pub struct Mask {
+    /// Opacity (scalar texture; a colour texture contributes its luminance, as Mitsuba's `eval_1`).
+    pub opacity: Texture,
+    /// The BSDF where the surface is opaque.
+    pub nested: Box<Bsdf>,
+}
+
+/// Mitsuba's `blendbsdf`: (1 − w)·f₀ + w·f₁ with the weight w from a texture, clamped to [0, 1].
+#[derive(Clone, Debug)]
+pub struct Blend {
+    /// The blend weight w (weight of `b`).
+    pub weight: Texture,
+    /// The BSDF weighted 1 − w (Mitsuba's first nested BSDF).
+    pub a: Box<Bsdf>,
+    /// The BSDF weighted w (the second).
+    pub b: Box<Bsdf>,
+}
+
+/// Mitsuba's `twosided` with a different BSDF on each side.
+#[derive(Clone, Debug)]
+pub struct TwoSided {
+    /// Used when wo is above the surface.
+    pub front: Box<Bsdf>,
+    /// Used, with both directions mirrored to the upper side, when wo is below.
+    pub back: Box<Bsdf>,
+}
+
 /// The scattering model, without the side handling.
 #[derive(Clone, Debug)]
 pub enum BsdfModel {
+    /// `diffuse` (and `roughdiffuse`, mapped to it by the loader).
     Diffuse(Diffuse),
+    /// `conductor`.
     Conductor(Conductor),
+    /// `roughconductor`.
     RoughConductor(RoughConductor),
+    /// `dielectric`.
     Dielectric(Dielectric),
+    /// `thindielectric`.
+    ThinDielectric(ThinDielectric),
+    /// `roughdielectric`.
+    RoughDielectric(RoughDielectric),
+    /// `plastic`.
+    Plastic(Plastic),
+    /// `roughplastic`.
+    RoughPlastic(RoughPlastic),
+    /// Ward's anisotropic model (not a Mitsuba 3 plugin).
+    Ward(Ward),
+    /// `mask`.
+    Mask(Mask),
+    /// `blendbsdf`.
+    Blend(Blend),
+    /// `twosided` with two BSDFs.
+    TwoSided(TwoSided),
 }
 
 /// A BSDF as attached to a shape.
 #[derive(Clone, Debug)]
 pub struct Bsdf {
+    /// The model.
     pub model: BsdfModel,
-    /// Mitsuba's `twosided` wrapper.
+    /// Mitsuba's `twosided` wrapper (one BSDF on both sides).
     pub two_sided: bool,
 }
 
+#[inline]
+fn clamp01(x: f32) -> f32 {
+    if x > 0.0 { x.min(1.0) } else { 0.0 }
+}
+
 impl Bsdf {
+    /// A one-sided BSDF.
     pub fn new(model: BsdfModel) -> Self {
         Self {
             model,
@@ -86,32 +193,71 @@ impl Bsdf {
     }
 
     /// f(wo, wi) without the cosine; zero for delta lobes.
-    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+    pub fn eval(&self, ctx: &ShadingContext, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         let s = self.side(wo);
         let (wo, wi) = (flip_z(wo, s), flip_z(wi, s));
+        let uv = ctx.uv;
         match &self.model {
-            BsdfModel::Diffuse(b) => b.eval(wo, wi),
-            BsdfModel::Conductor(_) => Rgb::ZERO,
-            BsdfModel::RoughConductor(b) => b.eval(wo, wi),
+            BsdfModel::Diffuse(b) => b.eval(uv, wo, wi),
+            BsdfModel::Conductor(_) | BsdfModel::ThinDielectric(_) => Rgb::ZERO,
+            BsdfModel::RoughConductor(b) => b.eval(uv, wo, wi),
             BsdfModel::Dielectric(b) => b.eval(wo, wi, mode),
+            BsdfModel::RoughDielectric(b) => b.eval(uv, wo, wi, mode),
+            BsdfModel::Plastic(b) => b.eval(uv, wo, wi),
+            BsdfModel::RoughPlastic(b) => b.eval(uv, wo, wi),
+            BsdfModel::Ward(b) => b.eval(uv, wo, wi),
+            BsdfModel::Mask(m) => m.nested.eval(ctx, wo, wi, mode) * clamp01(m.opacity.eval_f(uv)),
+            BsdfModel::Blend(bl) => {
+                let w = clamp01(bl.weight.eval_f(uv));
+                bl.a.eval(ctx, wo, wi, mode) * (1.0 - w) + bl.b.eval(ctx, wo, wi, mode) * w
+            }
+            BsdfModel::TwoSided(t) => {
+                if wo.z >= 0.0 {
+                    t.front.eval(ctx, wo, wi, mode)
+                } else {
+                    t.back.eval(ctx, flip_z(wo, -1.0), flip_z(wi, -1.0), mode)
+                }
+            }
         }
     }
 
     /// Solid-angle density with which `sample` produces `wi` (non-delta part only).
-    pub fn pdf_solid_angle(&self, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf_solid_angle(&self, ctx: &ShadingContext, wo: Vec3, wi: Vec3) -> f32 {
         let s = self.side(wo);
         let (wo, wi) = (flip_z(wo, s), flip_z(wi, s));
+        let uv = ctx.uv;
         match &self.model {
             BsdfModel::Diffuse(b) => b.pdf_solid_angle(wo, wi),
-            BsdfModel::Conductor(_) => 0.0,
+            BsdfModel::Conductor(_) | BsdfModel::ThinDielectric(_) => 0.0,
             BsdfModel::RoughConductor(b) => b.pdf_solid_angle(wo, wi),
             BsdfModel::Dielectric(b) => b.pdf_solid_angle(wo, wi),
+            BsdfModel::RoughDielectric(b) => b.pdf_solid_angle(wo, wi),
+            BsdfModel::Plastic(b) => b.pdf_solid_angle(uv, wo, wi),
+            BsdfModel::RoughPlastic(b) => b.pdf_solid_angle(wo, wi),
+            BsdfModel::Ward(b) => b.pdf_solid_angle(uv, wo, wi),
+            BsdfModel::Mask(m) => {
+                m.nested.pdf_solid_angle(ctx, wo, wi) * clamp01(m.opacity.eval_f(uv))
+            }
+            BsdfModel::Blend(bl) => {
+                let w = clamp01(bl.weight.eval_f(uv));
+                bl.a.pdf_solid_angle(ctx, wo, wi) * (1.0 - w)
+                    + bl.b.pdf_solid_angle(ctx, wo, wi) * w
+            }
+            BsdfModel::TwoSided(t) => {
+                if wo.z >= 0.0 {
+                    t.front.pdf_solid_angle(ctx, wo, wi)
+                } else {
+                    t.back
+                        .pdf_solid_angle(ctx, flip_z(wo, -1.0), flip_z(wi, -1.0))
+                }
+            }
         }
     }
 
     /// Samples `wi` given `wo` from uniform numbers (`u_lobe` picks a lobe, `u` the direction).
     pub fn sample(
         &self,
+        ctx: &ShadingContext,
         wo: Vec3,
         u_lobe: f32,
         u: Vec2,
@@ -119,35 +265,155 @@ impl Bsdf {
     ) -> Option<BsdfSample> {
         let s = self.side(wo);
         let wo = flip_z(wo, s);
+        let uv = ctx.uv;
         let mut bs = match &self.model {
-            BsdfModel::Diffuse(b) => b.sample(wo, u),
-            BsdfModel::Conductor(b) => b.sample(wo),
-            BsdfModel::RoughConductor(b) => b.sample(wo, u),
-            BsdfModel::Dielectric(b) => b.sample(wo, u_lobe, mode),
+            BsdfModel::Diffuse(b) => b.sample(uv, wo, u),
+            BsdfModel::Conductor(b) => b.sample(uv, wo),
+            BsdfModel::RoughConductor(b) => b.sample(uv, wo, u),
+            BsdfModel::Dielectric(b) => b.sample(uv, wo, u_lobe, mode),
+            BsdfModel::ThinDielectric(b) => b.sample(uv, wo, u_lobe),
+            BsdfModel::RoughDielectric(b) => b.sample(uv, wo, u_lobe, u, mode),
+            BsdfModel::Plastic(b) => b.sample(uv, wo, u_lobe, u),
+            BsdfModel::RoughPlastic(b) => b.sample(uv, wo, u_lobe, u),
+            BsdfModel::Ward(b) => b.sample(uv, wo, u_lobe, u),
+            BsdfModel::Mask(m) => {
+                let opacity = clamp01(m.opacity.eval_f(uv));
+                if u_lobe < opacity {
+                    let mut bs = m.nested.sample(ctx, wo, u_lobe / opacity, u, mode)?;
+                    bs.pdf *= opacity;
+                    Some(bs)
+                } else {
+                    let pdf = 1.0 - opacity;
+                    if !(pdf > 0.0) || !wo.is_finite() {
+                        return None;
+                    }
+                    Some(BsdfSample {
+                        wi: -wo,
+                        weight: Rgb::ONE,
+                        pdf,
+                        is_delta: true,
+                        eta: 1.0,
+                    })
+                }
+            }
+            BsdfModel::Blend(bl) => {
+                let w = clamp01(bl.weight.eval_f(uv));
+                let (chosen, p, u_rest) = if u_lobe < w {
+                    (&bl.b, w, u_lobe / w)
+                } else {
+                    (&bl.a, 1.0 - w, (u_lobe - w) / (1.0 - w))
+                };
+                let mut bs = chosen.sample(ctx, wo, u_rest.min(ONE_MINUS_EPS), u, mode)?;
+                if bs.is_delta {
+                    bs.pdf *= p;
+                } else {
+                    // The density and value of the whole mixture (both components' smooth parts).
+                    let f = bl.a.eval(ctx, wo, bs.wi, mode) * (1.0 - w)
+                        + bl.b.eval(ctx, wo, bs.wi, mode) * w;
+                    let pdf = bl.a.pdf_solid_angle(ctx, wo, bs.wi) * (1.0 - w)
+                        + bl.b.pdf_solid_angle(ctx, wo, bs.wi) * w;
+                    if !(pdf > 0.0) || !pdf.is_finite() {
+                        return None;
+                    }
+                    bs.pdf = pdf;
+                    bs.weight = f * (bs.wi.z.abs() / pdf);
+                }
+                Some(bs)
+            }
+            BsdfModel::TwoSided(t) => {
+                if wo.z >= 0.0 {
+                    t.front.sample(ctx, wo, u_lobe, u, mode)
+                } else {
+                    let mut bs = t.back.sample(ctx, flip_z(wo, -1.0), u_lobe, u, mode)?;
+                    bs.wi = flip_z(bs.wi, -1.0);
+                    Some(bs)
+                }
+            }
         }?;
         bs.wi = flip_z(bs.wi, s);
         Some(bs)
     }
 
-    /// True when every lobe is a Dirac delta (no point in light sampling or virtual lights here).
-    pub fn is_delta(&self) -> bool {
-        matches!(
-            self.model,
-            BsdfModel::Conductor(_) | BsdfModel::Dielectric(_)
-        )
+    /// The Mitsuba plugin names of the model and its nesting, e.g. `twosided mask(roughplastic)`.
+    pub fn describe(&self) -> String {
+        let inner = match &self.model {
+            BsdfModel::Diffuse(_) => "diffuse".to_string(),
+            BsdfModel::Conductor(_) => "conductor".to_string(),
+            BsdfModel::RoughConductor(_) => "roughconductor".to_string(),
+            BsdfModel::Dielectric(_) => "dielectric".to_string(),
+            BsdfModel::ThinDielectric(_) => "thindielectric".to_string(),
+            BsdfModel::RoughDielectric(_) => "roughdielectric".to_string(),
+            BsdfModel::Plastic(_) => "plastic".to_string(),
+            BsdfModel::RoughPlastic(_) => "roughplastic".to_string(),
+            BsdfModel::Ward(_) => "ward".to_string(),
+            BsdfModel::Mask(m) => format!("mask({})", m.nested.describe()),
+            BsdfModel::Blend(b) => format!("blendbsdf({}, {})", b.a.describe(), b.b.describe()),
+            BsdfModel::TwoSided(t) => {
+                format!("twosided({}, {})", t.front.describe(), t.back.describe())
+            }
+        };
+        if self.two_sided {
+            format!("twosided {inner}")
+        } else {
+            inner
+        }
     }
 
-    /// Diffuse albedo of the model (zero for models without a diffuse lobe); used for the classic
-    /// diffuse-only VPL emission.
-    pub fn diffuse_reflectance(&self) -> Rgb {
+    /// True when every lobe is a Dirac delta (no point in light sampling or virtual lights here).
+    pub fn is_delta(&self) -> bool {
         match &self.model {
-            BsdfModel::Diffuse(b) => b.reflectance,
+            BsdfModel::Conductor(_) | BsdfModel::Dielectric(_) | BsdfModel::ThinDielectric(_) => {
+                true
+            }
+            BsdfModel::Mask(m) => m.nested.is_delta(),
+            BsdfModel::Blend(b) => b.a.is_delta() && b.b.is_delta(),
+            BsdfModel::TwoSided(t) => t.front.is_delta() && t.back.is_delta(),
+            _ => false,
+        }
+    }
+
+    /// Diffuse albedo of the model seen from the side of `w` (local frame; zero for models
+    /// without a diffuse lobe or for a black side); used for the classic diffuse-only VPL
+    /// emission. Plastics report their base layer's reflectance, as Mitsuba's
+    /// `eval_diffuse_reflectance`.
+    pub fn diffuse_reflectance(&self, ctx: &ShadingContext, w: Vec3) -> Rgb {
+        let w = flip_z(w, self.side(w));
+        let uv = ctx.uv;
+        match &self.model {
+            _ if !(w.z > 0.0) && !matches!(self.model, BsdfModel::TwoSided(_)) => Rgb::ZERO,
+            BsdfModel::Diffuse(b) => b.reflectance.eval(uv),
+            BsdfModel::Plastic(b) => b.diffuse_reflectance.eval(uv),
+            BsdfModel::RoughPlastic(b) => b.diffuse_reflectance.eval(uv),
+            BsdfModel::Ward(b) => b.diffuse_reflectance.eval(uv),
+            BsdfModel::Mask(m) => {
+                m.nested.diffuse_reflectance(ctx, w) * clamp01(m.opacity.eval_f(uv))
+            }
+            BsdfModel::Blend(bl) => {
+                let t = clamp01(bl.weight.eval_f(uv));
+                bl.a.diffuse_reflectance(ctx, w) * (1.0 - t) + bl.b.diffuse_reflectance(ctx, w) * t
+            }
+            BsdfModel::TwoSided(t) => {
+                if w.z >= 0.0 {
+                    t.front.diffuse_reflectance(ctx, w)
+                } else {
+                    t.back.diffuse_reflectance(ctx, flip_z(w, -1.0))
+                }
+            }
             _ => Rgb::ZERO,
         }
     }
 }
 
+/// The largest f32 below 1 (keeps rescaled lobe numbers in [0, 1)).
+const ONE_MINUS_EPS: f32 = 1.0 - f32::EPSILON / 2.0;
+
 #[inline]
 fn flip_z(v: Vec3, s: f32) -> Vec3 {
     Vec3::new(v.x, v.y, v.z * s)
+}
+
+/// Mirror reflection about the normal (+z).
+#[inline]
+pub(crate) fn reflect_z(w: Vec3) -> Vec3 {
+    Vec3::new(-w.x, -w.y, w.z)
 }

@@ -17,6 +17,7 @@ use super::MicrofacetDistribution;
 use super::fresnel::fresnel_conductor_rgb;
 use super::microfacet::Microfacet;
 use crate::math::{Rgb, Vec2, Vec3};
+use crate::texture::Texture;
 
 /// Microfacet metal; `alpha_u`, `alpha_v` are the roughnesses along the shading tangent and
 /// bitangent (equal for isotropic).
@@ -32,8 +33,8 @@ pub struct RoughConductor {
     pub eta: Rgb,
     /// Imaginary part κ of the relative index of refraction.
     pub k: Rgb,
-    /// Factor on the reflectance (1 for physical realism).
-    pub specular_reflectance: Rgb,
+    /// Factor on the reflectance (1 for physical realism; textured).
+    pub specular_reflectance: Texture,
     /// Sample visible normals (Mitsuba's `sample_visible`, default true).
     pub sample_visible: bool,
 }
@@ -80,7 +81,7 @@ impl RoughConductor {
     }
 
     /// f(wo, wi) without the cosine (see the module documentation).
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+    pub fn eval(&self, uv: Vec2, wo: Vec3, wi: Vec3) -> Rgb {
         if !(wo.z > 0.0 && wi.z > 0.0) {
             return Rgb::ZERO;
         }
@@ -96,7 +97,7 @@ impl RoughConductor {
         let g = mf.g1_64(o, h) * mf.g1_64(i, h);
         let scalar = d * g / (4.0 * o[2] * i[2]);
         let f = fresnel_conductor_rgb(dot(o, h) as f32, self.eta, self.k);
-        finite_or_zero(self.specular_reflectance * f * scalar as f32)
+        finite_or_zero(self.specular_reflectance.eval(uv) * f * scalar as f32)
     }
 
     /// Solid-angle density with which [`RoughConductor::sample`] produces `wi`.
@@ -118,7 +119,7 @@ impl RoughConductor {
 
     /// Samples a microfacet normal and reflects `wo` about it; `None` from below the surface or
     /// when the reflected direction goes below the surface.
-    pub fn sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, uv: Vec2, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
         if !(wo.z > 0.0) || !wo.is_finite() {
             return None;
         }
@@ -145,7 +146,7 @@ impl RoughConductor {
             g1_i * mf.g1_64(o, m) * om / (o[2] * m[2])
         };
         let f = fresnel_conductor_rgb(om as f32, self.eta, self.k);
-        let weight = self.specular_reflectance * f * scalar as f32;
+        let weight = self.specular_reflectance.eval(uv) * f * scalar as f32;
         let pdf = pdf as f32;
         let wi = Vec3::new(i[0] as f32, i[1] as f32, i[2] as f32);
         if !(pdf > 0.0) || !pdf.is_finite() || !weight.is_finite() || !(wi.z > 0.0) {

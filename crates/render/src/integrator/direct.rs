@@ -3,7 +3,7 @@
 //! heuristic (Veach & Guibas 1995) between the emitter-sampling and BSDF-sampling densities.
 
 use super::RayCounters;
-use crate::bsdf::{Bsdf, TransportMode};
+use crate::bsdf::{Bsdf, ShadingContext, TransportMode};
 use crate::geometry::SurfacePoint;
 use crate::math::{Rgb, Vec3, spawn_segment};
 use crate::sampling::Pcg32;
@@ -53,7 +53,8 @@ pub fn next_event(
         return Rgb::ZERO;
     }
     let wi = sp.shading.to_local(ds.dir);
-    let f = bsdf.eval(wo, wi, TransportMode::Radiance);
+    let ctx = ShadingContext::from(sp);
+    let f = bsdf.eval(&ctx, wo, wi, TransportMode::Radiance);
     if f == Rgb::ZERO {
         return Rgb::ZERO;
     }
@@ -63,7 +64,7 @@ pub fn next_event(
         return Rgb::ZERO;
     }
     let pdf_light = pmf * ds.pdf_solid_angle;
-    let w = mis_power(pdf_light, bsdf.pdf_solid_angle(wo, wi));
+    let w = mis_power(pdf_light, bsdf.pdf_solid_angle(&ctx, wo, wi));
     f * wi.z.abs() * emitter.radiance * (w / pdf_light)
 }
 

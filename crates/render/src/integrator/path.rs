@@ -10,7 +10,7 @@
 
 use super::direct::{emitted, next_event};
 use super::{Integrator, RayCounters};
-use crate::bsdf::TransportMode;
+use crate::bsdf::{ShadingContext, TransportMode};
 use crate::math::{Ray, Rgb, spawn_ray};
 use crate::sampling::Pcg32;
 use crate::scene::Scene;
@@ -85,7 +85,13 @@ impl Integrator for PathTracer {
 
             let u_lobe = rng.next_f32();
             let u = rng.next_2d();
-            let Some(bs) = bsdf.sample(wo, u_lobe, u, TransportMode::Radiance) else {
+            let Some(bs) = bsdf.sample(
+                &ShadingContext::from(&sp),
+                wo,
+                u_lobe,
+                u,
+                TransportMode::Radiance,
+            ) else {
                 break;
             };
             if bs.weight == Rgb::ZERO {

@@ -1,13 +1,25 @@
-//! BSDF plugins: `diffuse`, `twosided`, `conductor`, `roughconductor`, `dielectric`, with
-//! Mitsuba 3's parameter names and defaults.
+//! BSDF plugins with Mitsuba 3's parameter names and defaults: `diffuse`, `twosided` (one BSDF,
+//! or a front and a back BSDF), `conductor`, `roughconductor`, `dielectric`, `thindielectric`,
+//! `roughdielectric`, `plastic`, `roughplastic`, `mask`, `blendbsdf`, `bumpmap` (the nested BSDF;
+//! bump mapping is ignored with a warning), `ward` (Ward 1992; not a Mitsuba 3 plugin:
+//! `alpha_u`, `alpha_v`, `diffuse_reflectance`, `specular_reflectance`) and Mitsuba 0.5's
+//! `roughdiffuse` (mapped to `diffuse` with a warning: Mitsuba 3 has no Oren–Nayar model and the
+//! references were rendered with `diffuse`).
+//!
+//! Colour parameters accept a nested or referenced `<texture>` named after the parameter, as
+//! Mitsuba does ([`super::textures`]); giving both a value and a texture is an error. Any other
+//! child is rejected with its location.
 
 use glam::DVec3;
 use render::bsdf::{
-    Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, MicrofacetDistribution, RoughConductor,
+    Blend, Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, Mask, MicrofacetDistribution, Plastic,
+    RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric, TwoSided, Ward,
 };
+use render::texture::Texture;
 
 use super::Builder;
 use super::materials;
+use super::textures;
 use crate::error::{LoadError, Result};
 use crate::graph::{Kind, Object};
 use crate::properties::{Props, Value};
@@ -15,33 +27,141 @@ use crate::properties::{Props, Value};
 /// The BSDF of shapes that name none: diffuse with reflectance 0.5.
 pub fn default_bsdf() -> Bsdf {
     Bsdf::new(BsdfModel::Diffuse(Diffuse {
-        reflectance: glam::Vec3::splat(0.5),
+        reflectance: Texture::from(glam::Vec3::splat(0.5)),
     }))
+}
+
+/// Which children object `i` may have besides the textures named in `textures`.
+struct Children {
+    /// Nested BSDF object indices, in document order.
+    bsdfs: Vec<usize>,
+}
+
+/// Checks the children of `i`: textures must be named after one of `texture_params`, BSDFs are
+/// allowed only when `max_bsdfs > 0`; anything else is rejected at its location.
+fn children(b: &Builder, i: usize, texture_params: &[&str], max_bsdfs: usize) -> Result<Children> {
+    let o = b.object(i)?;
+    let mut bsdfs = Vec::new();
+    for (c, ci, co) in b.children(i)? {
+        let ok = match co.kind {
+            Kind::Texture => c
+                .name
+                .as_deref()
+                .is_some_and(|n| texture_params.contains(&n)),
+            Kind::Bsdf => {
+                bsdfs.push(ci);
+                bsdfs.len() <= max_bsdfs
+            }
+            _ => false,
+        };
+        if !ok {
+            return Err(b.reject_child(o, c, co));
+        }
+    }
+    Ok(Children { bsdfs })
+}
+
+/// Parameter `name` of object `i` as a texture: the child texture of that name, else the
+/// property (`<rgb>`, `<spectrum>` or `<float>`), else `default`.
+fn texture(b: &mut Builder, i: usize, name: &str, default: DVec3) -> Result<Texture> {
+    let o = b.object(i)?;
+    let child = b
+        .children(i)?
+        .into_iter()
+        .find(|(c, _, co)| co.kind == Kind::Texture && c.name.as_deref() == Some(name));
+    match child {
+        Some((c, ci, _)) => {
+            if let Some(q) = o.props.get(name) {
+                let loc = c.loc(b.graph).unwrap_or(&q.loc).clone();
+                return Err(LoadError::new(
+                    &loc,
+                    format!(
+                        "'{name}' is given both as a value (at {}) and as a texture",
+                        q.loc
+                    ),
+                ));
+            }
+            textures::build(b, ci)
+        }
+        None => Ok(Texture::from(o.props.rgb(name, default)?.as_vec3())),
+    }
 }
 
 /// Builds BSDF object `i`.
 pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
     let o = b.object(i)?;
     let p = &o.props;
-    if o.plugin == "twosided" {
-        return twosided(b, i);
-    }
-    if let Some((c, _, co)) = b.children(i)?.first() {
-        return Err(b.reject_child(o, c, co));
-    }
     let model = match o.plugin.as_str() {
-        "diffuse" => BsdfModel::Diffuse(Diffuse {
-            reflectance: p.rgb("reflectance", DVec3::splat(0.5))?.as_vec3(),
-        }),
+        "twosided" => return twosided(b, i),
+        "mask" => {
+            let ch = children(b, i, &["opacity"], 1)?;
+            let [nested] = ch.bsdfs[..] else {
+                return Err(LoadError::new(&o.loc, "mask needs a nested BSDF"));
+            };
+            let opacity = texture(b, i, "opacity", DVec3::splat(0.5))?;
+            BsdfModel::Mask(Mask {
+                opacity,
+                nested: Box::new(b.bsdf_model(nested)?),
+            })
+        }
+        "blendbsdf" => {
+            let ch = children(b, i, &["weight"], 2)?;
+            let [first, second] = ch.bsdfs[..] else {
+                return Err(LoadError::new(
+                    &o.loc,
+                    "blendbsdf needs exactly two nested BSDFs",
+                ));
+            };
+            let weight = texture(b, i, "weight", DVec3::splat(0.5))?;
+            BsdfModel::Blend(Blend {
+                weight,
+                a: Box::new(b.bsdf_model(first)?),
+                b: Box::new(b.bsdf_model(second)?),
+            })
+        }
+        "bumpmap" => {
+            let o = b.object(i)?;
+            let mut nested = None;
+            for (c, ci, co) in b.children(i)? {
+                match co.kind {
+                    Kind::Bsdf if nested.is_none() => nested = Some(ci),
+                    Kind::Texture => b.finish(ci),
+                    _ => return Err(b.reject_child(o, c, co)),
+                }
+            }
+            let Some(nested) = nested else {
+                return Err(LoadError::new(&o.loc, "bumpmap needs a nested BSDF"));
+            };
+            let _ = o.props.get("scale");
+            b.warn(
+                &o.loc,
+                "bump mapping is not supported; the nested BSDF is used without it",
+            );
+            return b.bsdf_model(nested);
+        }
+        "diffuse" | "roughdiffuse" => {
+            children(b, i, &["reflectance"], 0)?;
+            if o.plugin == "roughdiffuse" {
+                for n in ["alpha", "use_fast_approx", "distribution"] {
+                    let _ = p.get(n);
+                }
+                b.warn(&o.loc, "roughdiffuse (Oren–Nayar) is not supported; using diffuse, as Mitsuba 3 would need");
+            }
+            BsdfModel::Diffuse(Diffuse {
+                reflectance: texture(b, i, "reflectance", DVec3::splat(0.5))?,
+            })
+        }
         "conductor" => {
+            children(b, i, &["specular_reflectance"], 0)?;
             let (eta, k) = conductor_ior(o)?;
             BsdfModel::Conductor(Conductor {
                 eta,
                 k,
-                specular_reflectance: p.rgb("specular_reflectance", DVec3::ONE)?.as_vec3(),
+                specular_reflectance: texture(b, i, "specular_reflectance", DVec3::ONE)?,
             })
         }
         "roughconductor" => {
+            children(b, i, &["specular_reflectance"], 0)?;
             let (eta, k) = conductor_ior(o)?;
             let (alpha_u, alpha_v) = alphas(o)?;
             BsdfModel::RoughConductor(RoughConductor {
@@ -50,23 +170,81 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
                 alpha_v,
                 eta,
                 k,
-                specular_reflectance: p.rgb("specular_reflectance", DVec3::ONE)?.as_vec3(),
+                specular_reflectance: texture(b, i, "specular_reflectance", DVec3::ONE)?,
                 sample_visible: p.boolean("sample_visible", true)?,
             })
         }
-        "dielectric" => {
-            let int_ior = ior(p, "int_ior", "bk7")?;
-            let ext_ior = ior(p, "ext_ior", "air")?;
-            if !(int_ior > 0.0 && ext_ior > 0.0) {
+        "dielectric" | "thindielectric" | "roughdielectric" => {
+            children(b, i, &["specular_reflectance", "specular_transmittance"], 0)?;
+            let eta = ior_ratio(o, "bk7")?;
+            let r = texture(b, i, "specular_reflectance", DVec3::ONE)?;
+            let t = texture(b, i, "specular_transmittance", DVec3::ONE)?;
+            match o.plugin.as_str() {
+                "dielectric" => BsdfModel::Dielectric(Dielectric {
+                    eta,
+                    specular_reflectance: r,
+                    specular_transmittance: t,
+                }),
+                "thindielectric" => BsdfModel::ThinDielectric(ThinDielectric {
+                    eta,
+                    specular_reflectance: r,
+                    specular_transmittance: t,
+                }),
+                _ => {
+                    let (au, av) = alphas(o)?;
+                    BsdfModel::RoughDielectric(RoughDielectric::new(
+                        distribution(p, o)?,
+                        au,
+                        av,
+                        p.boolean("sample_visible", true)?,
+                        eta,
+                        r,
+                        t,
+                    ))
+                }
+            }
+        }
+        "plastic" | "roughplastic" => {
+            children(b, i, &["diffuse_reflectance", "specular_reflectance"], 0)?;
+            let eta = ior_ratio(o, "polypropylene")?;
+            if eta == 1.0 {
                 return Err(LoadError::new(
                     &o.loc,
-                    "the interior and exterior indices of refraction must be positive",
+                    "the interior and exterior indices of refraction must differ",
                 ));
             }
-            BsdfModel::Dielectric(Dielectric {
-                eta: (int_ior / ext_ior) as f32,
-                specular_reflectance: p.rgb("specular_reflectance", DVec3::ONE)?.as_vec3(),
-                specular_transmittance: p.rgb("specular_transmittance", DVec3::ONE)?.as_vec3(),
+            let nonlinear = p.boolean("nonlinear", false)?;
+            let d = texture(b, i, "diffuse_reflectance", DVec3::splat(0.5))?;
+            let s = texture(b, i, "specular_reflectance", DVec3::ONE)?;
+            if o.plugin == "plastic" {
+                BsdfModel::Plastic(Plastic::new(eta, d, s, nonlinear))
+            } else {
+                let (au, av) = alphas(o)?;
+                if au != av {
+                    return Err(LoadError::new(
+                        &o.loc,
+                        "roughplastic does not support anisotropic roughness (as in Mitsuba 3)",
+                    ));
+                }
+                BsdfModel::RoughPlastic(RoughPlastic::new(
+                    distribution(p, o)?,
+                    au,
+                    p.boolean("sample_visible", true)?,
+                    eta,
+                    d,
+                    s,
+                    nonlinear,
+                ))
+            }
+        }
+        "ward" => {
+            children(b, i, &["diffuse_reflectance", "specular_reflectance"], 0)?;
+            let (alpha_u, alpha_v) = alphas(o)?;
+            BsdfModel::Ward(Ward {
+                alpha_u,
+                alpha_v,
+                diffuse_reflectance: texture(b, i, "diffuse_reflectance", DVec3::splat(0.5))?,
+                specular_reflectance: texture(b, i, "specular_reflectance", DVec3::splat(0.2))?,
             })
         }
         other => {
@@ -79,27 +257,24 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
     Ok(Bsdf::new(model))
 }
 
-/// `twosided`: one nested BSDF used on both sides.
+/// `twosided`: one nested BSDF used on both sides, or a front and a back BSDF.
 fn twosided(b: &mut Builder, i: usize) -> Result<Bsdf> {
     let o = b.object(i)?;
-    let mut inner = Vec::new();
-    for (c, ci, co) in b.children(i)? {
-        if co.kind != Kind::Bsdf {
-            return Err(b.reject_child(o, c, co));
-        }
-        inner.push((ci, co));
-    }
-    match inner.as_slice() {
-        [(ci, _)] => {
-            let mut bsdf = b.bsdf_model(*ci)?;
+    let ch = children(b, i, &[], 2)?;
+    match ch.bsdfs[..] {
+        [ci] => {
+            let mut bsdf = b.bsdf_model(ci)?;
+            if bsdf.two_sided {
+                b.warn(&o.loc, "twosided of a twosided BSDF");
+            }
             bsdf.two_sided = true;
             Ok(bsdf)
         }
-        [] => Err(LoadError::new(&o.loc, "twosided needs a nested BSDF")),
-        [_, (_, second), ..] => Err(LoadError::new(
-            &second.loc,
-            "twosided with a different BSDF on each side is not supported",
-        )),
+        [front, back] => Ok(Bsdf::new(BsdfModel::TwoSided(TwoSided {
+            front: Box::new(b.bsdf_model(front)?),
+            back: Box::new(b.bsdf_model(back)?),
+        }))),
+        _ => Err(LoadError::new(&o.loc, "twosided needs a nested BSDF")),
     }
 }
 
@@ -161,10 +336,12 @@ fn alphas(o: &Object) -> Result<(f32, f32)> {
         (a, a)
     };
     if !(u >= 0.0 && v >= 0.0 && u.is_finite() && v.is_finite()) {
-        return Err(LoadError::new(
-            &o.loc,
-            "roughness must be a finite value ≥ 0",
-        ));
+        let loc = p
+            .get("alpha")
+            .or_else(|| p.get("alpha_u"))
+            .map(|q| &q.loc)
+            .unwrap_or(&o.loc);
+        return Err(LoadError::new(loc, "roughness must be a finite value ≥ 0"));
     }
     Ok((u as f32, v as f32))
 }
@@ -181,6 +358,25 @@ fn distribution(p: &Props, o: &Object) -> Result<MicrofacetDistribution> {
             ))
         }
     }
+}
+
+/// int_ior / ext_ior (defaults: `int_default` and air), both positive.
+fn ior_ratio(o: &Object, int_default: &str) -> Result<f32> {
+    let p = &o.props;
+    let int_ior = ior(p, "int_ior", int_default)?;
+    let ext_ior = ior(p, "ext_ior", "air")?;
+    if !(int_ior > 0.0 && ext_ior > 0.0 && int_ior.is_finite() && ext_ior.is_finite()) {
+        let loc = p
+            .get("int_ior")
+            .or_else(|| p.get("ext_ior"))
+            .map(|q| &q.loc)
+            .unwrap_or(&o.loc);
+        return Err(LoadError::new(
+            loc,
+            "the interior and exterior indices of refraction must be positive",
+        ));
+    }
+    Ok((int_ior / ext_ior) as f32)
 }
 
 /// An IOR given as a number or a material name.

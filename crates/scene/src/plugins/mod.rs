@@ -9,6 +9,7 @@ pub mod integrator;
 pub mod materials;
 pub mod sensor;
 pub mod shapes;
+pub mod textures;
 
 use std::collections::{HashMap, HashSet};
 
@@ -26,13 +27,27 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
         Kind::Shape => matches!(plugin, "obj" | "rectangle" | "cube" | "disk" | "sphere"),
         Kind::Bsdf => matches!(
             plugin,
-            "diffuse" | "twosided" | "conductor" | "roughconductor" | "dielectric"
+            "diffuse"
+                | "twosided"
+                | "conductor"
+                | "roughconductor"
+                | "dielectric"
+                | "thindielectric"
+                | "roughdielectric"
+                | "plastic"
+                | "roughplastic"
+                | "roughdiffuse"
+                | "mask"
+                | "blendbsdf"
+                | "bumpmap"
+                | "ward"
         ),
         Kind::Sensor => plugin == "perspective",
         Kind::Film => plugin == "hdrfilm",
         Kind::Rfilter => matches!(plugin, "box" | "tent" | "gaussian"),
         Kind::Emitter => plugin == "area",
-        Kind::Texture | Kind::Medium | Kind::Phase | Kind::Volume => false,
+        Kind::Texture => matches!(plugin, "bitmap" | "checkerboard"),
+        Kind::Medium | Kind::Phase | Kind::Volume => false,
     }
 }
 

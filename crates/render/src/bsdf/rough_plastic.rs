@@ -1,0 +1,249 @@
+//! Rough plastic (Mitsuba `roughplastic`, `src/bsdfs/roughplastic.cpp`): a diffuse base under a
+//! rough dielectric coating (Weidlich & Wilkie 2007, in Mitsuba's simplified form).
+//!
+//! With η = int_ior/ext_ior, a microfacet distribution D (Beckmann or GGX, isotropic α) with
+//! separable Smith G, and h = normalize(wo + wi), for wo and wi above the surface:
+//! * coating: f_s = specular_reflectance · F(wo·h, η) D(h) G(wo, wi, h) / (4 cos θo cos θi)
+//!   (Walter et al. 2007 eq. 20 with dielectric Fresnel);
+//! * base: f_d = ρ' T(cos θo) T(cos θi) / (η² π), with ρ' = ρ / (1 − R_int) or, with `nonlinear`,
+//!   ρ / (1 − ρ R_int);
+//! * T(μ) = 1 − R(μ, η) where R(μ, η) = ∫ f_s cos θi dωi is the albedo of the coating alone
+//!   (specular_reflectance 1) for a direction at cosine μ, and R_int = 2·mean_k R(μ_k, 1/η) μ_k
+//!   is the coating's diffuse reflectance seen from inside. As in Mitsuba, R is tabulated at 64
+//!   cosines μ_k = max(10⁻⁶, k/63) and T is interpolated linearly between them; each R(μ) is a
+//!   tensor-product Gauss–Legendre quadrature (32² nodes for η > 1, 128² for η < 1) of the
+//!   coating's sample weight over the unit square of its normal sampler.
+//! * lobe choice: with s = mean(specular)/(mean(diffuse) + mean(specular)), P(coating) =
+//!   (1 − T(cos θo)) s / ((1 − T(cos θo)) s + T(cos θo)(1 − s)); the coating samples a microfacet
+//!   normal ([`Microfacet`]) and reflects, the base samples cos θi/π, and the density is the
+//!   mixture of both. The sample weight is f·cos θi / pdf of the whole BSDF (as Mitsuba).
+
+use super::BsdfSample;
+use super::fresnel::fresnel_dielectric;
+use super::microfacet::{Microfacet, MicrofacetDistribution};
+use super::quadrature::gauss_legendre;
+use crate::math::{Rgb, Vec2, Vec3};
+use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};
+use crate::texture::Texture;
+use std::f32::consts::FRAC_1_PI;
+
+/// Resolution of the transmittance table (Mitsuba's `MI_ROUGH_TRANSMITTANCE_RES`).
+pub const TRANSMITTANCE_RES: usize = 64;
+
+/// Mitsuba's rough plastic.
+#[derive(Clone, Debug)]
+pub struct RoughPlastic {
+    /// The coating's microfacet distribution (isotropic).
+    pub microfacet: Microfacet,
+    /// Relative index of refraction of the coating, interior over exterior.
+    pub eta: f32,
+    /// Base-layer reflectance ρ (textured).
+    pub diffuse_reflectance: Texture,
+    /// Factor on the coating's reflection (textured).
+    pub specular_reflectance: Texture,
+    /// Mitsuba's `nonlinear`.
+    pub nonlinear: bool,
+    external_transmittance: [f32; TRANSMITTANCE_RES],
+    internal_reflectance: f32,
+    specular_sampling_weight: f32,
+}
+
+#[inline]
+fn d3(v: Vec3) -> [f64; 3] {
+    [v.x as f64, v.y as f64, v.z as f64]
+}
+
+#[inline]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn half_vector(wo: Vec3, wi: Vec3) -> Option<[f64; 3]> {
+    let h = [
+        wo.x as f64 + wi.x as f64,
+        wo.y as f64 + wi.y as f64,
+        wo.z as f64 + wi.z as f64,
+    ];
+    let l = dot(h, h).sqrt();
+    (l > 0.0 && l.is_finite()).then(|| [h[0] / l, h[1] / l, h[2] / l])
+}
+
+/// Albedo ∫ F D G / (4 cos θo) dωi of a rough dielectric interface with relative index `eta`
+/// reflecting light for a direction at cosine `mu` (in the xz plane), by Gauss–Legendre
+/// quadrature of the normal sampler's weight over the unit square.
+pub fn coating_albedo(mf: &Microfacet, mu: f64, eta: f32, nodes: &(Vec<f64>, Vec<f64>)) -> f64 {
+    let o = [(1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu];
+    let (x, w) = nodes;
+    let mut acc = 0.0;
+    for (xa, wa) in x.iter().zip(w) {
+        for (xb, wb) in x.iter().zip(w) {
+            let u = [0.5 * xa + 0.5, 0.5 * xb + 0.5];
+            let Some((m, pdf_m)) = mf.sample_normal64(o, u) else {
+                continue;
+            };
+            let om = dot(o, m);
+            if !(om > 0.0) {
+                continue;
+            }
+            let i = [
+                2.0 * om * m[0] - o[0],
+                2.0 * om * m[1] - o[1],
+                2.0 * om * m[2] - o[2],
+            ];
+            if !(i[2] > 0.0) {
+                continue;
+            }
+            // f cos θi / pdf = F D G (o·m) / (cos θo pdf_m).
+            let f = fresnel_dielectric(om as f32, eta).reflectance as f64;
+            let g = mf.g1_64(o, m) * mf.g1_64(i, m);
+            let v = f * mf.d64(m) * g * om / (o[2] * pdf_m);
+            if v.is_finite() {
+                acc += v * wa * wb;
+            }
+        }
+    }
+    acc * 0.25
+}
+
+impl RoughPlastic {
+    /// A rough plastic; precomputes the transmittance table, R_int and the sampling weight.
+    pub fn new(
+        distribution: MicrofacetDistribution,
+        alpha: f32,
+        sample_visible: bool,
+        eta: f32,
+        diffuse_reflectance: Texture,
+        specular_reflectance: Texture,
+        nonlinear: bool,
+    ) -> Self {
+        let microfacet = Microfacet::new(distribution, alpha, alpha, sample_visible);
+        let nodes_ext = gauss_legendre(if eta > 1.0 { 32 } else { 128 });
+        let nodes_int = gauss_legendre(if 1.0 / eta > 1.0 { 32 } else { 128 });
+        let mut external_transmittance = [0f32; TRANSMITTANCE_RES];
+        let mut internal = 0.0f64;
+        for (k, t) in external_transmittance.iter_mut().enumerate() {
+            let mu = (k as f64 / (TRANSMITTANCE_RES - 1) as f64).max(1e-6);
+            *t = (1.0 - coating_albedo(&microfacet, mu, eta, &nodes_ext)) as f32;
+            internal += coating_albedo(&microfacet, mu, 1.0 / eta, &nodes_int) * mu;
+        }
+        let internal_reflectance = (2.0 * internal / TRANSMITTANCE_RES as f64) as f32;
+        let (d, s) = (diffuse_reflectance.mean(), specular_reflectance.mean());
+        let w = s / (d + s);
+        Self {
+            microfacet,
+            eta,
+            diffuse_reflectance,
+            specular_reflectance,
+            nonlinear,
+            external_transmittance,
+            internal_reflectance,
+            specular_sampling_weight: if w.is_finite() { w } else { 0.5 },
+        }
+    }
+
+    /// T(μ): the coating's transmittance for a direction at cosine `mu` (table, linear).
+    pub fn transmittance(&self, mu: f32) -> f32 {
+        let x = mu.clamp(0.0, 1.0) * (TRANSMITTANCE_RES - 1) as f32;
+        let i = (x as usize).min(TRANSMITTANCE_RES - 2);
+        let t = x - i as f32;
+        let tab = &self.external_transmittance;
+        tab[i] * (1.0 - t) + tab[i + 1] * t
+    }
+
+    /// R_int: the coating's diffuse reflectance seen from inside.
+    pub fn internal_reflectance(&self) -> f32 {
+        self.internal_reflectance
+    }
+
+    fn prob_coating(&self, wo: Vec3) -> f32 {
+        let t = self.transmittance(wo.z);
+        let s = self.specular_sampling_weight;
+        let ps = (1.0 - t) * s;
+        let pd = t * (1.0 - s);
+        if ps + pd > 0.0 { ps / (ps + pd) } else { 0.0 }
+    }
+
+    /// f(wo, wi) without the cosine (coating plus base).
+    pub fn eval(&self, uv: Vec2, wo: Vec3, wi: Vec3) -> Rgb {
+        if !(wo.z > 0.0 && wi.z > 0.0) {
+            return Rgb::ZERO;
+        }
+        let mut value = Rgb::ZERO;
+        if let Some(h) = half_vector(wo, wi) {
+            let (o, i) = (d3(wo), d3(wi));
+            let mf = &self.microfacet;
+            let d = mf.d64(h);
+            if d > 0.0 {
+                let f = fresnel_dielectric(dot(o, h) as f32, self.eta).reflectance as f64;
+                let g = mf.g1_64(o, h) * mf.g1_64(i, h);
+                let s = (f * d * g / (4.0 * o[2] * i[2])) as f32;
+                value += self.specular_reflectance.eval(uv) * s;
+            }
+        }
+        let rho = self.diffuse_reflectance.eval(uv);
+        let denom = if self.nonlinear {
+            Rgb::ONE - rho * self.internal_reflectance
+        } else {
+            Rgb::splat(1.0 - self.internal_reflectance)
+        };
+        let k =
+            self.transmittance(wo.z) * self.transmittance(wi.z) * FRAC_1_PI / (self.eta * self.eta);
+        value += rho / denom * k;
+        if value.is_finite() { value } else { Rgb::ZERO }
+    }
+
+    /// Solid-angle density of [`RoughPlastic::sample`].
+    pub fn pdf_solid_angle(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if !(wo.z > 0.0 && wi.z > 0.0) {
+            return 0.0;
+        }
+        let pc = self.prob_coating(wo);
+        let mut spec = 0.0f64;
+        if let Some(h) = half_vector(wo, wi) {
+            let oh = dot(d3(wo), h);
+            if oh > 0.0 {
+                spec = self.microfacet.pdf_normal64(d3(wo), h) / (4.0 * oh);
+            }
+        }
+        let p = pc as f64 * spec + (1.0 - pc as f64) * cosine_hemisphere_pdf_solid_angle(wi) as f64;
+        if p.is_finite() { p as f32 } else { 0.0 }
+    }
+
+    /// Chooses the coating (reflection about a sampled microfacet normal) or the base
+    /// (cosine-weighted) with `u_lobe`; the weight is that of the whole BSDF.
+    pub fn sample(&self, uv: Vec2, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        if !(wo.z > 0.0) || !wo.is_finite() {
+            return None;
+        }
+        let wi = if u_lobe < self.prob_coating(wo) {
+            let o = d3(wo);
+            let (m, _) = self
+                .microfacet
+                .sample_normal64(o, [u.x as f64, u.y as f64])?;
+            let om = dot(o, m);
+            let i = [
+                2.0 * om * m[0] - o[0],
+                2.0 * om * m[1] - o[1],
+                2.0 * om * m[2] - o[2],
+            ];
+            Vec3::new(i[0] as f32, i[1] as f32, i[2] as f32)
+        } else {
+            square_to_cosine_hemisphere(u)
+        };
+        if !(wi.z > 0.0) {
+            return None;
+        }
+        let pdf = self.pdf_solid_angle(wo, wi);
+        if !(pdf > 0.0) {
+            return None;
+        }
+        let weight = self.eval(uv, wo, wi) * (wi.z / pdf);
+        weight.is_finite().then_some(BsdfSample {
+            wi,
+            weight,
+            pdf,
+            is_delta: false,
+            eta: 1.0,
+        })
+    }
+}

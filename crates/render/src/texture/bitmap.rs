@@ -1,0 +1,212 @@
+//! Decoded bitmap images and their nearest / bilinear lookups with wrap modes (see the module
+//! documentation of [`super`] for the conventions).
+
+use crate::math::{Rgb, Vec2};
+use std::path::Path;
+
+/// How texels are interpolated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilterType {
+    /// The texel containing the lookup point.
+    Nearest,
+    /// Bilinear interpolation of the four nearest texel centres (Mitsuba's default).
+    Bilinear,
+}
+
+/// What a lookup outside [0, 1]² reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WrapMode {
+    /// Tile the image (Mitsuba's default).
+    Repeat,
+    /// Tile with every other copy mirrored.
+    Mirror,
+    /// Repeat the edge texels.
+    Clamp,
+}
+
+/// A linear floating-point image with one (grey) or three (RGB) channels, row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BitmapImage {
+    width: u32,
+    height: u32,
+    channels: u8,
+    data: Vec<f32>,
+    mean: f32,
+}
+
+/// Rec. 709 / sRGB electro-optical transfer function (code value in [0, 1] → linear).
+#[inline]
+fn srgb_to_linear(x: f32) -> f32 {
+    if x <= 0.04045 {
+        x / 12.92
+    } else {
+        ((x + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+#[inline]
+fn wrap(i: i64, n: u32, mode: WrapMode) -> usize {
+    let n = n as i64;
+    let r = match mode {
+        WrapMode::Clamp => i.clamp(0, n - 1),
+        WrapMode::Repeat => i.rem_euclid(n),
+        WrapMode::Mirror => {
+            let m = i.rem_euclid(2 * n);
+            if m >= n { 2 * n - 1 - m } else { m }
+        }
+    };
+    r as usize
+}
+
+impl BitmapImage {
+    /// An image from linear pixel values, `channels` (1 or 3) per pixel, row-major from the top.
+    /// `None` when the sizes disagree, a dimension is zero or a value is not finite.
+    pub fn from_linear(width: u32, height: u32, channels: u8, data: Vec<f32>) -> Option<Self> {
+        if width == 0
+            || height == 0
+            || !(channels == 1 || channels == 3)
+            || data.len() as u64 != width as u64 * height as u64 * channels as u64
+            || data.iter().any(|v| !v.is_finite())
+        {
+            return None;
+        }
+        let n = (width as usize) * (height as usize);
+        let mean = if channels == 1 {
+            data.iter().map(|&v| v as f64).sum::<f64>() / n as f64
+        } else {
+            data.chunks_exact(3)
+                .map(|p| super::luminance(Rgb::new(p[0], p[1], p[2])) as f64)
+                .sum::<f64>()
+                / n as f64
+        };
+        Some(Self {
+            width,
+            height,
+            channels,
+            data,
+            mean: mean as f32,
+        })
+    }
+
+    /// Reads PNG, JPEG, HDR (RGBE) or OpenEXR. 8- and 16-bit data are decoded from sRGB unless
+    /// `raw`; alpha is dropped; grey images keep one channel. The error is a one-line message.
+    pub fn load(path: &Path, raw: bool) -> Result<Self, String> {
+        let is_exr = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        if is_exr {
+            let img = crate::image_io::read_exr(path).map_err(|e| e.to_string())?;
+            let data = img.pixels.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+            return Self::from_linear(img.width, img.height, 3, data)
+                .ok_or_else(|| format!("{}: empty image or non-finite pixels", path.display()));
+        }
+        let img = image::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let (w, h) = (img.width(), img.height());
+        let grey = !img.color().has_color();
+        let float = matches!(
+            img.color(),
+            image::ColorType::Rgb32F | image::ColorType::Rgba32F
+        );
+        let channels: u8 = if grey { 1 } else { 3 };
+        let data: Vec<f32> = if float {
+            img.to_rgb32f().into_raw()
+        } else if img.color().bytes_per_pixel() / img.color().channel_count() > 1 {
+            let decode = |c: u16| {
+                let x = c as f32 / 65535.0;
+                if raw { x } else { srgb_to_linear(x) }
+            };
+            if grey {
+                img.to_luma16().into_raw().into_iter().map(decode).collect()
+            } else {
+                img.to_rgb16().into_raw().into_iter().map(decode).collect()
+            }
+        } else {
+            let mut lut = [0f32; 256];
+            for (i, v) in lut.iter_mut().enumerate() {
+                let x = i as f32 / 255.0;
+                *v = if raw { x } else { srgb_to_linear(x) };
+            }
+            if grey {
+                img.to_luma8()
+                    .into_raw()
+                    .into_iter()
+                    .map(|c| lut[c as usize])
+                    .collect()
+            } else {
+                img.to_rgb8()
+                    .into_raw()
+                    .into_iter()
+                    .map(|c| lut[c as usize])
+                    .collect()
+            }
+        };
+        Self::from_linear(w, h, channels, data)
+            .ok_or_else(|| format!("{}: empty image or non-finite pixels", path.display()))
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// 1 (grey) or 3 (RGB).
+    pub fn channels(&self) -> u8 {
+        self.channels
+    }
+
+    /// Mean luminance (mean value for grey images).
+    pub fn mean(&self) -> f32 {
+        self.mean
+    }
+
+    /// Texel (x, y) (row y from the top), grey replicated to RGB; indices must be in range.
+    #[inline]
+    pub fn texel(&self, x: usize, y: usize) -> Rgb {
+        let i = y * self.width as usize + x;
+        if self.channels == 1 {
+            Rgb::splat(self.data.get(i).copied().unwrap_or(0.0))
+        } else {
+            match self.data.get(3 * i..3 * i + 3) {
+                Some(p) => Rgb::new(p[0], p[1], p[2]),
+                None => Rgb::ZERO,
+            }
+        }
+    }
+
+    /// The filtered value at `uv` (already mapped by `to_uv`).
+    #[inline]
+    pub fn lookup(&self, uv: Vec2, filter: FilterType, wrap_mode: WrapMode) -> Rgb {
+        let uv = if uv.is_finite() { uv } else { Vec2::ZERO };
+        // Keep the integer conversion far from overflow; wrap modes are periodic or clamp, so any
+        // coordinate beyond ±2²⁴ texels is already meaningless in f32.
+        let lim = 1.6e7f32;
+        let px = (uv.x * self.width as f32).clamp(-lim, lim);
+        let py = (uv.y * self.height as f32).clamp(-lim, lim);
+        match filter {
+            FilterType::Nearest => {
+                let x = wrap(px.floor() as i64, self.width, wrap_mode);
+                let y = wrap(py.floor() as i64, self.height, wrap_mode);
+                self.texel(x, y)
+            }
+            FilterType::Bilinear => {
+                let (fx, fy) = (px - 0.5, py - 0.5);
+                let (x0, y0) = (fx.floor(), fy.floor());
+                let (wx, wy) = (fx - x0, fy - y0);
+                let (x0, y0) = (x0 as i64, y0 as i64);
+                let xa = wrap(x0, self.width, wrap_mode);
+                let xb = wrap(x0 + 1, self.width, wrap_mode);
+                let ya = wrap(y0, self.height, wrap_mode);
+                let yb = wrap(y0 + 1, self.height, wrap_mode);
+                let top = self.texel(xa, ya) * (1.0 - wx) + self.texel(xb, ya) * wx;
+                let bottom = self.texel(xa, yb) * (1.0 - wx) + self.texel(xb, yb) * wx;
+                top * (1.0 - wy) + bottom * wy
+            }
+        }
+    }
+}

@@ -1,0 +1,162 @@
+//! Textures: spatially varying BSDF parameters looked up by surface uv, as Mitsuba 3's `bitmap`,
+//! `checkerboard` and constant textures (`src/textures/bitmap.cpp`, `checkerboard.cpp`).
+//!
+//! Conventions, all Mitsuba 3's:
+//! * uv is first mapped by the optional affine `to_uv` transform (the 2×2 linear part and the
+//!   translation of the 4×4 matrix written in the scene, [`UvTransform`]).
+//! * A bitmap of W×H pixels covers uv ∈ [0, 1]²; pixel row 0 is the first row of the file (the top
+//!   of the picture) and is reached at v ≈ 0 — no flip here; mesh loaders flip v as Mitsuba's do.
+//! * Bilinear lookup: continuous pixel coordinate p = uv·(W, H) − ½, the four texels around p
+//!   weighted by the fractional parts (texel centres sit at (i + ½)/W). Nearest: texel ⌊uv·(W, H)⌋.
+//!   The integer texel indices are wrapped (repeat, mirror with period 2W, clamp).
+//! * 8- and 16-bit images are sRGB-decoded to linear unless `raw`; EXR/HDR are linear. RGBA images
+//!   lose their alpha (Mitsuba converts RGBA to RGB); one-channel images stay scalar.
+//! * A scalar lookup ([`Texture::eval_f`]) of a colour texture is its luminance (Mitsuba's
+//!   `eval_1`); [`Texture::mean`] is the mean luminance (used by lobe-sampling weights).
+//! * `checkerboard`: with (u, v) = to_uv(uv), colour0 where (frac(u) > ½) == (frac(v) > ½), else
+//!   colour1.
+//!
+//! Evaluation never allocates and never panics: non-finite uv gives texel (0, 0).
+
+mod bitmap;
+
+pub use bitmap::{BitmapImage, FilterType, WrapMode};
+
+use crate::math::{Rgb, Vec2};
+use std::sync::Arc;
+
+/// Luminance with the Rec. 709 weights Mitsuba 3 uses (`luminance()` in `core/spectrum.h`).
+#[inline]
+pub fn luminance(c: Rgb) -> f32 {
+    0.212671 * c.x + 0.715160 * c.y + 0.072169 * c.z
+}
+
+/// An affine map of texture coordinates: uv' = M·uv + t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UvTransform {
+    /// Rows of the 2×2 linear part followed by the translation: `[[m00, m01, tx], [m10, m11, ty]]`.
+    pub m: [[f32; 3]; 2],
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl UvTransform {
+    /// The identity map.
+    pub const IDENTITY: Self = Self {
+        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    };
+
+    /// Scale then translate: uv' = uv·s + t.
+    pub fn scale_translate(s: Vec2, t: Vec2) -> Self {
+        Self {
+            m: [[s.x, 0.0, t.x], [0.0, s.y, t.y]],
+        }
+    }
+
+    /// Applies the map.
+    #[inline]
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        let [a, b] = self.m;
+        Vec2::new(
+            a[0] * uv.x + a[1] * uv.y + a[2],
+            b[0] * uv.x + b[1] * uv.y + b[2],
+        )
+    }
+}
+
+/// A bitmap texture: a shared image with its lookup settings.
+#[derive(Clone, Debug)]
+pub struct BitmapTexture {
+    /// The decoded, linear image (shared between textures naming the same file).
+    pub image: Arc<BitmapImage>,
+    /// Nearest or bilinear lookups.
+    pub filter: FilterType,
+    /// What happens outside [0, 1]².
+    pub wrap: WrapMode,
+    /// Map applied to uv first.
+    pub to_uv: UvTransform,
+}
+
+/// Mitsuba's `checkerboard` texture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkerboard {
+    /// Colour of the squares where both fractional parts are on the same side of ½ (default 0.4).
+    pub color0: Rgb,
+    /// Colour of the other squares (default 0.2).
+    pub color1: Rgb,
+    /// Map applied to uv first.
+    pub to_uv: UvTransform,
+}
+
+/// A texture: the closed set of what BSDF parameters may be.
+#[derive(Clone, Debug)]
+pub enum Texture {
+    /// The same value everywhere.
+    Constant(Rgb),
+    /// An image.
+    Bitmap(BitmapTexture),
+    /// Two colours in a checker pattern.
+    Checkerboard(Checkerboard),
+}
+
+impl From<Rgb> for Texture {
+    fn from(c: Rgb) -> Self {
+        Texture::Constant(c)
+    }
+}
+
+impl From<f32> for Texture {
+    fn from(v: f32) -> Self {
+        Texture::Constant(Rgb::splat(v))
+    }
+}
+
+impl Texture {
+    /// The colour at `uv`.
+    #[inline]
+    pub fn eval(&self, uv: Vec2) -> Rgb {
+        match self {
+            Texture::Constant(c) => *c,
+            Texture::Bitmap(b) => b.image.lookup(b.to_uv.apply(uv), b.filter, b.wrap),
+            Texture::Checkerboard(c) => {
+                let p = c.to_uv.apply(uv);
+                let fu = p.x - p.x.floor() > 0.5;
+                let fv = p.y - p.y.floor() > 0.5;
+                if fu == fv { c.color0 } else { c.color1 }
+            }
+        }
+    }
+
+    /// The scalar value at `uv` (luminance of a colour; the value of a one-channel image).
+    #[inline]
+    pub fn eval_f(&self, uv: Vec2) -> f32 {
+        match self {
+            Texture::Constant(c) if c.x == c.y && c.y == c.z => c.x,
+            Texture::Bitmap(b) if b.image.channels() == 1 => {
+                b.image.lookup(b.to_uv.apply(uv), b.filter, b.wrap).x
+            }
+            _ => luminance(self.eval(uv)),
+        }
+    }
+
+    /// Mean luminance over the texture's domain (Mitsuba's `Texture::mean`).
+    pub fn mean(&self) -> f32 {
+        match self {
+            Texture::Constant(c) => luminance(*c),
+            Texture::Bitmap(b) => b.image.mean(),
+            Texture::Checkerboard(c) => 0.5 * (luminance(c.color0) + luminance(c.color1)),
+        }
+    }
+
+    /// The value when constant, `None` when it varies over the surface.
+    pub fn as_constant(&self) -> Option<Rgb> {
+        match self {
+            Texture::Constant(c) => Some(*c),
+            _ => None,
+        }
+    }
+}
