@@ -26,7 +26,7 @@ fn furnace(albedo: f32, le: f32, size: u32) -> SceneDescription {
             area_radiance: Some(Rgb::splat(le)),
         }],
         bsdfs: vec![Bsdf::new(BsdfModel::Diffuse(Diffuse {
-            reflectance: Rgb::splat(albedo),
+            reflectance: Rgb::splat(albedo).into(),
         }))],
         camera: PerspectiveCamera {
             world_from_camera: Mat4::IDENTITY,

@@ -14,9 +14,12 @@
 //! the α ≥ 0.05 cases cover.
 
 use render::bsdf::{
-    Bsdf, BsdfModel, Diffuse, MicrofacetDistribution, RoughConductor, TransportMode,
+    Bsdf, BsdfModel, Diffuse, MicrofacetDistribution, RoughConductor, ShadingContext, TransportMode,
 };
 use render::math::{Rgb, Vec2, Vec3};
+
+/// Texture coordinates of every query (the models under test are untextured).
+const C: ShadingContext = ShadingContext { uv: Vec2::ZERO };
 use render::sampling::Pcg32;
 use testkit::chi2::Chi2Test;
 
@@ -41,10 +44,16 @@ fn run_chi2(name: &str, bsdf: Bsdf, theta_deg: f64, seed: u64) {
     test.assert(
         || rng.next_f32() as f64,
         |u_lobe, u| {
-            let s = bsdf.sample(wo, u_lobe as f32, Vec2::new(u[0] as f32, u[1] as f32), mode)?;
+            let s = bsdf.sample(
+                &C,
+                wo,
+                u_lobe as f32,
+                Vec2::new(u[0] as f32, u[1] as f32),
+                mode,
+            )?;
             Some([s.wi.x as f64, s.wi.y as f64, s.wi.z as f64])
         },
-        |w| bsdf.pdf_solid_angle(wo, Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32)) as f64,
+        |w| bsdf.pdf_solid_angle(&C, wo, Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32)) as f64,
     );
 }
 
@@ -55,7 +64,7 @@ fn rough(distribution: MicrofacetDistribution, au: f32, av: f32, visible: bool) 
         alpha_v: av,
         eta: Rgb::new(0.2, 0.9, 1.4),
         k: Rgb::new(3.9, 2.4, 1.6),
-        specular_reflectance: Rgb::ONE,
+        specular_reflectance: Rgb::ONE.into(),
         sample_visible: visible,
     }))
 }
@@ -77,7 +86,7 @@ macro_rules! chi2_tests {
 use MicrofacetDistribution::{Beckmann, Ggx};
 
 chi2_tests! {
-    diffuse: Bsdf::new(BsdfModel::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) }));
+    diffuse: Bsdf::new(BsdfModel::Diffuse(Diffuse { reflectance: Rgb::splat(0.5).into() }));
     beckmann_a001: rough(Beckmann, 0.01, 0.01, true);
     beckmann_a005: rough(Beckmann, 0.05, 0.05, true);
     beckmann_a020: rough(Beckmann, 0.2, 0.2, true);

@@ -6,9 +6,12 @@
 use render::bsdf::fresnel::{fresnel_conductor, fresnel_dielectric};
 use render::bsdf::{
     Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, MicrofacetDistribution, RoughConductor,
-    TransportMode,
+    ShadingContext, TransportMode,
 };
 use render::math::{Rgb, Vec2, Vec3};
+
+/// Texture coordinates of every query (the models under test are untextured).
+const C: ShadingContext = ShadingContext { uv: Vec2::ZERO };
 use render::sampling::Pcg32;
 use testkit::quadrature::integrate_sphere_adaptive;
 use testkit::stats::mean_and_stderr;
@@ -38,7 +41,7 @@ fn rough(
         alpha_v: av,
         eta,
         k,
-        specular_reflectance: Rgb::ONE,
+        specular_reflectance: Rgb::ONE.into(),
         sample_visible: visible,
     }
 }
@@ -48,7 +51,7 @@ fn glossy_models(white: bool) -> Vec<(String, Bsdf)> {
     let mut v = vec![(
         "diffuse".to_string(),
         Bsdf::new(BsdfModel::Diffuse(Diffuse {
-            reflectance: Rgb::new(0.2, 0.5, 0.8),
+            reflectance: Rgb::new(0.2, 0.5, 0.8).into(),
         })),
     )];
     for d in [
@@ -86,7 +89,7 @@ fn sample_weight_and_pdf_agree_with_eval_and_pdf() {
             let wo = wo_at(theta, 1.1);
             let mut rng = Pcg32::new(11, k as u64);
             for _ in 0..2000 {
-                let Some(s) = bsdf.sample(wo, rng.next_f32(), rng.next_2d(), MODE) else {
+                let Some(s) = bsdf.sample(&C, wo, rng.next_f32(), rng.next_2d(), MODE) else {
                     continue;
                 };
                 assert!(!s.is_delta && s.pdf > 0.0 && s.wi.z > 0.0, "{name}");
@@ -95,13 +98,13 @@ fn sample_weight_and_pdf_agree_with_eval_and_pdf() {
                     "{name}: |wi| = {}",
                     s.wi.length()
                 );
-                let pdf = bsdf.pdf_solid_angle(wo, s.wi);
+                let pdf = bsdf.pdf_solid_angle(&C, wo, s.wi);
                 assert!(
                     rel_err(pdf, s.pdf) < 1e-4,
                     "{name} θo={theta}: pdf {pdf} vs sample {}",
                     s.pdf
                 );
-                let f = bsdf.eval(wo, s.wi, MODE);
+                let f = bsdf.eval(&C, wo, s.wi, MODE);
                 let expect = f * s.wi.z.abs() / s.pdf;
                 for c in 0..3 {
                     assert!(
@@ -129,7 +132,7 @@ fn white_furnace(family: &str) {
             let quad = integrate_sphere_adaptive(
                 |w| {
                     let wi = Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32);
-                    (bsdf.eval(wo, wi, MODE).y * wi.z.abs()) as f64
+                    (bsdf.eval(&C, wo, wi, MODE).y * wi.z.abs()) as f64
                 },
                 30,
                 60,
@@ -138,7 +141,7 @@ fn white_furnace(family: &str) {
             let mut rng = Pcg32::new(23, k as u64);
             let n = 40_000;
             let (mean, se) = mean_and_stderr((0..n).map(|_| {
-                bsdf.sample(wo, rng.next_f32(), rng.next_2d(), MODE)
+                bsdf.sample(&C, wo, rng.next_f32(), rng.next_2d(), MODE)
                     .map_or(0.0, |s| s.weight.y as f64)
             }));
             assert!(
@@ -191,7 +194,7 @@ fn glossy_models_are_reciprocal() {
     let pairs: Vec<(Vec3, Vec3)> = (0..2000).map(|_| (upper(), upper())).collect();
     for (name, bsdf) in glossy_models(false) {
         for &(a, b) in &pairs {
-            let (fab, fba) = (bsdf.eval(a, b, MODE), bsdf.eval(b, a, MODE));
+            let (fab, fba) = (bsdf.eval(&C, a, b, MODE), bsdf.eval(&C, b, a, MODE));
             for c in 0..3 {
                 assert!(
                     rel_err(fab[c], fba[c]) < 1e-5 || (fab[c] - fba[c]).abs() < 1e-30,
@@ -205,7 +208,7 @@ fn glossy_models_are_reciprocal() {
 #[test]
 fn diffuse_is_one_sided_unless_wrapped_two_sided() {
     let model = BsdfModel::Diffuse(Diffuse {
-        reflectance: Rgb::splat(0.6),
+        reflectance: Rgb::splat(0.6).into(),
     });
     let one = Bsdf::new(model.clone());
     let two = Bsdf {
@@ -214,7 +217,7 @@ fn diffuse_is_one_sided_unless_wrapped_two_sided() {
     };
     let (wo, wi) = (wo_at(40.0, 0.2), wo_at(70.0, 2.5));
     let flip = |v: Vec3| Vec3::new(v.x, v.y, -v.z);
-    let up = one.eval(wo, wi, MODE);
+    let up = one.eval(&C, wo, wi, MODE);
     assert!(
         (up - Rgb::splat(0.6 / std::f32::consts::PI))
             .abs()
@@ -222,28 +225,28 @@ fn diffuse_is_one_sided_unless_wrapped_two_sided() {
             < 1e-7
     );
     assert_eq!(
-        one.eval(flip(wo), flip(wi), MODE),
+        one.eval(&C, flip(wo), flip(wi), MODE),
         Rgb::ZERO,
         "black from below"
     );
-    assert_eq!(one.pdf_solid_angle(flip(wo), flip(wi)), 0.0);
+    assert_eq!(one.pdf_solid_angle(&C, flip(wo), flip(wi)), 0.0);
     assert!(
-        one.sample(flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE)
+        one.sample(&C, flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE)
             .is_none()
     );
-    assert_eq!(two.eval(flip(wo), flip(wi), MODE), up);
+    assert_eq!(two.eval(&C, flip(wo), flip(wi), MODE), up);
     assert_eq!(
-        two.pdf_solid_angle(flip(wo), flip(wi)),
-        one.pdf_solid_angle(wo, wi)
+        two.pdf_solid_angle(&C, flip(wo), flip(wi)),
+        one.pdf_solid_angle(&C, wo, wi)
     );
     let s = two
-        .sample(flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE)
+        .sample(&C, flip(wo), 0.5, Vec2::new(0.3, 0.7), MODE)
         .unwrap();
-    let s_up = one.sample(wo, 0.5, Vec2::new(0.3, 0.7), MODE).unwrap();
+    let s_up = one.sample(&C, wo, 0.5, Vec2::new(0.3, 0.7), MODE).unwrap();
     assert_eq!(s.wi, flip(s_up.wi), "sampled below, on the viewer's side");
     assert_eq!(s.weight, s_up.weight);
     // Transmission-like pairs (wo above, wi below) stay black either way.
-    assert_eq!(two.eval(wo, flip(wi), MODE), Rgb::ZERO);
+    assert_eq!(two.eval(&C, wo, flip(wi), MODE), Rgb::ZERO);
 }
 
 #[test]
@@ -257,12 +260,15 @@ fn rough_conductor_two_sided_matches_from_below() {
     };
     let flip = |v: Vec3| Vec3::new(v.x, v.y, -v.z);
     let (wo, wi) = (wo_at(30.0, 0.2), wo_at(35.0, 3.0));
-    assert!(one.eval(wo, wi, MODE).max_element() > 0.0);
-    assert_eq!(one.eval(flip(wo), flip(wi), MODE), Rgb::ZERO);
-    assert_eq!(two.eval(flip(wo), flip(wi), MODE), one.eval(wo, wi, MODE));
+    assert!(one.eval(&C, wo, wi, MODE).max_element() > 0.0);
+    assert_eq!(one.eval(&C, flip(wo), flip(wi), MODE), Rgb::ZERO);
     assert_eq!(
-        two.pdf_solid_angle(flip(wo), flip(wi)),
-        one.pdf_solid_angle(wo, wi)
+        two.eval(&C, flip(wo), flip(wi), MODE),
+        one.eval(&C, wo, wi, MODE)
+    );
+    assert_eq!(
+        two.pdf_solid_angle(&C, flip(wo), flip(wi)),
+        one.pdf_solid_angle(&C, wo, wi)
     );
 }
 
@@ -271,31 +277,31 @@ fn smooth_conductor_mirror_and_fresnel() {
     let gold = Conductor {
         eta: Rgb::new(0.143, 0.374, 1.442),
         k: Rgb::new(3.983, 2.385, 1.603),
-        specular_reflectance: Rgb::new(1.0, 0.5, 1.0),
+        specular_reflectance: Rgb::new(1.0, 0.5, 1.0).into(),
     };
     let b = Bsdf::new(BsdfModel::Conductor(gold.clone()));
     let wo = wo_at(50.0, 0.9);
-    let s = b.sample(wo, 0.3, Vec2::new(0.1, 0.2), MODE).unwrap();
+    let s = b.sample(&C, wo, 0.3, Vec2::new(0.1, 0.2), MODE).unwrap();
     assert!(s.is_delta && s.pdf == 1.0 && s.eta == 1.0);
     assert!((s.wi - Vec3::new(-wo.x, -wo.y, wo.z)).length() < 1e-7);
     for c in 0..3 {
-        let f = fresnel_conductor(wo.z, gold.eta[c], gold.k[c]) * gold.specular_reflectance[c];
+        let f = fresnel_conductor(wo.z, gold.eta[c], gold.k[c]) * [1.0, 0.5, 1.0][c];
         assert!((s.weight[c] - f).abs() < 1e-6);
     }
-    assert_eq!(b.eval(wo, s.wi, MODE), Rgb::ZERO);
-    assert_eq!(b.pdf_solid_angle(wo, s.wi), 0.0);
+    assert_eq!(b.eval(&C, wo, s.wi, MODE), Rgb::ZERO);
+    assert_eq!(b.pdf_solid_angle(&C, wo, s.wi), 0.0);
     assert!(
-        b.sample(Vec3::new(wo.x, wo.y, -wo.z), 0.3, Vec2::ZERO, MODE)
+        b.sample(&C, Vec3::new(wo.x, wo.y, -wo.z), 0.3, Vec2::ZERO, MODE)
             .is_none()
     );
     // Mitsuba's `none` material: eta 0, k 1 is a perfect mirror.
     let mirror = Conductor {
         eta: Rgb::ZERO,
         k: Rgb::ONE,
-        specular_reflectance: Rgb::ONE,
+        specular_reflectance: Rgb::ONE.into(),
     };
     for theta in [0.0, 45.0, 89.9] {
-        let s = mirror.sample(wo_at(theta, 0.0)).unwrap();
+        let s = mirror.sample(Vec2::ZERO, wo_at(theta, 0.0)).unwrap();
         assert!((s.weight - Rgb::ONE).abs().max_element() < 1e-6);
     }
 }
@@ -303,8 +309,8 @@ fn smooth_conductor_mirror_and_fresnel() {
 fn glass(eta: f32) -> Dielectric {
     Dielectric {
         eta,
-        specular_reflectance: Rgb::ONE,
-        specular_transmittance: Rgb::ONE,
+        specular_reflectance: Rgb::ONE.into(),
+        specular_transmittance: Rgb::ONE.into(),
     }
 }
 
@@ -326,7 +332,7 @@ fn dielectric_lobe_probabilities_are_fresnel() {
         let mut rng = Pcg32::new(31, k as u64);
         let mut reflected = 0usize;
         for _ in 0..n {
-            let s = d.sample(wo, rng.next_f32(), MODE).unwrap();
+            let s = d.sample(Vec2::ZERO, wo, rng.next_f32(), MODE).unwrap();
             assert!(s.is_delta);
             if s.wi.z * wo.z > 0.0 {
                 reflected += 1;
@@ -357,8 +363,12 @@ fn dielectric_refraction_obeys_snell_and_scales_radiance() {
     ] {
         let f = fresnel_dielectric(wo.z, eta).reflectance;
         // u_lobe just below 1 always refracts when F < 1.
-        let s = d.sample(wo, 0.999_999, TransportMode::Radiance).unwrap();
-        let imp = d.sample(wo, 0.999_999, TransportMode::Importance).unwrap();
+        let s = d
+            .sample(Vec2::ZERO, wo, 0.999_999, TransportMode::Radiance)
+            .unwrap();
+        let imp = d
+            .sample(Vec2::ZERO, wo, 0.999_999, TransportMode::Importance)
+            .unwrap();
         assert!(s.wi.z * wo.z < 0.0, "refracted to the other side");
         assert!((s.wi.length() - 1.0).abs() < 1e-5);
         let (eta_i, eta_t) = if wo.z > 0.0 { (1.0, eta) } else { (eta, 1.0) };
@@ -380,7 +390,9 @@ fn dielectric_refraction_obeys_snell_and_scales_radiance() {
             "no scaling of importance"
         );
         // Importance mode: expected weight over both lobes, F·1 + (1 − F)·1, is 1.
-        let r = d.sample(wo, 0.0, TransportMode::Importance).unwrap();
+        let r = d
+            .sample(Vec2::ZERO, wo, 0.0, TransportMode::Importance)
+            .unwrap();
         assert!((r.pdf * r.weight.x + imp.pdf * imp.weight.x - 1.0).abs() < 1e-6);
         assert!((r.pdf - f).abs() < 1e-7 && r.eta == 1.0);
     }
@@ -394,7 +406,9 @@ fn dielectric_total_internal_reflection() {
     for theta in [critical + 0.5, 60.0, 89.0] {
         let wo = -wo_at(theta, 0.3); // inside
         for u in [0.0, 0.5, 0.999_999] {
-            let s = d.sample(wo, u, TransportMode::Radiance).unwrap();
+            let s = d
+                .sample(Vec2::ZERO, wo, u, TransportMode::Radiance)
+                .unwrap();
             assert_eq!(s.pdf, 1.0);
             assert!((s.wi - Vec3::new(-wo.x, -wo.y, wo.z)).length() < 1e-6);
             assert_eq!(s.weight, Rgb::ONE);
@@ -402,7 +416,7 @@ fn dielectric_total_internal_reflection() {
     }
     // Just inside the critical angle both lobes exist.
     let wo = -wo_at(critical - 0.5, 0.3);
-    assert!(d.sample(wo, 0.999_999, MODE).unwrap().wi.z > 0.0);
+    assert!(d.sample(Vec2::ZERO, wo, 0.999_999, MODE).unwrap().wi.z > 0.0);
 }
 
 #[test]
@@ -413,7 +427,7 @@ fn degenerate_directions_give_no_nan() {
         Bsdf::new(BsdfModel::Conductor(Conductor {
             eta: Rgb::splat(0.2),
             k: Rgb::splat(3.0),
-            specular_reflectance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
         })),
     ));
     models.push((
@@ -445,8 +459,8 @@ fn degenerate_directions_give_no_nan() {
             };
             for &wo in &dirs {
                 for &wi in &dirs {
-                    let f = b.eval(wo, wi, MODE);
-                    let p = b.pdf_solid_angle(wo, wi);
+                    let f = b.eval(&C, wo, wi, MODE);
+                    let p = b.pdf_solid_angle(&C, wo, wi);
                     let finite_input = wo.is_finite() && wi.is_finite();
                     if finite_input {
                         assert!(
@@ -457,7 +471,7 @@ fn degenerate_directions_give_no_nan() {
                 }
                 for &u in &us {
                     for u_lobe in [0.0, 0.5, 0.999_999_9] {
-                        if let Some(s) = b.sample(wo, u_lobe, u, MODE) {
+                        if let Some(s) = b.sample(&C, wo, u_lobe, u, MODE) {
                             assert!(
                                 s.wi.is_finite()
                                     && s.weight.is_finite()

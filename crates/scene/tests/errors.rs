@@ -41,12 +41,12 @@ fn missing_version_and_wrong_root() {
 
 #[test]
 fn unknown_plugin() {
-    let e = err(&scene("  <bsdf type=\"roughplastic\" id=\"a\"/>"));
-    check(&e, "test.xml", 2, "unsupported bsdf plugin 'roughplastic'");
+    let e = err(&scene("  <bsdf type=\"hair\" id=\"a\"/>"));
+    check(&e, "test.xml", 2, "unsupported bsdf plugin 'hair'");
     let e = err(&scene(
-        "<shape type=\"sphere\">\n  <bsdf type=\"diffuse\">\n    <texture type=\"bitmap\" name=\"reflectance\"/>\n  </bsdf>\n</shape>",
+        "<shape type=\"sphere\">\n  <bsdf type=\"diffuse\">\n    <texture type=\"noise\" name=\"reflectance\"/>\n  </bsdf>\n</shape>",
     ));
-    check(&e, "test.xml", 4, "unsupported texture plugin 'bitmap'");
+    check(&e, "test.xml", 4, "unsupported texture plugin 'noise'");
     let e = err(&scene("\n<emitter type=\"constant\"/>"));
     check(&e, "test.xml", 3, "unsupported emitter plugin 'constant'");
     let e = err(&scene("<shape type=\"ply\"/>"));
@@ -186,9 +186,9 @@ fn include_loop_and_missing_include() {
 }
 
 #[test]
-fn twosided_with_two_bsdfs_is_unsupported() {
+fn twosided_with_three_bsdfs_is_an_error() {
     let e = err(&scene(
-        "<bsdf type=\"twosided\">\n<bsdf type=\"diffuse\"/>\n<bsdf type=\"diffuse\"/>\n</bsdf>",
+        "<bsdf type=\"twosided\">\n<bsdf type=\"diffuse\"/>\n<bsdf type=\"diffuse\"/>\n<bsdf type=\"plastic\"/>\n</bsdf>",
     ));
-    check(&e, "test.xml", 4, "not supported");
+    check(&e, "test.xml", 5, "cannot contain");
 }

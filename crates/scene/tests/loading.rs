@@ -162,7 +162,7 @@ fn spheres_bsdfs_and_emitters() {
     let BsdfModel::Diffuse(diffuse) = &d.bsdfs[d.shapes[1].bsdf].model else {
         panic!()
     };
-    assert_eq!(diffuse.reflectance, Vec3::splat(0.5));
+    assert_eq!(diffuse.reflectance.as_constant(), Some(Vec3::splat(0.5)));
     let BsdfModel::RoughConductor(r) = &d.bsdfs[d.shapes[0].bsdf].model else {
         panic!()
     };

@@ -32,7 +32,7 @@ fn furnace(albedo: f32, le: f32) -> Scene {
             area_radiance: Some(Rgb::splat(le)),
         }],
         bsdfs: vec![Bsdf::new(BsdfModel::Diffuse(Diffuse {
-            reflectance: Rgb::splat(albedo),
+            reflectance: Rgb::splat(albedo).into(),
         }))],
         camera: PerspectiveCamera {
             fov_deg: 60.0,

@@ -180,7 +180,8 @@ impl RoughDielectric {
         // Back to wo's side: the normal the interface presents to wo.
         let om = dot(o, m);
         let fr = fresnel_dielectric(om as f32, self.eta);
-        let i = if u_lobe < fr.reflectance {
+        let chose_reflection = u_lobe < fr.reflectance;
+        let i = if chose_reflection {
             [
                 2.0 * om * m[0] - o[0],
                 2.0 * om * m[1] - o[1],
@@ -205,6 +206,11 @@ impl RoughDielectric {
         }
         let wi = Vec3::new((i[0] / l) as f32, (i[1] / l) as f32, (i[2] / l) as f32);
         let reflect = wi.z * wo.z > 0.0;
+        // A reflection that leaves below the surface (or a refraction that stays above) has no
+        // density in this lobe: discard it, as the model is zero there.
+        if reflect != chose_reflection {
+            return None;
+        }
         let pdf = self.pdf_solid_angle(wo, wi);
         if !(pdf > 0.0) {
             return None;

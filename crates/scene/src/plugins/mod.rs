@@ -237,8 +237,8 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
                     "an area emitter must be nested inside the <shape> it is attached to",
                 ));
             }
-            // Definitions (films, samplers, filters) used through references elsewhere.
-            Kind::Film | Kind::Rfilter | Kind::Sampler => {}
+            // Definitions (films, samplers, filters, textures) used through references elsewhere.
+            Kind::Film | Kind::Rfilter | Kind::Sampler | Kind::Texture => {}
             _ => return Err(b.reject_child(root, child, o)),
         }
     }
