@@ -12,7 +12,10 @@
 //!   (eq. 21), times 1/η'² for radiance transport (Mitsuba's `scale`; Veach 1997 §5.2), times 1
 //!   for importance;
 //! * both need wo·h and wi·h on the sides of their directions (the facet is seen from the front).
-//! Sampling draws a microfacet normal for wo mirrored to the upper side, chooses reflection with
+//!
+//! Sampling draws a microfacet normal (upper hemisphere) for wo, negated when it is below (as
+//! Mitsuba's `mulsign(wi, cos θi)`, so the normals visible from −wo are the ones wo sees from
+//! below), chooses reflection with
 //! probability F and refraction otherwise, and the density is p(h)·F·|∂h/∂wi| with
 //! |∂h/∂wi| = 1/(4|wi·h|) for reflection (eq. 14) and η'²|wi·h|/(wo·h + η' wi·h)² for refraction
 //! (eq. 17); pdf(wo, wi) re-derives h from the two directions. The weight is f·|cos θi|/pdf.
@@ -144,7 +147,7 @@ impl RoughDielectric {
             return 0.0;
         };
         let o = d3(wo);
-        let o_up = [o[0], o[1], o[2].abs()];
+        let o_up = if o[2] < 0.0 { [-o[0], -o[1], -o[2]] } else { o };
         let pdf_m = self.microfacet.pdf_normal64(o_up, g.h);
         let f = fresnel_dielectric(g.oh as f32, self.eta).reflectance as f64;
         let p = if g.reflect {
@@ -173,11 +176,10 @@ impl RoughDielectric {
             return None;
         }
         let o = d3(wo);
-        let o_up = [o[0], o[1], o[2].abs()];
+        let o_up = if o[2] < 0.0 { [-o[0], -o[1], -o[2]] } else { o };
         let (m, _) = self
             .microfacet
             .sample_normal64(o_up, [u.x as f64, u.y as f64])?;
-        // Back to wo's side: the normal the interface presents to wo.
         let om = dot(o, m);
         let fr = fresnel_dielectric(om as f32, self.eta);
         let chose_reflection = u_lobe < fr.reflectance;

@@ -43,7 +43,8 @@ pub struct RoughPlastic {
     pub specular_reflectance: Texture,
     /// Mitsuba's `nonlinear`.
     pub nonlinear: bool,
-    external_transmittance: [f32; TRANSMITTANCE_RES],
+    /// Boxed to keep the BSDF enum small (one indirection per lookup).
+    external_transmittance: Box<[f32; TRANSMITTANCE_RES]>,
     internal_reflectance: f32,
     specular_sampling_weight: f32,
 }
@@ -135,7 +136,7 @@ impl RoughPlastic {
             diffuse_reflectance,
             specular_reflectance,
             nonlinear,
-            external_transmittance,
+            external_transmittance: Box::new(external_transmittance),
             internal_reflectance,
             specular_sampling_weight: if w.is_finite() { w } else { 0.5 },
         }
