@@ -9,6 +9,7 @@ pub mod integrator;
 pub mod materials;
 pub mod sensor;
 pub mod shapes;
+pub mod textures;
 
 use std::collections::{HashMap, HashSet};
 
@@ -26,13 +27,27 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
         Kind::Shape => shapes::is_supported(plugin),
         Kind::Bsdf => matches!(
             plugin,
-            "diffuse" | "twosided" | "conductor" | "roughconductor" | "dielectric"
+            "diffuse"
+                | "twosided"
+                | "conductor"
+                | "roughconductor"
+                | "dielectric"
+                | "thindielectric"
+                | "roughdielectric"
+                | "plastic"
+                | "roughplastic"
+                | "roughdiffuse"
+                | "mask"
+                | "blendbsdf"
+                | "bumpmap"
+                | "ward"
         ),
         Kind::Sensor => plugin == "perspective",
         Kind::Film => sensor::is_supported_film(plugin),
         Kind::Rfilter => matches!(plugin, "box" | "tent" | "gaussian"),
         Kind::Emitter => plugin == "area",
-        Kind::Texture | Kind::Medium | Kind::Phase | Kind::Volume => false,
+        Kind::Texture => matches!(plugin, "bitmap" | "checkerboard"),
+        Kind::Medium | Kind::Phase | Kind::Volume => false,
     }
 }
 
@@ -222,8 +237,8 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
                     "an area emitter must be nested inside the <shape> it is attached to",
                 ));
             }
-            // Definitions (films, samplers, filters) used through references elsewhere.
-            Kind::Film | Kind::Rfilter | Kind::Sampler => {}
+            // Definitions (films, samplers, filters, textures) used through references elsewhere.
+            Kind::Film | Kind::Rfilter | Kind::Sampler | Kind::Texture => {}
             _ => return Err(b.reject_child(root, child, o)),
         }
     }
