@@ -320,3 +320,36 @@ fn rectangles_and_cubes_need_primitives() {
     assert!(m.positions.iter().all(|p| (p.z - 2.0).abs() < 1e-6));
     assert_eq!(d.shapes.len(), 3);
 }
+
+/// A rectangle under a mirroring transform keeps Mitsuba's analytic normal (inverse transpose of
+/// +z), so an area light on it still emits towards that side.
+#[test]
+fn mirrored_rectangle_keeps_the_inverse_transpose_normal() {
+    use render::geometry::{Hit, ShapeGeometry};
+    let xml = r#"<scene version="3.0.0">
+        <shape type="rectangle">
+            <transform name="to_world"><scale x="-1" y="1" z="1"/><translate z="2"/></transform>
+        </shape>
+    </scene>"#;
+    let desc =
+        scene::load_str(xml, std::path::Path::new("mirror.xml"), &Default::default()).unwrap();
+    let ShapeGeometry::Mesh(m) = &desc.shapes[0].geometry else {
+        panic!("rectangle is a mesh")
+    };
+    for prim in 0..m.indices.len() as u32 {
+        let hit = Hit {
+            t: 1.0,
+            shape: 0,
+            prim,
+            bary: render::math::Vec2::new(0.2, 0.3),
+        };
+        let sp = desc.shapes[0].geometry.surface_point(&hit);
+        // Inverse transpose of diag(−1, 1, 1) maps +z to +z.
+        assert!(
+            (sp.ng - render::math::Vec3::Z).length() < 1e-5,
+            "normal {:?}",
+            sp.ng
+        );
+        assert!(sp.shading.n.dot(sp.ng) > 0.99);
+    }
+}

@@ -80,6 +80,16 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
                 mesh.normals.clear();
             }
             place(&mut mesh, to_world, flip_normals);
+            // Mitsuba's rectangle and disk are analytic: their normal is the local +z mapped by
+            // the inverse transpose of to_world. A mirroring transform (negative determinant)
+            // reverses the triangles' winding, which would turn our tessellation's geometric
+            // normal — and the emitting side — the other way; restore it. (Mitsuba's cube is a
+            // mesh, whose normals follow the winding, so it stays as transformed.)
+            if o.plugin != "cube" && to_world.determinant() < 0.0 {
+                for t in &mut mesh.indices {
+                    t.swap(1, 2);
+                }
+            }
             ShapeGeometry::Mesh(mesh)
         }
         "obj" | "ply" | "serialized" => match file_mesh(b, o, to_world, flip_normals)? {
