@@ -120,3 +120,19 @@ fn veach_bidir_matches_mitsuba() {
         512,
     );
 }
+
+#[test]
+fn staircase2_matches_mitsuba() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping staircase2_matches_mitsuba: ../shared is absent");
+        return;
+    };
+    // The Mitsuba 0.5 original (the reference was rendered from its converted copy).
+    check(
+        &shared.join("scenes/staircase2/scene.xml"),
+        &shared.join("references/staircase2"),
+        128,
+        128,
+        256,
+    );
+}
