@@ -91,6 +91,9 @@ pub struct VplArgs {
     /// vpl: also write the image every K passes.
     #[arg(long)]
     checkpoint: Option<u32>,
+    /// vpl: recover the energy the geometry clamp removes (Kollig–Keller bias compensation).
+    #[arg(long)]
+    compensate: bool,
 }
 
 /// Largest film accepted (pixels), far above any real use; guards against absurd input.
@@ -418,6 +421,10 @@ fn vpl_config(
     let progressive_flag =
         a.progressive || option(None::<bool>, props, "progressive")?.unwrap_or(false);
     let beta = option(a.clamp_growth, props, "clamp_growth")?.unwrap_or(2.0 / 3.0);
+    let compensate = a.compensate || option(None::<bool>, props, "compensate")?.unwrap_or(false);
+    if compensate && !matches!(clamp, ClampMode::Geometry(_)) {
+        bail!("--compensate recovers what a geometry clamp removes; use it with --clamp geometry");
+    }
     Ok(VplRenderConfig {
         tracer: LightTracer {
             n_paths,
@@ -429,6 +436,7 @@ fn vpl_config(
         progressive: progressive_flag.then_some(beta),
         max_depth,
         hide_emitters,
+        compensate,
     })
 }
 

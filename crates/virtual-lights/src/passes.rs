@@ -23,6 +23,8 @@ pub struct VplRenderConfig {
     pub progressive: Option<f32>,
     pub max_depth: i32,
     pub hide_emitters: bool,
+    /// Kollig–Keller compensation of a geometry clamp.
+    pub compensate: bool,
 }
 
 /// Largest VPL bounce that can contribute under `max_depth` (a VPL at bounce k completes paths of
@@ -76,6 +78,7 @@ pub fn render_vpl_passes(
             clamp: clamp_for_pass(config.clamp, config.progressive, t),
             max_depth: config.max_depth,
             hide_emitters: config.hide_emitters,
+            compensate: config.compensate,
         };
         let pass_settings = RenderSettings {
             seed: mix64(settings.seed ^ mix64(t as u64)),

@@ -6,6 +6,15 @@
 //! with one shadow ray each (§2.3), optionally clamped (§2.4) and with diffuse-only emission
 //! (§2.5). Path lengths respect `max_depth` as the path tracer counts them: a VPL at bounce k
 //! seen from x completes a path of (segments to x) + 1 + k segments.
+//!
+//! Bias compensation (Kollig & Keller 2004, "Illumination in the Presence of Weak
+//! Singularities"; ALGORITHMS.md §5): a geometry clamp G' = min(G, b) removes the fraction
+//! max(0, 1 − b/G) of each pair's transport. It is recovered by sampling the receiver's BSDF,
+//! tracing a gather ray no longer than 1/√b (no pair farther away is clamped, since G ≤ 1/d²),
+//! and, at the surface y it reaches, adding (1 − b/G) times the radiance *reflected* at y towards
+//! x — direct light, the clamped VPL sum and, recursively, y's own compensation. Emission at y is
+//! left out: it is direct light at x, computed separately and never clamped, so counting it here
+//! would count it twice.
 
 pub use crate::gather::VplEmission;
 use crate::gather::pair_terms;
@@ -55,9 +64,98 @@ pub struct VplIntegrator<'a> {
     /// Mitsuba's meaning (segments from the camera; −1 unbounded).
     pub max_depth: i32,
     pub hide_emitters: bool,
+    /// Kollig–Keller compensation of the geometry clamp (ignored for other clamp modes).
+    pub compensate: bool,
 }
 
+/// Deepest recursion of compensation gather rays (each level is a hop shorter than 1/√b whose
+/// weight (1 − b/G) and albedo shrink the contribution geometrically).
+const MAX_COMPENSATION_LEVEL: u32 = 16;
+
 impl VplIntegrator<'_> {
+    /// Radiance reflected at the non-delta point `sp` (reached after `segments` segments)
+    /// towards `wo`, without its emission: direct light, the VPL sum and the compensation.
+    #[allow(clippy::too_many_arguments)]
+    fn reflected(
+        &self,
+        scene: &Scene,
+        sp: &render::geometry::SurfacePoint,
+        bsdf: &render::bsdf::Bsdf,
+        wo: render::math::Vec3,
+        segments: i32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+        level: u32,
+    ) -> Rgb {
+        let max_depth = if self.max_depth < 0 {
+            UNBOUNDED_DEPTH_CAP
+        } else {
+            self.max_depth
+        };
+        if segments >= max_depth {
+            return Rgb::ZERO;
+        }
+        let ctx = ShadingContext::from(sp);
+        // Direct light: next-event estimation plus BSDF sampling towards emitters (MIS).
+        let mut radiance = next_event(scene, sp, bsdf, wo, rng, counters);
+        let u_lobe = rng.next_f32();
+        let u = rng.next_2d();
+        if let Some(bs) = bsdf.sample(&ctx, wo, u_lobe, u, TransportMode::Radiance)
+            && bs.weight != Rgb::ZERO
+        {
+            let r = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
+            counters.closest += 1;
+            if let Some(h2) = scene.accel.closest_hit(&r, f32::INFINITY) {
+                let sp2 = scene.surface_point(&h2);
+                let prev = if bs.is_delta {
+                    None
+                } else {
+                    Some((sp.p, bs.pdf))
+                };
+                radiance += bs.weight * emitted(scene, h2.shape, &sp2, -r.dir, prev);
+            }
+        }
+        // Indirect light from the VPLs.
+        radiance += self.gather(scene, sp, bsdf, wo, segments, counters);
+        // The energy the geometry clamp removed.
+        if let (true, ClampMode::Geometry(b)) = (self.compensate, self.clamp)
+            && segments + 2 <= max_depth
+            && level < MAX_COMPENSATION_LEVEL
+        {
+            let u_lobe = rng.next_f32();
+            let u = rng.next_2d();
+            if let Some(bs) = bsdf.sample(&ctx, wo, u_lobe, u, TransportMode::Radiance)
+                && !bs.is_delta
+                && bs.weight != Rgb::ZERO
+            {
+                let dir = sp.shading.to_world(bs.wi);
+                let r = spawn_ray(sp.p, sp.ng, dir);
+                counters.closest += 1;
+                if let Some(hit) = scene.accel.closest_hit(&r, 1.0 / b.sqrt()) {
+                    let y = scene.surface_point(&hit);
+                    let g = bs.wi.z.abs() * y.ng.dot(dir).abs() / (hit.t * hit.t);
+                    let removed = 1.0 - b / g;
+                    let bsdf_y = scene.bsdf_of(hit.shape);
+                    if removed > 0.0 && !bsdf_y.is_delta() {
+                        let wo_y = y.shading.to_local(-dir);
+                        let l_y = self.reflected(
+                            scene,
+                            &y,
+                            bsdf_y,
+                            wo_y,
+                            segments + 1,
+                            rng,
+                            counters,
+                            level + 1,
+                        );
+                        radiance += bs.weight * removed * l_y;
+                    }
+                }
+            }
+        }
+        radiance
+    }
+
     /// Sum of VPL contributions at the non-delta point reached after `segments` segments.
     fn gather(
         &self,
@@ -154,34 +252,8 @@ impl Integrator for VplIntegrator<'_> {
                 continue;
             }
 
-            // Direct light: next-event estimation plus BSDF sampling towards emitters (MIS).
-            radiance += throughput * next_event(scene, &sp, bsdf, wo, rng, counters);
-            let u_lobe = rng.next_f32();
-            let u = rng.next_2d();
-            if let Some(bs) = bsdf.sample(
-                &ShadingContext::from(&sp),
-                wo,
-                u_lobe,
-                u,
-                TransportMode::Radiance,
-            ) && bs.weight != Rgb::ZERO
-            {
-                let r = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
-                counters.closest += 1;
-                if let Some(h2) = scene.accel.closest_hit(&r, f32::INFINITY) {
-                    let sp2 = scene.surface_point(&h2);
-                    let prev = if bs.is_delta {
-                        None
-                    } else {
-                        Some((sp.p, bs.pdf))
-                    };
-                    radiance +=
-                        throughput * bs.weight * emitted(scene, h2.shape, &sp2, -r.dir, prev);
-                }
-            }
-
-            // Indirect light from the VPLs.
-            radiance += throughput * self.gather(scene, &sp, bsdf, wo, depth + 1, counters);
+            radiance +=
+                throughput * self.reflected(scene, &sp, bsdf, wo, depth + 1, rng, counters, 0);
             return radiance;
         }
     }

@@ -91,6 +91,16 @@ fn render_mean(
     passes: u32,
     progressive: Option<f32>,
 ) -> (f64, f64) {
+    render_mean_with(scene, clamp, passes, progressive, false)
+}
+
+fn render_mean_with(
+    scene: &Scene,
+    clamp: ClampMode,
+    passes: u32,
+    progressive: Option<f32>,
+    compensate: bool,
+) -> (f64, f64) {
     let config = VplRenderConfig {
         tracer: LightTracer {
             n_paths: 256,
@@ -102,6 +112,7 @@ fn render_mean(
         progressive,
         max_depth: -1,
         hide_emitters: false,
+        compensate,
     };
     let settings = RenderSettings {
         width: 8,
@@ -179,6 +190,7 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
         progressive: Some(2.0 / 3.0),
         max_depth: -1,
         hide_emitters: false,
+        compensate: true,
     };
     let settings = RenderSettings {
         width: 8,
@@ -212,5 +224,22 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
         one.iter()
             .zip(&two)
             .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
+    );
+}
+
+/// With the geometry clamp at b = 0.1 < G = 1/(4R²) every pair loses 60%; Kollig–Keller
+/// compensation recovers it, and the image converges to L_e/(1 − a) again.
+#[test]
+fn compensated_geometry_clamp_converges_to_furnace_radiance() {
+    let scene = furnace(0.5, 1.0);
+    let (mean, se) = render_mean_with(&scene, ClampMode::Geometry(0.1), 24, None, true);
+    assert!(
+        (mean - 2.0).abs() < 5.0 * se + 1e-4,
+        "mean {mean} expected 2 (se {se})"
+    );
+    let (clamped, _) = render_mean(&scene, ClampMode::Geometry(0.1), 24, None);
+    assert!(
+        clamped < 1.9,
+        "the clamp alone must lose energy here: {clamped}"
     );
 }
