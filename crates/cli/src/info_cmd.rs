@@ -58,7 +58,7 @@ pub fn run(args: InfoArgs) -> Result<()> {
     }
     let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{n}× {k}")).collect();
     println!("bsdfs      {} ({})", desc.bsdfs.len(), kinds.join(", "));
-    let emitters: Vec<String> = desc
+    let mut emitters: Vec<String> = desc
         .shapes
         .iter()
         .filter_map(|s| {
@@ -66,6 +66,7 @@ pub fn run(args: InfoArgs) -> Result<()> {
                 .map(|l| format!("area on '{}' radiance ({}, {}, {})", s.name, l.x, l.y, l.z))
         })
         .collect();
+    emitters.extend(desc.emitters.iter().map(|e| e.plugin().to_string()));
     println!("emitters   {}", emitters.len());
     for e in &emitters {
         println!("           {e}");

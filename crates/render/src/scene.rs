@@ -4,7 +4,7 @@
 use crate::accel::{self, Accel};
 use crate::bsdf::Bsdf;
 use crate::camera::PerspectiveCamera;
-use crate::emitter::{AreaEmitter, EmitterSet};
+use crate::emitter::{AreaEmitter, Emitter, EmitterSet};
 use crate::film::FilmDesc;
 use crate::geometry::{Hit, ShapeGeometry, SurfacePoint};
 use crate::math::Rgb;
@@ -58,6 +58,9 @@ pub struct SceneDescription {
     /// The sampler's `sample_count` (samples per pixel).
     pub spp: u32,
     pub integrator: IntegratorDesc,
+    /// Emitters that are not attached to shapes (point, spot, directional, constant, envmap),
+    /// in file order. Infinite ones get the scene's bounding sphere in [`Scene::build`].
+    pub emitters: Vec<Emitter>,
     /// Warnings collected while loading (already formatted with file and line).
     pub warnings: Vec<String>,
 }
@@ -72,7 +75,7 @@ pub struct Scene {
     pub integrator: IntegratorDesc,
     pub accel: Box<dyn Accel>,
     pub emitters: EmitterSet,
-    /// For each shape, the index of its emitter in `emitters`, if it emits.
+    /// For each shape, the index of its emitter in `emitters.emitters`, if it emits.
     pub shape_emitter: Vec<Option<u32>>,
     /// Centre and radius of a sphere bounding all geometry.
     pub bounding_sphere: (crate::math::Vec3, f32),
@@ -84,17 +87,23 @@ impl Scene {
     pub fn build(desc: SceneDescription) -> Scene {
         let geometry: Vec<ShapeGeometry> = desc.shapes.iter().map(|s| s.geometry.clone()).collect();
         let accel = accel::build(&geometry);
-        let mut area = Vec::new();
+        let mut all = Vec::new();
         let mut shape_emitter = vec![None; desc.shapes.len()];
         for (i, s) in desc.shapes.iter().enumerate() {
             if let Some(radiance) = s.area_radiance {
-                shape_emitter[i] = Some(area.len() as u32);
-                area.push(AreaEmitter::new(i as u32, &s.geometry, radiance));
+                shape_emitter[i] = Some(all.len() as u32);
+                all.push(Emitter::Area(AreaEmitter::new(
+                    i as u32, &s.geometry, radiance,
+                )));
             }
         }
         let bounding_sphere = bounding_sphere(&geometry);
+        for mut e in desc.emitters {
+            e.set_scene_sphere(bounding_sphere.0, bounding_sphere.1);
+            all.push(e);
+        }
         Scene {
-            emitters: EmitterSet::new(area),
+            emitters: EmitterSet::new(all),
             shape_emitter,
             accel,
             shapes: desc.shapes,

@@ -1,7 +1,10 @@
 //! Light tracing to virtual point lights (ALGORITHMS.md §2.1; Keller 1997, pbrt-v2's `igi`).
 //!
-//! Each path starts at an emitter chosen by power, at a point uniform over its area, in a
-//! cosine-weighted direction; its weight is Φ_e / (p_L · N) for N paths. At every vertex whose
+//! Each path starts at an emitter chosen by power, with an emitted ray from the emitter's own
+//! emission sampling (`Emitter::sample_emission`: for area lights a point uniform over the area
+//! and a cosine-weighted direction; point and spot lights at their position; directional and
+//! environment lights from the scene's bounding disc); its weight is
+//! L_e·|cos| / (p_pos · p_dir · p_L · N) for N paths. At every vertex whose
 //! BSDF is not purely delta a VPL is stored with the power arriving there; the path continues by
 //! sampling the BSDF in importance mode, with the adjoint shading-normal correction
 //! |ω_in·n_s||ω_out·n_g| / (|ω_in·n_g||ω_out·n_s|) (Veach 1997, §5.3), and Russian roulette with
@@ -10,7 +13,7 @@
 use crate::vpl::{Vpl, VplSet};
 use rayon::prelude::*;
 use render::bsdf::TransportMode;
-use render::math::{Rgb, luminance, spawn_ray};
+use render::math::{Ray, Rgb, luminance, spawn_ray};
 use render::sampling::Pcg32;
 use render::scene::Scene;
 
@@ -59,16 +62,20 @@ fn trace_one(scene: &Scene, tracer: &LightTracer, path: u32, rng: &mut Pcg32, ou
         return;
     };
     let (e, pmf, _) = sel.sample(rng.next_f32());
-    let emitter = &emitters.area[e];
-    let geometry = &scene.shapes[emitter.shape as usize].geometry;
+    let Some(emitter) = emitters.emitters.get(e) else {
+        return;
+    };
     let u_pos = rng.next_2d();
     let u_prim = rng.next_f32();
     let u_dir = rng.next_2d();
-    let Some((ps, dir, weight)) = emitter.sample_emission(geometry, u_pos, u_prim, u_dir) else {
+    let Some(es) = emitter.sample_emission(&scene.shapes, u_pos, u_prim, u_dir) else {
         return;
     };
-    let mut power: Rgb = weight / (pmf * tracer.n_paths as f32);
-    let mut ray = spawn_ray(ps.p, ps.n, dir);
+    let mut power: Rgb = es.weight / (pmf * tracer.n_paths as f32);
+    let mut ray = match es.surface_normal {
+        Some(n) => spawn_ray(es.origin, n, es.dir),
+        None => Ray::new(es.origin, es.dir),
+    };
     let mut bounce = 1u32;
     loop {
         let Some(hit) = scene.accel.closest_hit(&ray, f32::INFINITY) else {

@@ -11,7 +11,7 @@ pub use crate::gather::VplEmission;
 use crate::gather::pair_terms;
 use crate::vpl::VplSet;
 use render::bsdf::TransportMode;
-use render::integrator::direct::{emitted, next_event};
+use render::integrator::direct::{emitted, escaped, next_event};
 use render::integrator::path::UNBOUNDED_DEPTH_CAP;
 use render::integrator::{Integrator, RayCounters};
 use render::math::{Ray, Rgb, luminance, spawn_ray, spawn_segment};
@@ -120,6 +120,9 @@ impl Integrator for VplIntegrator<'_> {
         loop {
             counters.closest += 1;
             let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
+                if !(depth == 0 && self.hide_emitters) {
+                    radiance += throughput * escaped(scene, ray.dir, None);
+                }
                 return radiance;
             };
             let sp = scene.surface_point(&hit);
@@ -157,15 +160,17 @@ impl Integrator for VplIntegrator<'_> {
             {
                 let r = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
                 counters.closest += 1;
+                let prev = if bs.is_delta {
+                    None
+                } else {
+                    Some((sp.p, bs.pdf))
+                };
                 if let Some(h2) = scene.accel.closest_hit(&r, f32::INFINITY) {
                     let sp2 = scene.surface_point(&h2);
-                    let prev = if bs.is_delta {
-                        None
-                    } else {
-                        Some((sp.p, bs.pdf))
-                    };
                     radiance +=
                         throughput * bs.weight * emitted(scene, h2.shape, &sp2, -r.dir, prev);
+                } else {
+                    radiance += throughput * bs.weight * escaped(scene, r.dir, prev.map(|p| p.1));
                 }
             }
 

@@ -1,11 +1,14 @@
 //! Direct illumination shared by the integrators: next-event estimation towards a sampled
-//! emitter, and the MIS weight of an emitter reached by BSDF sampling. Both use the power
-//! heuristic (Veach & Guibas 1995) between the emitter-sampling and BSDF-sampling densities.
+//! emitter of any kind, the MIS weight of an area light reached by BSDF sampling, and the
+//! environment seen by a ray that escapes. Area lights and environments are combined with BSDF
+//! sampling by the power heuristic (Veach & Guibas 1995); delta lights (point, spot,
+//! directional) only by next-event estimation, which is the only strategy that can reach them.
 
 use super::RayCounters;
 use crate::bsdf::{Bsdf, TransportMode};
+use crate::emitter::{DirectTarget, Emitter};
 use crate::geometry::SurfacePoint;
-use crate::math::{Rgb, Vec3, spawn_segment};
+use crate::math::{Ray, Rgb, Vec3, offset_ray_origin, spawn_ray, spawn_segment};
 use crate::sampling::Pcg32;
 use crate::scene::Scene;
 
@@ -24,8 +27,9 @@ pub fn mis_power(pdf_a: f32, pdf_b: f32) -> f32 {
 }
 
 /// Next-event estimate of reflected direct light at `sp` towards `wo` (local shading frame):
-/// one emitter picked by power, one point on it sampled by solid angle, one shadow ray; weighted
-/// against BSDF sampling. Uses four uniform numbers. Returns zero for delta BSDFs.
+/// one emitter picked by power, one sample on it ([`Emitter::sample_direct`]), one shadow ray;
+/// weighted against BSDF sampling unless the light is a delta light. Uses four uniform
+/// numbers. Returns zero for delta BSDFs.
 pub fn next_event(
     scene: &Scene,
     sp: &SurfacePoint,
@@ -44,27 +48,42 @@ pub fn next_event(
     if bsdf.is_delta() {
         return Rgb::ZERO;
     }
-    let emitter = &emitters.area[e];
-    let geometry = &scene.shapes[emitter.shape as usize].geometry;
-    let Some(ds) = emitter.sampler.sample_direction(geometry, sp.p, u, u_prim) else {
+    let Some(emitter) = emitters.emitters.get(e) else {
         return Rgb::ZERO;
     };
-    if !(ds.n.dot(-ds.dir) > 0.0 && ds.pdf_solid_angle > 0.0) {
+    let Some(ds) = emitter.sample_direct(&scene.shapes, sp.p, u, u_prim) else {
         return Rgb::ZERO;
-    }
+    };
     let wi = sp.shading.to_local(ds.dir);
     let f = bsdf.eval(wo, wi, TransportMode::Radiance);
     if f == Rgb::ZERO {
         return Rgb::ZERO;
     }
-    let (shadow, dist) = spawn_segment(sp.p, sp.ng, ds.p, ds.n);
+    let (shadow, dist) = shadow_ray(sp, &ds);
     counters.shadow += 1;
     if scene.accel.occluded(&shadow, dist) {
         return Rgb::ZERO;
     }
-    let pdf_light = pmf * ds.pdf_solid_angle;
-    let w = mis_power(pdf_light, bsdf.pdf_solid_angle(wo, wi));
-    f * wi.z.abs() * emitter.radiance * (w / pdf_light)
+    let w = if ds.is_delta {
+        1.0
+    } else {
+        mis_power(pmf * ds.pdf, bsdf.pdf_solid_angle(wo, wi))
+    };
+    f * wi.z.abs() * ds.weight * (w / pmf)
+}
+
+/// The shadow ray of a direct-light sample and the distance to test.
+fn shadow_ray(sp: &SurfacePoint, ds: &crate::emitter::DirectSample) -> (Ray, f32) {
+    match ds.target {
+        DirectTarget::Surface => spawn_segment(sp.p, sp.ng, ds.p, ds.n),
+        DirectTarget::Point => {
+            let o = offset_ray_origin(sp.p, sp.ng, ds.dir);
+            let d = ds.p - o;
+            let len = d.length();
+            (Ray::new(o, d / len), len * (1.0 - 1e-4))
+        }
+        DirectTarget::Infinite => (spawn_ray(sp.p, sp.ng, ds.dir), f32::INFINITY),
+    }
 }
 
 /// Radiance emitted by the emitter of shape `shape` at `sp` towards `wo_world`, weighted for a
@@ -81,21 +100,47 @@ pub fn emitted(
         return Rgb::ZERO;
     };
     let emitters = &scene.emitters;
-    let emitter = &emitters.area[e as usize];
+    let Some(Emitter::Area(emitter)) = emitters.emitters.get(e as usize) else {
+        return Rgb::ZERO;
+    };
     if !(sp.ng.dot(wo_world) > 0.0) {
         return Rgb::ZERO;
     }
     let weight = match prev {
         None => 1.0,
         Some((prev_p, prev_bsdf_pdf)) => {
-            let sel = emitters
-                .selection
-                .as_ref()
-                .map_or(0.0, |d| d.pmf(e as usize));
             let geometry = &scene.shapes[shape as usize].geometry;
-            let pdf_light = sel * emitter.sampler.pdf_direction(geometry, prev_p, sp.p, sp.ng);
+            let pdf_light = emitters.pmf(e as usize)
+                * emitter.sampler.pdf_direction(geometry, prev_p, sp.p, sp.ng);
             mis_power(prev_bsdf_pdf, pdf_light)
         }
     };
-    emitter.radiance * weight
+    emitter.radiance_at(sp.uv) * weight
+}
+
+/// Radiance of the environment emitters along a ray that left the scene in direction `dir`,
+/// each weighted against its own light-sampling density when the ray was sampled from a BSDF
+/// with density `prev_bsdf_pdf` (`None` after the camera or a delta lobe: weight 1).
+pub fn escaped(scene: &Scene, dir: Vec3, prev_bsdf_pdf: Option<f32>) -> Rgb {
+    let emitters = &scene.emitters;
+    let mut sum = Rgb::ZERO;
+    for &i in &emitters.environments {
+        let Some(e) = emitters.emitters.get(i as usize) else {
+            continue;
+        };
+        let l = e.eval_infinite(dir);
+        if l == Rgb::ZERO {
+            continue;
+        }
+        let w = match prev_bsdf_pdf {
+            None => 1.0,
+            Some(pdf) => {
+                let pdf_light = emitters.pmf(i as usize)
+                    * e.pdf_direct(&scene.shapes, Vec3::ZERO, dir, Vec3::ZERO, Vec3::ZERO);
+                mis_power(pdf, pdf_light)
+            }
+        };
+        sum += l * w;
+    }
+    sum
 }

@@ -8,7 +8,7 @@
 //! Shading normals are used as Mitsuba uses them: BSDFs are evaluated in the shading frame and no
 //! further correction is applied on camera paths.
 
-use super::direct::{emitted, next_event};
+use super::direct::{emitted, escaped, next_event};
 use super::{Integrator, RayCounters};
 use crate::bsdf::TransportMode;
 use crate::math::{Ray, Rgb, spawn_ray};
@@ -69,6 +69,10 @@ impl Integrator for PathTracer {
         loop {
             counters.closest += 1;
             let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
+                // Escaped: environment emitters, MIS-weighted against their sampling density.
+                if !(depth == 0 && self.hide_emitters) {
+                    radiance += throughput * escaped(scene, ray.dir, prev.map(|(_, pdf)| pdf));
+                }
                 break;
             };
             let sp = scene.surface_point(&hit);

@@ -1,11 +1,31 @@
-//! Emitter plugins: only `area`, nested in the shape it makes emissive, with its `radiance`
-//! (rgb or float; Mitsuba's default 1).
+//! Emitter plugins with Mitsuba 3's parameter names and defaults:
+//!
+//! - `area` (nested in the shape it makes emissive): `radiance` (rgb or float, default 1);
+//! - `point`: `intensity` (default 1), `position` or `to_world` (not both);
+//! - `spot`: `intensity` (default 1), `cutoff_angle` (degrees, default 20), `beam_width`
+//!   (default `cutoff_angle`·3/4, at most `cutoff_angle`), `to_world` (looks down local +z);
+//! - `directional`: `irradiance` (default 1), `direction` or `to_world` (local +z; not both);
+//! - `constant`: `radiance` (default 1);
+//! - `envmap`: `filename` (EXR or Radiance HDR, linear; PNG/JPEG decoded from sRGB), `scale`
+//!   (default 1), `to_world`.
+//!
+//! Any other emitter plugin (`sunsky`, `projector`, …) is rejected before instantiation with the
+//! plugin's name, file and line ([`super::is_supported`]).
 
-use glam::DVec3;
-use render::math::Rgb;
+use std::path::{Path, PathBuf};
+
+use glam::{DMat4, DVec3};
+use render::emitter::{
+    ConstantEmitter, DirectionalEmitter, Emitter, EnvmapEmitter, PointEmitter, SpotEmitter,
+};
+use render::math::{Mat4, Rgb, Vec3};
 
 use super::Builder;
-use crate::error::{LoadError, Result};
+use crate::error::{LoadError, Location, Result};
+use crate::graph::Object;
+
+/// The emitter plugins this loader builds.
+pub const SUPPORTED: &[&str] = &["area", "point", "spot", "directional", "constant", "envmap"];
 
 /// The radiance of `area` emitter object `i`.
 pub fn area_radiance(b: &mut Builder, i: usize) -> Result<Rgb> {
@@ -13,20 +33,183 @@ pub fn area_radiance(b: &mut Builder, i: usize) -> Result<Rgb> {
     if o.plugin != "area" {
         return Err(LoadError::new(
             &o.loc,
-            format!("unsupported emitter plugin '{}'", o.plugin),
+            format!(
+                "a '{}' emitter cannot be attached to a shape; only 'area' emitters can",
+                o.plugin
+            ),
         ));
     }
+    no_children(b, i)?;
+    let radiance = colour(o, "radiance")?;
+    b.finish(i);
+    Ok(radiance)
+}
+
+/// Builds a top-level (non-area) emitter object `i`.
+pub fn build(b: &mut Builder, i: usize) -> Result<Emitter> {
+    let o = b.object(i)?;
+    no_children(b, i)?;
+    let p = &o.props;
+    let e = match o.plugin.as_str() {
+        "area" => {
+            return Err(LoadError::new(
+                &o.loc,
+                "an area emitter must be nested inside the <shape> it is attached to",
+            ));
+        }
+        "point" => {
+            let intensity = colour(o, "intensity")?;
+            let position = match (p.has("position"), p.transform("to_world")?) {
+                (true, Some(_)) => return Err(both(o, "position")),
+                (_, Some(m)) => m.transform_point3(DVec3::ZERO),
+                (_, None) => p.vector("position", DVec3::ZERO)?,
+            };
+            Emitter::Point(PointEmitter {
+                position: finite_vec(o, "position", position)?,
+                intensity,
+            })
+        }
+        "spot" => {
+            let intensity = colour(o, "intensity")?;
+            let cutoff = p.float("cutoff_angle", 20.0)?;
+            let beam = p.float("beam_width", cutoff * 0.75)?;
+            if !(cutoff.is_finite() && cutoff > 0.0 && cutoff <= 180.0) {
+                return Err(bad(o, "cutoff_angle", "must be in (0, 180] degrees"));
+            }
+            if !(beam.is_finite() && beam >= 0.0 && beam <= cutoff) {
+                return Err(bad(
+                    o,
+                    "beam_width",
+                    "must be between 0 and 'cutoff_angle' degrees",
+                ));
+            }
+            if p.has("texture") {
+                return Err(bad(o, "texture", "spot light textures are not supported"));
+            }
+            let m = to_world(o)?;
+            Emitter::Spot(SpotEmitter::new(m, intensity, cutoff as f32, beam as f32))
+        }
+        "directional" => {
+            let irradiance = colour(o, "irradiance")?;
+            let d = match (p.has("direction"), p.transform("to_world")?) {
+                (true, Some(_)) => return Err(both(o, "direction")),
+                (_, Some(m)) => m.transform_vector3(DVec3::Z),
+                (_, None) => p.vector("direction", DVec3::Z)?,
+            };
+            let d = finite_vec(o, "direction", d)?;
+            if !(d.length() > 0.0) {
+                return Err(bad(o, "direction", "must not be zero"));
+            }
+            Emitter::Directional(DirectionalEmitter::new(d, irradiance))
+        }
+        "constant" => Emitter::Constant(ConstantEmitter::new(colour(o, "radiance")?)),
+        "envmap" => envmap(b, o)?,
+        other => {
+            return Err(LoadError::new(
+                &o.loc,
+                format!("unsupported emitter plugin '{other}'"),
+            ));
+        }
+    };
+    b.finish(i);
+    Ok(e)
+}
+
+fn no_children(b: &Builder, i: usize) -> Result<()> {
+    let o = b.object(i)?;
     if let Some((c, _, co)) = b.children(i)?.first() {
         return Err(b.reject_child(o, c, co));
     }
-    let radiance = o.props.rgb("radiance", DVec3::ONE)?;
-    if !radiance.is_finite() || radiance.min_element() < 0.0 {
-        let loc = o.props.get("radiance").map(|p| &p.loc).unwrap_or(&o.loc);
-        return Err(LoadError::new(
-            loc,
-            "radiance must be finite and non-negative",
-        ));
+    Ok(())
+}
+
+fn prop_loc<'a>(o: &'a Object, name: &str) -> &'a Location {
+    o.props.get(name).map(|p| &p.loc).unwrap_or(&o.loc)
+}
+
+fn bad(o: &Object, name: &str, why: &str) -> LoadError {
+    LoadError::new(prop_loc(o, name), format!("'{name}' {why}"))
+}
+
+fn both(o: &Object, name: &str) -> LoadError {
+    LoadError::new(
+        prop_loc(o, name),
+        format!("specify either '{name}' or 'to_world', not both"),
+    )
+}
+
+/// A finite, non-negative colour property (default 1).
+fn colour(o: &Object, name: &str) -> Result<Rgb> {
+    let c = o.props.rgb(name, DVec3::ONE)?;
+    if !c.is_finite() || c.min_element() < 0.0 {
+        return Err(bad(o, name, "must be finite and non-negative"));
     }
-    b.finish(i);
-    Ok(radiance.as_vec3())
+    Ok(c.as_vec3())
+}
+
+fn finite_vec(o: &Object, name: &str, v: DVec3) -> Result<Vec3> {
+    if v.is_finite() {
+        Ok(v.as_vec3())
+    } else {
+        Err(bad(o, name, "must be finite"))
+    }
+}
+
+fn to_world(o: &Object) -> Result<Mat4> {
+    let m = o.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+    if !m.is_finite() {
+        return Err(bad(o, "to_world", "must be finite"));
+    }
+    Ok(m.as_mat4())
+}
+
+/// Finds an image: relative to the file that names it, else to the main scene file.
+fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
+    let first = named_in.file.parent().unwrap_or(Path::new("")).join(name);
+    if first.exists() {
+        return first;
+    }
+    let second = scene.file.parent().unwrap_or(Path::new("")).join(name);
+    if second.exists() { second } else { first }
+}
+
+fn envmap(b: &Builder, o: &Object) -> Result<Emitter> {
+    let p = &o.props;
+    let Some(name) = p.string("filename")? else {
+        return Err(LoadError::new(&o.loc, "an envmap emitter needs a 'filename'"));
+    };
+    let name_loc = prop_loc(o, "filename").clone();
+    let scene_loc = b.object(0)?.loc.clone();
+    let path = resolve(name, &name_loc, &scene_loc);
+    let (w, h, pixels) = read_envmap_image(&path)
+        .map_err(|e| LoadError::new(&name_loc, format!("cannot read environment map: {e}")))?;
+    let scale = p.float("scale", 1.0)?;
+    let m = to_world(o)?;
+    let e = EnvmapEmitter::new(w, h, pixels, scale as f32, m)
+        .map_err(|e| LoadError::new(&name_loc, e))?;
+    Ok(Emitter::Envmap(e))
+}
+
+/// Reads a lat-long image as linear RGB: EXR and Radiance HDR as stored, 8-bit formats decoded
+/// from sRGB.
+fn read_envmap_image(path: &Path) -> std::result::Result<(usize, usize, Vec<Rgb>), String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "hdr" | "pic" => {
+            let img = image::open(path)
+                .map_err(|e| format!("{}: {e}", path.display()))?
+                .to_rgb32f();
+            let (w, h) = (img.width() as usize, img.height() as usize);
+            let px = img.pixels().map(|p| Rgb::new(p[0], p[1], p[2])).collect();
+            Ok((w, h, px))
+        }
+        _ => {
+            let img = render::image_io::read_image(path).map_err(|e| e.to_string())?;
+            Ok((img.width as usize, img.height as usize, img.pixels))
+        }
+    }
 }

@@ -31,7 +31,7 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
         Kind::Sensor => plugin == "perspective",
         Kind::Film => plugin == "hdrfilm",
         Kind::Rfilter => matches!(plugin, "box" | "tent" | "gaussian"),
-        Kind::Emitter => plugin == "area",
+        Kind::Emitter => emitters::SUPPORTED.contains(&plugin),
         Kind::Texture | Kind::Medium | Kind::Phase | Kind::Volume => false,
     }
 }
@@ -216,12 +216,7 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
                 );
                 b.finished.insert(ci);
             }
-            Kind::Emitter => {
-                return Err(LoadError::new(
-                    &o.loc,
-                    "an area emitter must be nested inside the <shape> it is attached to",
-                ));
-            }
+            Kind::Emitter => desc.emitters.push(emitters::build(&mut b, ci)?),
             // Definitions (films, samplers, filters) used through references elsewhere.
             Kind::Film | Kind::Rfilter | Kind::Sampler => {}
             _ => return Err(b.reject_child(root, child, o)),
