@@ -47,8 +47,8 @@ fn unknown_plugin() {
         "<shape type=\"sphere\">\n  <bsdf type=\"diffuse\">\n    <texture type=\"bitmap\" name=\"reflectance\"/>\n  </bsdf>\n</shape>",
     ));
     check(&e, "test.xml", 4, "unsupported texture plugin 'bitmap'");
-    let e = err(&scene("\n<emitter type=\"constant\"/>"));
-    check(&e, "test.xml", 3, "unsupported emitter plugin 'constant'");
+    let e = err(&scene("\n<emitter type=\"sunsky\"/>"));
+    check(&e, "test.xml", 3, "unsupported emitter plugin 'sunsky'");
     let e = err(&scene("<shape type=\"ply\"/>"));
     check(&e, "test.xml", 2, "unsupported shape plugin 'ply'");
     let e = err(&scene(
