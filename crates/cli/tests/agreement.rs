@@ -65,3 +65,27 @@ fn veach_bidir_matches_mitsuba() {
         512,
     );
 }
+
+#[test]
+fn brushed_metal_matches_mitsuba() {
+    let dir = repo_root().join("scenes/brushed-metal");
+    check(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        128,
+        256,
+    );
+}
+
+#[test]
+fn spot_reflector_matches_mitsuba() {
+    let dir = repo_root().join("scenes/spot-reflector");
+    check(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        128,
+        256,
+    );
+}

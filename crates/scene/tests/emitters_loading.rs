@@ -1,0 +1,144 @@
+//! Loading Mitsuba 3 emitters: every supported plugin with its parameters and defaults, and
+//! one-line errors (file and line) for unsupported plugins and invalid parameters.
+
+mod common;
+
+use common::*;
+use render::emitter::Emitter;
+use render::math::{Rgb, Vec3};
+
+fn one(body: &str) -> Emitter {
+    let d = load(&scene(body)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(d.emitters.len(), 1);
+    d.emitters[0].clone()
+}
+
+fn err_line(body: &str, line: u32, needle: &str) {
+    let e = match load(&scene(body)) {
+        Ok(_) => panic!("loaded without error:\n{body}"),
+        Err(e) => e.to_string(),
+    };
+    assert!(!e.contains('\n'), "not one line: {e}");
+    assert!(e.starts_with(&format!("test.xml:{line}:")), "expected line {line}: {e}");
+    assert!(e.contains(needle), "expected '{needle}' in: {e}");
+}
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).length() < 1e-5
+}
+
+#[test]
+fn point_light() {
+    let Emitter::Point(p) = one(
+        "<emitter type=\"point\"><point name=\"position\" value=\"1, 2, 3\"/><rgb name=\"intensity\" value=\"4, 5, 6\"/></emitter>",
+    ) else {
+        panic!("not a point light")
+    };
+    assert!(close(p.position, Vec3::new(1.0, 2.0, 3.0)));
+    assert_eq!(p.intensity, Rgb::new(4.0, 5.0, 6.0));
+    let Emitter::Point(p) = one(
+        "<emitter type=\"point\"><transform name=\"to_world\"><translate x=\"-1\" y=\"0.5\" z=\"2\"/></transform></emitter>",
+    ) else {
+        panic!()
+    };
+    assert!(close(p.position, Vec3::new(-1.0, 0.5, 2.0)));
+    assert_eq!(p.intensity, Rgb::ONE, "default intensity 1");
+}
+
+#[test]
+fn spot_light_defaults_and_orientation() {
+    let Emitter::Spot(s) = one(
+        "<emitter type=\"spot\"><transform name=\"to_world\"><lookat origin=\"0, 2, 0\" target=\"0, 0, 0\" up=\"0, 0, 1\"/></transform><float name=\"intensity\" value=\"3\"/></emitter>",
+    ) else {
+        panic!()
+    };
+    assert!((s.cutoff - 20f32.to_radians()).abs() < 1e-6, "default cutoff 20°");
+    assert!((s.beam_width - 15f32.to_radians()).abs() < 1e-6, "default beam 3/4 cutoff");
+    assert!(close(s.position, Vec3::new(0.0, 2.0, 0.0)));
+    assert!(close((s.to_world * Vec3::Z).normalize(), -Vec3::Y), "looks along local +z");
+    assert_eq!(s.intensity, Rgb::splat(3.0));
+    let Emitter::Spot(s) = one(
+        "<emitter type=\"spot\"><float name=\"cutoff_angle\" value=\"30\"/><float name=\"beam_width\" value=\"10\"/></emitter>",
+    ) else {
+        panic!()
+    };
+    assert!((s.cutoff - 30f32.to_radians()).abs() < 1e-6);
+    assert!((s.beam_width - 10f32.to_radians()).abs() < 1e-6);
+    err_line(
+        "<emitter type=\"spot\">\n<float name=\"cutoff_angle\" value=\"10\"/>\n<float name=\"beam_width\" value=\"12\"/></emitter>",
+        4,
+        "beam_width",
+    );
+}
+
+#[test]
+fn directional_light() {
+    let Emitter::Directional(d) = one(
+        "<emitter type=\"directional\"><vector name=\"direction\" value=\"0, -2, 0\"/><rgb name=\"irradiance\" value=\"1, 2, 3\"/></emitter>",
+    ) else {
+        panic!()
+    };
+    assert!(close(d.direction, -Vec3::Y));
+    assert_eq!(d.irradiance, Rgb::new(1.0, 2.0, 3.0));
+    let Emitter::Directional(d) = one(
+        "<emitter type=\"directional\"><transform name=\"to_world\"><rotate x=\"1\" angle=\"90\"/></transform></emitter>",
+    ) else {
+        panic!()
+    };
+    assert!(close(d.direction, -Vec3::Y), "local +z rotated: {:?}", d.direction);
+    err_line(
+        "<emitter type=\"directional\">\n<vector name=\"direction\" value=\"0, -1, 0\"/>\n<transform name=\"to_world\"><scale value=\"2\"/></transform></emitter>",
+        3,
+        "not both",
+    );
+}
+
+#[test]
+fn constant_and_envmap() {
+    let Emitter::Constant(c) = one("<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.5, 1, 2\"/></emitter>") else {
+        panic!()
+    };
+    assert_eq!(c.radiance, Rgb::new(0.5, 1.0, 2.0));
+
+    let dir = temp_dir("envmap");
+    let mut img = render::film::Image::new(4, 3);
+    for (k, p) in img.pixels.iter_mut().enumerate() {
+        *p = Rgb::splat(k as f32 + 1.0);
+    }
+    render::image_io::write_image(&dir.join("sky.exr"), &img).unwrap();
+    let d = load_in(
+        &dir,
+        "scene.xml",
+        &scene("<emitter type=\"envmap\"><string name=\"filename\" value=\"sky.exr\"/><float name=\"scale\" value=\"2\"/></emitter>"),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let Emitter::Envmap(e) = &d.emitters[0] else {
+        panic!()
+    };
+    assert_eq!(e.size(), (4, 3));
+    // Straight up is the top row's bilinear blend; scale 2.
+    let up = e.eval(Vec3::Y);
+    assert!(up.x >= 2.0 * 1.0 - 1e-4 && up.x <= 2.0 * 4.0 + 1e-4, "{up:?}");
+    err_line(
+        "<emitter type=\"envmap\">\n<string name=\"filename\" value=\"missing.exr\"/></emitter>",
+        3,
+        "cannot read environment map",
+    );
+}
+
+#[test]
+fn unsupported_and_misplaced_emitters() {
+    err_line("<emitter type=\"sunsky\"/>", 2, "unsupported emitter plugin 'sunsky'");
+    err_line("\n\n<emitter type=\"projector\"/>", 4, "unsupported emitter plugin 'projector'");
+    err_line("<emitter type=\"area\"/>", 2, "nested inside the <shape>");
+    err_line(
+        "<shape type=\"sphere\">\n<emitter type=\"point\"/>\n</shape>",
+        3,
+        "only 'area' emitters",
+    );
+    err_line(
+        "<emitter type=\"point\">\n<rgb name=\"intensity\" value=\"-1, 0, 0\"/></emitter>",
+        3,
+        "non-negative",
+    );
+}
