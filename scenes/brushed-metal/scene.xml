@@ -20,7 +20,7 @@
 		<film type="hdrfilm">
 			<integer name="width" value="$resx" />
 			<integer name="height" value="$resy" />
-			<rfilter type="gaussian" />
+			<rfilter type="tent" />
 		</film>
 	</sensor>
 

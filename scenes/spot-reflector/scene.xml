@@ -1,6 +1,6 @@
 <scene version="3.0.0">
 	<!-- A diffuse room lit mainly by a spot light aimed at a tilted rough-copper reflector
-	     (Beckmann, alpha 0.2), which throws the light onto the ceiling and walls.
+	     (Beckmann, alpha 0.3), which throws the light onto the ceiling and walls.
 	     Written for manylight's tests; see ATTRIBUTION.md. -->
 	<default name="spp" value="64" />
 	<default name="resx" value="128" />
@@ -20,14 +20,14 @@
 		<film type="hdrfilm">
 			<integer name="width" value="$resx" />
 			<integer name="height" value="$resy" />
-			<rfilter type="gaussian" />
+			<rfilter type="tent" />
 		</film>
 	</sensor>
 
 	<bsdf type="roughconductor" id="reflector">
 		<string name="material" value="Cu" />
 		<string name="distribution" value="beckmann" />
-		<float name="alpha" value="0.2" />
+		<float name="alpha" value="0.3" />
 	</bsdf>
 	<bsdf type="twosided" id="white">
 		<bsdf type="diffuse">

@@ -93,7 +93,9 @@ impl Scene {
             if let Some(radiance) = s.area_radiance {
                 shape_emitter[i] = Some(all.len() as u32);
                 all.push(Emitter::Area(AreaEmitter::new(
-                    i as u32, &s.geometry, radiance,
+                    i as u32,
+                    &s.geometry,
+                    radiance,
                 )));
             }
         }

@@ -42,7 +42,9 @@ fn radiance(scene: &Scene, n: usize) -> (f64, f64) {
     let (mut s, mut s2) = (0.0f64, 0.0f64);
     for i in 0..n {
         let mut rng = Pcg32::for_item(1, 0, i as u64);
-        let l = tracer.radiance(scene, &ray, f32::INFINITY, &mut rng, &mut counters).x as f64;
+        let l = tracer
+            .radiance(scene, &ray, f32::INFINITY, &mut rng, &mut counters)
+            .x as f64;
         s += l;
         s2 += l * l;
     }
@@ -70,7 +72,10 @@ fn diffuse_plane_under_a_directional_light() {
     let e = 2.0f32;
     let theta = 0.6f32;
     let dir = Vec3::new(theta.sin(), 0.0, -theta.cos());
-    let scene = plane_scene(vec![Emitter::Directional(DirectionalEmitter::new(dir, Rgb::splat(e)))]);
+    let scene = plane_scene(vec![Emitter::Directional(DirectionalEmitter::new(
+        dir,
+        Rgb::splat(e),
+    ))]);
     // Delta light, one bounce: the estimate is exact up to floating point.
     let expected = (RHO * e * theta.cos() / std::f32::consts::PI) as f64;
     check("directional", &scene, expected, 2_000);
@@ -100,7 +105,12 @@ fn diffuse_plane_under_point_and_spot_lights() {
         light.extend(1.0),
     );
     let spot = SpotEmitter::new(to_world, Rgb::splat(i), 20.0, 15.0);
-    assert!((spot.to_world * Vec3::Z).normalize().dot((x - light).normalize()) > 0.9999);
+    assert!(
+        (spot.to_world * Vec3::Z)
+            .normalize()
+            .dot((x - light).normalize())
+            > 0.9999
+    );
     let scene = plane_scene(vec![Emitter::Spot(spot)]);
     check("spot", &scene, expected, 2_000);
 }

@@ -52,7 +52,8 @@ fn area_shapes() -> Vec<(&'static str, ShapeGeometry)> {
     );
     let mut cube = primitives::cube();
     cube.transform(
-        Mat4::from_translation(Vec3::new(0.0, 2.0, 0.5)) * Mat4::from_scale(Vec3::new(0.5, 1.0, 0.3)),
+        Mat4::from_translation(Vec3::new(0.0, 2.0, 0.5))
+            * Mat4::from_scale(Vec3::new(0.5, 1.0, 0.3)),
     );
     vec![
         ("area rectangle", ShapeGeometry::Mesh(rect)),
@@ -104,7 +105,10 @@ fn area_direct_sampling_chi2() {
                     u_prim as f32,
                 )?;
                 let pdf = emitter.pdf_direct(&shapes, Vec3::ZERO, ds.dir, ds.p, ds.n);
-                assert!((pdf - ds.pdf).abs() <= 1e-4 * ds.pdf, "{name}: pdf_direct agrees");
+                assert!(
+                    (pdf - ds.pdf).abs() <= 1e-4 * ds.pdf,
+                    "{name}: pdf_direct agrees"
+                );
                 assert!(((ds.weight * ds.pdf) - Rgb::ONE).abs().max_element() < 1e-3);
                 Some(a3(ds.dir))
             },
@@ -160,7 +164,8 @@ fn envmap_direct_sampling_chi2() {
     chi2("envmap").assert(
         || rng.next_f32() as f64,
         |_, u| {
-            let ds = emitter.sample_direct(&[], Vec3::ZERO, Vec2::new(u[0] as f32, u[1] as f32), 0.0)?;
+            let ds =
+                emitter.sample_direct(&[], Vec3::ZERO, Vec2::new(u[0] as f32, u[1] as f32), 0.0)?;
             let pdf = env.pdf_direct(ds.dir);
             assert!((pdf - ds.pdf).abs() <= 2e-3 * ds.pdf, "{pdf} vs {}", ds.pdf);
             // Radiance along the sampled direction (away from the poles, where the lat-long
@@ -185,8 +190,12 @@ fn constant_direct_sampling_chi2() {
     chi2("constant").assert(
         || rng.next_f32() as f64,
         |_, u| {
-            let ds = emitter.sample_direct(&[], Vec3::ONE, Vec2::new(u[0] as f32, u[1] as f32), 0.0)?;
-            assert_eq!(ds.pdf, emitter.pdf_direct(&[], Vec3::ONE, ds.dir, Vec3::ZERO, Vec3::ZERO));
+            let ds =
+                emitter.sample_direct(&[], Vec3::ONE, Vec2::new(u[0] as f32, u[1] as f32), 0.0)?;
+            assert_eq!(
+                ds.pdf,
+                emitter.pdf_direct(&[], Vec3::ONE, ds.dir, Vec3::ZERO, Vec3::ZERO)
+            );
             Some(a3(ds.dir))
         },
         |_| 1.0 / (4.0 * PI),
@@ -228,7 +237,8 @@ fn spot_emission_directions_chi2() {
     chi2("spot emission").assert(
         || rng.next_f32() as f64,
         |_, u| {
-            let es = e.sample_emission(&[], Vec2::ZERO, 0.0, Vec2::new(u[0] as f32, u[1] as f32))?;
+            let es =
+                e.sample_emission(&[], Vec2::ZERO, 0.0, Vec2::new(u[0] as f32, u[1] as f32))?;
             assert_eq!(es.origin, Vec3::new(0.5, 0.0, 0.0).truncate_rotate());
             if thin.next_f32() < es.weight.x / max_weight {
                 Some(a3(es.dir))
@@ -266,7 +276,12 @@ fn area_emission_directions_chi2() {
     chi2("area emission").assert(
         || rng.next_f32() as f64,
         |_, u| {
-            let es = e.sample_emission(&shapes, pos.next_2d(), pos.next_f32(), Vec2::new(u[0] as f32, u[1] as f32))?;
+            let es = e.sample_emission(
+                &shapes,
+                pos.next_2d(),
+                pos.next_f32(),
+                Vec2::new(u[0] as f32, u[1] as f32),
+            )?;
             assert!((es.pdf_dir - es.dir.dot(n).max(0.0) / std::f32::consts::PI).abs() < 1e-4);
             Some(a3(es.dir))
         },
@@ -316,14 +331,25 @@ fn mean_emission_weight_is_the_power() {
     let i = 2.5f32;
     assert_power(
         "point",
-        &Emitter::Point(PointEmitter { position: c, intensity: Rgb::splat(i) }),
+        &Emitter::Point(PointEmitter {
+            position: c,
+            intensity: Rgb::splat(i),
+        }),
         &[],
         4.0 * PI * i as f64,
     );
     let s = spot();
     let (b, g) = (s.beam_width as f64, s.cutoff as f64);
-    assert_power("spot", &Emitter::Spot(s), &[], 2.0 * PI * 3.0 * (1.0 - (g.sin() - b.sin()) / (g - b)));
-    let mut d = Emitter::Directional(DirectionalEmitter::new(Vec3::new(0.3, -1.0, 0.2), Rgb::splat(i)));
+    assert_power(
+        "spot",
+        &Emitter::Spot(s),
+        &[],
+        2.0 * PI * 3.0 * (1.0 - (g.sin() - b.sin()) / (g - b)),
+    );
+    let mut d = Emitter::Directional(DirectionalEmitter::new(
+        Vec3::new(0.3, -1.0, 0.2),
+        Rgb::splat(i),
+    ));
     d.set_scene_sphere(c, r);
     assert_power("directional", &d, &[], i as f64 * PI * rr * rr);
     let mut k = Emitter::Constant(ConstantEmitter::new(Rgb::splat(i)));
@@ -361,7 +387,10 @@ fn mean_emission_weight_is_the_power() {
     e.set_scene_sphere(c, r);
     let closed = PI * rr * rr * integral;
     let (m, se) = mean_weight(&e, &[], 200_000, 4);
-    assert!((m - closed).abs() <= 5.0 * se + 2e-3 * closed, "envmap: {m} ± {se} vs {closed}");
+    assert!(
+        (m - closed).abs() <= 5.0 * se + 2e-3 * closed,
+        "envmap: {m} ± {se} vs {closed}"
+    );
     assert!((e.power().x as f64 - closed).abs() <= 2e-3 * closed);
 }
 
@@ -384,8 +413,16 @@ fn infinite_emission_starts_on_the_bounding_disc() {
                 .unwrap();
             let rel = es.origin - c;
             let along = rel.dot(es.dir);
-            assert!((along + r * 1.001).abs() < 1e-3 * r, "{}: disc at distance R", e.plugin());
-            assert!((rel - es.dir * along).length() <= r * 1.001 + 1e-4, "{}", e.plugin());
+            assert!(
+                (along + r * 1.001).abs() < 1e-3 * r,
+                "{}: disc at distance R",
+                e.plugin()
+            );
+            assert!(
+                (rel - es.dir * along).length() <= r * 1.001 + 1e-4,
+                "{}",
+                e.plugin()
+            );
             assert!((es.pdf_pos - 1.0 / (std::f32::consts::PI * (r * 1.001).powi(2))).abs() < 1e-6);
         }
     }
@@ -436,17 +473,30 @@ fn spot_and_point_direct_samples() {
         let t = deg.to_radians();
         let local = Vec3::new(t.sin(), 0.0, t.cos());
         let expect = falloff_reference(t as f64, 10f64.to_radians(), 20f64.to_radians()) as f32;
-        assert!((s.falloff(local) - expect).abs() < 1e-4, "{deg}°: {}", s.falloff(local));
+        assert!(
+            (s.falloff(local) - expect).abs() < 1e-4,
+            "{deg}°: {}",
+            s.falloff(local)
+        );
     }
     // Default beam width is 3/4 of the cutoff: handled by the loader; β = γ is a hard cone.
     let hard = SpotEmitter::new(Mat4::IDENTITY, Rgb::ONE, 20.0, 20.0);
     assert_eq!(hard.falloff(Vec3::new(0.3, 0.0, 0.95)), 1.0);
-    assert!((hard.power().x - 2.0 * std::f32::consts::PI * (1.0 - 20f32.to_radians().cos())).abs() < 1e-5);
+    assert!(
+        (hard.power().x - 2.0 * std::f32::consts::PI * (1.0 - 20f32.to_radians().cos())).abs()
+            < 1e-5
+    );
     // Receiver 2 m below the spot on its axis (the spot looks down +z from the origin).
     let ds = s.sample_direct(Vec3::new(0.0, 0.0, 2.0)).unwrap();
     assert!(ds.is_delta && (ds.weight.x - 0.25).abs() < 1e-6 && (ds.dir + Vec3::Z).length() < 1e-6);
-    assert!(s.sample_direct(Vec3::new(0.0, 0.0, -2.0)).is_none(), "behind the spot");
-    let p = PointEmitter { position: Vec3::new(0.0, 3.0, 0.0), intensity: Rgb::splat(9.0) };
+    assert!(
+        s.sample_direct(Vec3::new(0.0, 0.0, -2.0)).is_none(),
+        "behind the spot"
+    );
+    let p = PointEmitter {
+        position: Vec3::new(0.0, 3.0, 0.0),
+        intensity: Rgb::splat(9.0),
+    };
     let ds = p.sample_direct(Vec3::ZERO).unwrap();
     assert!((ds.weight.x - 1.0).abs() < 1e-6 && (ds.dist - 3.0).abs() < 1e-6 && ds.is_delta);
 }
@@ -465,7 +515,10 @@ fn degenerate_inputs_do_not_panic() {
     let _ = s.sample_direct(Vec3::ONE);
     let _ = s.sample_emission(Vec2::splat(0.5));
     assert!(s.power().is_finite());
-    let p = PointEmitter { position: Vec3::ZERO, intensity: Rgb::ONE };
+    let p = PointEmitter {
+        position: Vec3::ZERO,
+        intensity: Rgb::ONE,
+    };
     assert!(p.sample_direct(Vec3::ZERO).is_none());
     let d = DirectionalEmitter::new(Vec3::ZERO, Rgb::ONE);
     assert_eq!(d.direction, Vec3::Z);

@@ -19,7 +19,10 @@ fn err_line(body: &str, line: u32, needle: &str) {
         Err(e) => e.to_string(),
     };
     assert!(!e.contains('\n'), "not one line: {e}");
-    assert!(e.starts_with(&format!("test.xml:{line}:")), "expected line {line}: {e}");
+    assert!(
+        e.starts_with(&format!("test.xml:{line}:")),
+        "expected line {line}: {e}"
+    );
     assert!(e.contains(needle), "expected '{needle}' in: {e}");
 }
 
@@ -52,10 +55,19 @@ fn spot_light_defaults_and_orientation() {
     ) else {
         panic!()
     };
-    assert!((s.cutoff - 20f32.to_radians()).abs() < 1e-6, "default cutoff 20°");
-    assert!((s.beam_width - 15f32.to_radians()).abs() < 1e-6, "default beam 3/4 cutoff");
+    assert!(
+        (s.cutoff - 20f32.to_radians()).abs() < 1e-6,
+        "default cutoff 20°"
+    );
+    assert!(
+        (s.beam_width - 15f32.to_radians()).abs() < 1e-6,
+        "default beam 3/4 cutoff"
+    );
     assert!(close(s.position, Vec3::new(0.0, 2.0, 0.0)));
-    assert!(close((s.to_world * Vec3::Z).normalize(), -Vec3::Y), "looks along local +z");
+    assert!(
+        close((s.to_world * Vec3::Z).normalize(), -Vec3::Y),
+        "looks along local +z"
+    );
     assert_eq!(s.intensity, Rgb::splat(3.0));
     let Emitter::Spot(s) = one(
         "<emitter type=\"spot\"><float name=\"cutoff_angle\" value=\"30\"/><float name=\"beam_width\" value=\"10\"/></emitter>",
@@ -85,7 +97,11 @@ fn directional_light() {
     ) else {
         panic!()
     };
-    assert!(close(d.direction, -Vec3::Y), "local +z rotated: {:?}", d.direction);
+    assert!(
+        close(d.direction, -Vec3::Y),
+        "local +z rotated: {:?}",
+        d.direction
+    );
     err_line(
         "<emitter type=\"directional\">\n<vector name=\"direction\" value=\"0, -1, 0\"/>\n<transform name=\"to_world\"><scale value=\"2\"/></transform></emitter>",
         3,
@@ -95,7 +111,9 @@ fn directional_light() {
 
 #[test]
 fn constant_and_envmap() {
-    let Emitter::Constant(c) = one("<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.5, 1, 2\"/></emitter>") else {
+    let Emitter::Constant(c) =
+        one("<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.5, 1, 2\"/></emitter>")
+    else {
         panic!()
     };
     assert_eq!(c.radiance, Rgb::new(0.5, 1.0, 2.0));
@@ -118,7 +136,10 @@ fn constant_and_envmap() {
     assert_eq!(e.size(), (4, 3));
     // Straight up is the top row's bilinear blend; scale 2.
     let up = e.eval(Vec3::Y);
-    assert!(up.x >= 2.0 * 1.0 - 1e-4 && up.x <= 2.0 * 4.0 + 1e-4, "{up:?}");
+    assert!(
+        up.x >= 2.0 * 1.0 - 1e-4 && up.x <= 2.0 * 4.0 + 1e-4,
+        "{up:?}"
+    );
     err_line(
         "<emitter type=\"envmap\">\n<string name=\"filename\" value=\"missing.exr\"/></emitter>",
         3,
@@ -128,8 +149,16 @@ fn constant_and_envmap() {
 
 #[test]
 fn unsupported_and_misplaced_emitters() {
-    err_line("<emitter type=\"sunsky\"/>", 2, "unsupported emitter plugin 'sunsky'");
-    err_line("\n\n<emitter type=\"projector\"/>", 4, "unsupported emitter plugin 'projector'");
+    err_line(
+        "<emitter type=\"sunsky\"/>",
+        2,
+        "unsupported emitter plugin 'sunsky'",
+    );
+    err_line(
+        "\n\n<emitter type=\"projector\"/>",
+        4,
+        "unsupported emitter plugin 'projector'",
+    );
     err_line("<emitter type=\"area\"/>", 2, "nested inside the <shape>");
     err_line(
         "<shape type=\"sphere\">\n<emitter type=\"point\"/>\n</shape>",

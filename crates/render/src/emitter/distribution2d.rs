@@ -25,10 +25,8 @@ impl Distribution2D {
         if nx == 0 || ny == 0 || weights.len() != nx * ny {
             return None;
         }
-        let conditional: Vec<Option<Distribution1D>> = weights
-            .chunks(nx)
-            .map(Distribution1D::new)
-            .collect();
+        let conditional: Vec<Option<Distribution1D>> =
+            weights.chunks(nx).map(Distribution1D::new).collect();
         let rows: Vec<f32> = conditional
             .iter()
             .map(|c| c.as_ref().map_or(0.0, |d| d.total() as f32))
@@ -104,7 +102,10 @@ mod tests {
             let e = w[i] / total;
             assert!((d.cell_pmf(i % 3, i / 3) - e).abs() < 1e-6);
             let sigma = (n as f32 * e * (1.0 - e)).sqrt();
-            assert!((c as f32 - n as f32 * e).abs() <= 5.0 * sigma + 1e-3, "cell {i}");
+            assert!(
+                (c as f32 - n as f32 * e).abs() <= 5.0 * sigma + 1e-3,
+                "cell {i}"
+            );
         }
         assert!(Distribution2D::new(&[0.0; 4], 2, 2).is_none());
         assert!(Distribution2D::new(&[1.0; 3], 2, 2).is_none());

@@ -46,9 +46,16 @@ pub struct SpotEmitter {
 impl SpotEmitter {
     /// A spot light with frame `to_world` (position = its translation), intensity, and angles in
     /// degrees. `beam_width_deg` is clamped to `[0, cutoff_deg]`; `cutoff_deg` to `[0, 180]`.
-    pub fn new(to_world: crate::math::Mat4, intensity: Rgb, cutoff_deg: f32, beam_deg: f32) -> Self {
+    pub fn new(
+        to_world: crate::math::Mat4,
+        intensity: Rgb,
+        cutoff_deg: f32,
+        beam_deg: f32,
+    ) -> Self {
         let cutoff = cutoff_deg.clamp(0.0, 180.0).to_radians();
-        let beam_width = beam_deg.clamp(0.0, cutoff_deg.clamp(0.0, 180.0)).to_radians();
+        let beam_width = beam_deg
+            .clamp(0.0, cutoff_deg.clamp(0.0, 180.0))
+            .to_radians();
         let lin = Mat3::from_mat4(to_world);
         let inv = lin.inverse();
         let to_local = if inv.is_finite() { inv } else { Mat3::IDENTITY };

@@ -176,7 +176,10 @@ fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
 fn envmap(b: &Builder, o: &Object) -> Result<Emitter> {
     let p = &o.props;
     let Some(name) = p.string("filename")? else {
-        return Err(LoadError::new(&o.loc, "an envmap emitter needs a 'filename'"));
+        return Err(LoadError::new(
+            &o.loc,
+            "an envmap emitter needs a 'filename'",
+        ));
     };
     let name_loc = prop_loc(o, "filename").clone();
     let scene_loc = b.object(0)?.loc.clone();
