@@ -94,6 +94,10 @@
 		<vector name="direction" value="-0.35, -0.8, 0.5" />
 		<rgb name="irradiance" value="3.0, 2.7, 2.3" />
 	</emitter>
+	<!-- A dim sky all round, so that no silhouette lies against black. -->
+	<emitter type="constant">
+		<rgb name="radiance" value="0.04, 0.05, 0.07" />
+	</emitter>
 	<emitter type="directional">
 		<vector name="direction" value="0.6, -0.55, -0.3" />
 		<rgb name="irradiance" value="0.5, 0.6, 0.8" />

@@ -66,6 +66,9 @@ fn veach_bidir_matches_mitsuba() {
     );
 }
 
+/// 1024 spp: the plate's corners and the walls' edges lie against a uniform sky, where a pixel
+/// whose filter footprint barely touches the geometry sees it in too few of 256 samples for the
+/// per-pixel variance estimate to describe the error.
 #[test]
 fn brushed_metal_matches_mitsuba() {
     let dir = repo_root().join("scenes/brushed-metal");
@@ -74,7 +77,7 @@ fn brushed_metal_matches_mitsuba() {
         &dir.join("reference"),
         128,
         128,
-        256,
+        1024,
     );
 }
 
