@@ -63,7 +63,7 @@ fn vpls_from_every_emitter_kind() {
     let h = 3.0f32;
     let area = (2.0 * h as f64).powi(2);
     // Directional, 30° from the normal: E cos θ · A.
-    let t = 0.5236f32;
+    let t = std::f32::consts::FRAC_PI_6;
     let d = Emitter::Directional(DirectionalEmitter::new(
         Vec3::new(t.sin(), 0.0, -t.cos()),
         Rgb::splat(2.0),
