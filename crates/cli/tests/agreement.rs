@@ -136,3 +136,30 @@ fn staircase2_matches_mitsuba() {
         256,
     );
 }
+
+/// 1024 spp: the plate's corners and the walls' edges lie against a uniform sky, where a pixel
+/// whose filter footprint barely touches the geometry sees it in too few of 256 samples for the
+/// per-pixel variance estimate to describe the error.
+#[test]
+fn brushed_metal_matches_mitsuba() {
+    let dir = repo_root().join("scenes/brushed-metal");
+    check(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        128,
+        1024,
+    );
+}
+
+#[test]
+fn spot_reflector_matches_mitsuba() {
+    let dir = repo_root().join("scenes/spot-reflector");
+    check(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        128,
+        256,
+    );
+}
