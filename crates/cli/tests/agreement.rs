@@ -163,3 +163,19 @@ fn spot_reflector_matches_mitsuba() {
         256,
     );
 }
+
+#[test]
+fn living_room_matches_mitsuba() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping living_room_matches_mitsuba: ../shared is absent");
+        return;
+    };
+    // The Mitsuba 0.5 original: environment map through windows, textures, mask, roughplastic.
+    check(
+        &shared.join("scenes/living-room/scene.xml"),
+        &shared.join("references/living-room"),
+        160,
+        90,
+        256,
+    );
+}
