@@ -22,7 +22,10 @@ fn render_and_compare(
     let (ws, hs) = (w.to_string(), h.to_string());
     let mut all = vec![("resx", ws.as_str()), ("resy", hs.as_str())];
     all.extend_from_slice(defines);
-    let desc = load(scene, &all);
+    let mut desc = load(scene, &all);
+    // As `--width/--height` do: the 0.5 originals have no `$resx`/`$resy` parameters.
+    desc.film.width = w;
+    desc.film.height = h;
     let ours = render_path(desc, spp, 7);
     let reference = read_exr(&reference_dir.join(format!("ref-{w}x{h}.exr"))).unwrap();
     let ref_var = read_exr(&reference_dir.join(format!("ref-{w}x{h}.var.exr"))).unwrap();
