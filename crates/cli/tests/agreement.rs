@@ -53,6 +53,21 @@ fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
     );
 }
 
+/// `check` for a scene of ../shared with its reference there; skips, saying so, when absent.
+fn check_shared(name: &str, w: u32, h: u32, spp: u32) {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping {name}: ../shared is absent");
+        return;
+    };
+    check(
+        &shared.join(format!("scenes/{name}/scene.xml")),
+        &shared.join(format!("references/{name}")),
+        w,
+        h,
+        spp,
+    );
+}
+
 #[test]
 fn cornell_box_matches_mitsuba() {
     let dir = repo_root().join("scenes/cornell-box");
@@ -111,33 +126,13 @@ fn veach_mis_missing_a_bounce_is_rejected() {
 
 #[test]
 fn veach_bidir_matches_mitsuba() {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping veach_bidir_matches_mitsuba: ../shared is absent");
-        return;
-    };
-    check(
-        &shared.join("scenes/veach-bidir/scene.xml"),
-        &shared.join("references/veach-bidir"),
-        128,
-        128,
-        512,
-    );
+    check_shared("veach-bidir", 128, 128, 512);
 }
 
 #[test]
 fn staircase2_matches_mitsuba() {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping staircase2_matches_mitsuba: ../shared is absent");
-        return;
-    };
     // The Mitsuba 0.5 original (the reference was rendered from its converted copy).
-    check(
-        &shared.join("scenes/staircase2/scene.xml"),
-        &shared.join("references/staircase2"),
-        128,
-        128,
-        256,
-    );
+    check_shared("staircase2", 128, 128, 256);
 }
 
 /// 1024 spp: the plate's corners and the walls' edges lie against a uniform sky, where a pixel
@@ -169,16 +164,6 @@ fn spot_reflector_matches_mitsuba() {
 
 #[test]
 fn living_room_matches_mitsuba() {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping living_room_matches_mitsuba: ../shared is absent");
-        return;
-    };
-    // The Mitsuba 0.5 original: environment map through windows, textures, mask, roughplastic.
-    check(
-        &shared.join("scenes/living-room/scene.xml"),
-        &shared.join("references/living-room"),
-        160,
-        90,
-        256,
-    );
+    // The 0.5 original: environment map through windows, textures, mask, roughplastic.
+    check_shared("living-room", 160, 90, 256);
 }

@@ -73,6 +73,15 @@ pub struct VplIntegrator<'a> {
 const MAX_COMPENSATION_LEVEL: u32 = 16;
 
 impl VplIntegrator<'_> {
+    /// `max_depth` with −1 (unbounded) replaced by the path tracer's hard cap.
+    fn depth_cap(&self) -> i32 {
+        if self.max_depth < 0 {
+            UNBOUNDED_DEPTH_CAP
+        } else {
+            self.max_depth
+        }
+    }
+
     /// Radiance reflected at the non-delta point `sp` (reached after `segments` segments)
     /// towards `wo`, without its emission: direct light, the VPL sum and the compensation.
     #[allow(clippy::too_many_arguments)]
@@ -87,11 +96,7 @@ impl VplIntegrator<'_> {
         counters: &mut RayCounters,
         level: u32,
     ) -> Rgb {
-        let max_depth = if self.max_depth < 0 {
-            UNBOUNDED_DEPTH_CAP
-        } else {
-            self.max_depth
-        };
+        let max_depth = self.depth_cap();
         if segments >= max_depth {
             return Rgb::ZERO;
         }
@@ -168,11 +173,7 @@ impl VplIntegrator<'_> {
         segments: i32,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let max_depth = if self.max_depth < 0 {
-            UNBOUNDED_DEPTH_CAP
-        } else {
-            self.max_depth
-        };
+        let max_depth = self.depth_cap();
         let mut sum = Rgb::ZERO;
         for i in 0..self.vpls.len() {
             let bounce = self.vpls.bounce[i] as i32;
@@ -207,11 +208,7 @@ impl Integrator for VplIntegrator<'_> {
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let max_depth = if self.max_depth < 0 {
-            UNBOUNDED_DEPTH_CAP
-        } else {
-            self.max_depth
-        };
+        let max_depth = self.depth_cap();
         let mut radiance = Rgb::ZERO;
         let mut throughput = Rgb::ONE;
         let mut ray = *camera_ray;
