@@ -53,6 +53,12 @@ fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
     );
 }
 
+/// `check` for a scene bundled in scenes/ with its reference in `reference/`.
+fn check_bundled(name: &str, w: u32, h: u32, spp: u32) {
+    let dir = repo_root().join("scenes").join(name);
+    check(&dir.join("scene.xml"), &dir.join("reference"), w, h, spp);
+}
+
 /// `check` for a scene of ../shared with its reference there; skips, saying so, when absent.
 fn check_shared(name: &str, w: u32, h: u32, spp: u32) {
     let Some(shared) = shared_dir() else {
@@ -70,14 +76,7 @@ fn check_shared(name: &str, w: u32, h: u32, spp: u32) {
 
 #[test]
 fn cornell_box_matches_mitsuba() {
-    let dir = repo_root().join("scenes/cornell-box");
-    check(
-        &dir.join("scene.xml"),
-        &dir.join("reference"),
-        128,
-        128,
-        256,
-    );
+    check_bundled("cornell-box", 128, 128, 256);
 }
 
 #[test]
@@ -103,8 +102,7 @@ fn cornell_box_three_percent_darker_is_rejected() {
 
 #[test]
 fn veach_mis_matches_mitsuba() {
-    let dir = repo_root().join("scenes/veach-mis");
-    check(&dir.join("scene.xml"), &dir.join("reference"), 128, 72, 256);
+    check_bundled("veach-mis", 128, 72, 256);
 }
 
 #[test]
@@ -140,26 +138,12 @@ fn staircase2_matches_mitsuba() {
 /// per-pixel variance estimate to describe the error.
 #[test]
 fn brushed_metal_matches_mitsuba() {
-    let dir = repo_root().join("scenes/brushed-metal");
-    check(
-        &dir.join("scene.xml"),
-        &dir.join("reference"),
-        128,
-        128,
-        1024,
-    );
+    check_bundled("brushed-metal", 128, 128, 1024);
 }
 
 #[test]
 fn spot_reflector_matches_mitsuba() {
-    let dir = repo_root().join("scenes/spot-reflector");
-    check(
-        &dir.join("scene.xml"),
-        &dir.join("reference"),
-        128,
-        128,
-        256,
-    );
+    check_bundled("spot-reflector", 128, 128, 256);
 }
 
 #[test]

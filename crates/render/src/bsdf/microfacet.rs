@@ -58,13 +58,15 @@ pub struct Microfacet {
     pub sample_visible: bool,
 }
 
+/// A vector in double precision (the microfacet terms are evaluated in f64).
 #[inline]
-fn dv(v: Vec3) -> [f64; 3] {
+pub(crate) fn dv(v: Vec3) -> [f64; 3] {
     [v.x as f64, v.y as f64, v.z as f64]
 }
 
+/// Dot product in double precision.
 #[inline]
-fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+pub(crate) fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 

@@ -16,6 +16,7 @@ use super::BsdfSample;
 use super::MicrofacetDistribution;
 use super::fresnel::fresnel_conductor_rgb;
 use super::microfacet::Microfacet;
+use super::microfacet::{dot3, dv};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::texture::Texture;
 
@@ -55,16 +56,6 @@ fn half_vector(wo: Vec3, wi: Vec3) -> Option<[f64; 3]> {
 }
 
 #[inline]
-fn d3(v: Vec3) -> [f64; 3] {
-    [v.x as f64, v.y as f64, v.z as f64]
-}
-
-#[inline]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-#[inline]
 fn finite_or_zero(c: Rgb) -> Rgb {
     if c.is_finite() { c } else { Rgb::ZERO }
 }
@@ -93,10 +84,10 @@ impl RoughConductor {
         if d == 0.0 {
             return Rgb::ZERO;
         }
-        let (o, i) = (d3(wo), d3(wi));
+        let (o, i) = (dv(wo), dv(wi));
         let g = mf.g1_64(o, h) * mf.g1_64(i, h);
         let scalar = d * g / (4.0 * o[2] * i[2]);
-        let f = fresnel_conductor_rgb(dot(o, h) as f32, self.eta, self.k);
+        let f = fresnel_conductor_rgb(dot3(o, h) as f32, self.eta, self.k);
         finite_or_zero(self.specular_reflectance.eval(uv) * f * scalar as f32)
     }
 
@@ -108,8 +99,8 @@ impl RoughConductor {
         let Some(h) = half_vector(wo, wi) else {
             return 0.0;
         };
-        let (o, i) = (d3(wo), d3(wi));
-        let (oh, ih) = (dot(o, h), dot(i, h));
+        let (o, i) = (dv(wo), dv(wi));
+        let (oh, ih) = (dot3(o, h), dot3(i, h));
         if !(oh > 0.0 && ih > 0.0) {
             return 0.0;
         }
@@ -124,9 +115,9 @@ impl RoughConductor {
             return None;
         }
         let mf = self.microfacet();
-        let o = d3(wo);
+        let o = dv(wo);
         let (m, pdf_m) = mf.sample_normal64(o, [u.x as f64, u.y as f64])?;
-        let om = dot(o, m);
+        let om = dot3(o, m);
         if !(om > 0.0) {
             return None;
         }

@@ -23,6 +23,7 @@
 
 use super::fresnel::fresnel_dielectric;
 use super::microfacet::{Microfacet, MicrofacetDistribution};
+use super::microfacet::{dot3, dv};
 use super::{BsdfSample, TransportMode};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::texture::Texture;
@@ -38,16 +39,6 @@ pub struct RoughDielectric {
     pub specular_reflectance: Texture,
     /// Factor on refraction (textured).
     pub specular_transmittance: Texture,
-}
-
-#[inline]
-fn d3(v: Vec3) -> [f64; 3] {
-    [v.x as f64, v.y as f64, v.z as f64]
-}
-
-#[inline]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// What eval and pdf share: the half vector and the terms around it.
@@ -80,7 +71,7 @@ impl RoughDielectric {
     }
 
     fn geometry(&self, wo: Vec3, wi: Vec3) -> Option<Geometry> {
-        let (o, i) = (d3(wo), d3(wi));
+        let (o, i) = (dv(wo), dv(wi));
         if o[2] == 0.0 || i[2] == 0.0 || !(self.eta > 0.0) {
             return None;
         }
@@ -92,13 +83,13 @@ impl RoughDielectric {
         };
         let k = if reflect { 1.0 } else { eta };
         let mut h = [o[0] + i[0] * k, o[1] + i[1] * k, o[2] + i[2] * k];
-        let l = dot(h, h).sqrt();
+        let l = dot3(h, h).sqrt();
         if !(l > 0.0 && l.is_finite()) {
             return None;
         }
         let s = if h[2] < 0.0 { -1.0 } else { 1.0 };
         h = [s * h[0] / l, s * h[1] / l, s * h[2] / l];
-        let (oh, ih) = (dot(o, h), dot(i, h));
+        let (oh, ih) = (dot3(o, h), dot3(i, h));
         // The facet must be seen from the front by both directions.
         if !(oh * o[2] > 0.0 && ih * i[2] > 0.0) {
             return None;
@@ -122,7 +113,7 @@ impl RoughDielectric {
         if d == 0.0 {
             return Rgb::ZERO;
         }
-        let (o, i) = (d3(wo), d3(wi));
+        let (o, i) = (dv(wo), dv(wi));
         let gg = mf.g1_64(o, g.h) * mf.g1_64(i, g.h);
         let f = fresnel_dielectric(g.oh as f32, self.eta).reflectance as f64;
         let v = if g.reflect {
@@ -146,7 +137,7 @@ impl RoughDielectric {
         let Some(g) = self.geometry(wo, wi) else {
             return 0.0;
         };
-        let o = d3(wo);
+        let o = dv(wo);
         let o_up = if o[2] < 0.0 { [-o[0], -o[1], -o[2]] } else { o };
         let pdf_m = self.microfacet.pdf_normal64(o_up, g.h);
         let f = fresnel_dielectric(g.oh as f32, self.eta).reflectance as f64;
@@ -175,12 +166,12 @@ impl RoughDielectric {
         if !wo.is_finite() || wo.z == 0.0 || !(self.eta > 0.0) {
             return None;
         }
-        let o = d3(wo);
+        let o = dv(wo);
         let o_up = if o[2] < 0.0 { [-o[0], -o[1], -o[2]] } else { o };
         let (m, _) = self
             .microfacet
             .sample_normal64(o_up, [u.x as f64, u.y as f64])?;
-        let om = dot(o, m);
+        let om = dot3(o, m);
         let fr = fresnel_dielectric(om as f32, self.eta);
         let chose_reflection = u_lobe < fr.reflectance;
         let i = if chose_reflection {
@@ -202,7 +193,7 @@ impl RoughDielectric {
                 c * m[2] - eta_ti * o[2],
             ]
         };
-        let l = dot(i, i).sqrt();
+        let l = dot3(i, i).sqrt();
         if !(l > 0.0 && l.is_finite()) {
             return None;
         }

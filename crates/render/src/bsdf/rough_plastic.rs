@@ -21,6 +21,7 @@
 use super::BsdfSample;
 use super::fresnel::fresnel_dielectric;
 use super::microfacet::{Microfacet, MicrofacetDistribution};
+use super::microfacet::{dot3, dv};
 use super::quadrature::gauss_legendre;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};
@@ -49,23 +50,13 @@ pub struct RoughPlastic {
     specular_sampling_weight: f32,
 }
 
-#[inline]
-fn d3(v: Vec3) -> [f64; 3] {
-    [v.x as f64, v.y as f64, v.z as f64]
-}
-
-#[inline]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
 fn half_vector(wo: Vec3, wi: Vec3) -> Option<[f64; 3]> {
     let h = [
         wo.x as f64 + wi.x as f64,
         wo.y as f64 + wi.y as f64,
         wo.z as f64 + wi.z as f64,
     ];
-    let l = dot(h, h).sqrt();
+    let l = dot3(h, h).sqrt();
     (l > 0.0 && l.is_finite()).then(|| [h[0] / l, h[1] / l, h[2] / l])
 }
 
@@ -82,7 +73,7 @@ pub fn coating_albedo(mf: &Microfacet, mu: f64, eta: f32, nodes: &(Vec<f64>, Vec
             let Some((m, pdf_m)) = mf.sample_normal64(o, u) else {
                 continue;
             };
-            let om = dot(o, m);
+            let om = dot3(o, m);
             if !(om > 0.0) {
                 continue;
             }
@@ -171,11 +162,11 @@ impl RoughPlastic {
         }
         let mut value = Rgb::ZERO;
         if let Some(h) = half_vector(wo, wi) {
-            let (o, i) = (d3(wo), d3(wi));
+            let (o, i) = (dv(wo), dv(wi));
             let mf = &self.microfacet;
             let d = mf.d64(h);
             if d > 0.0 {
-                let f = fresnel_dielectric(dot(o, h) as f32, self.eta).reflectance as f64;
+                let f = fresnel_dielectric(dot3(o, h) as f32, self.eta).reflectance as f64;
                 let g = mf.g1_64(o, h) * mf.g1_64(i, h);
                 let s = (f * d * g / (4.0 * o[2] * i[2])) as f32;
                 value += self.specular_reflectance.eval(uv) * s;
@@ -201,9 +192,9 @@ impl RoughPlastic {
         let pc = self.prob_coating(wo);
         let mut spec = 0.0f64;
         if let Some(h) = half_vector(wo, wi) {
-            let oh = dot(d3(wo), h);
+            let oh = dot3(dv(wo), h);
             if oh > 0.0 {
-                spec = self.microfacet.pdf_normal64(d3(wo), h) / (4.0 * oh);
+                spec = self.microfacet.pdf_normal64(dv(wo), h) / (4.0 * oh);
             }
         }
         let p = pc as f64 * spec + (1.0 - pc as f64) * cosine_hemisphere_pdf_solid_angle(wi) as f64;
@@ -217,11 +208,11 @@ impl RoughPlastic {
             return None;
         }
         let wi = if u_lobe < self.prob_coating(wo) {
-            let o = d3(wo);
+            let o = dv(wo);
             let (m, _) = self
                 .microfacet
                 .sample_normal64(o, [u.x as f64, u.y as f64])?;
-            let om = dot(o, m);
+            let om = dot3(o, m);
             let i = [
                 2.0 * om * m[0] - o[0],
                 2.0 * om * m[1] - o[1],
