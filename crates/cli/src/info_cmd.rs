@@ -51,8 +51,10 @@ pub fn run(args: InfoArgs) -> Result<()> {
         .shapes
         .iter()
         .filter_map(|s| {
-            s.area_radiance
-                .map(|l| format!("area on '{}' radiance ({}, {}, {})", s.name, l.x, l.y, l.z))
+            s.area_radiance.as_ref().map(|t| match t.as_constant() {
+                Some(l) => format!("area on '{}' radiance ({}, {}, {})", s.name, l.x, l.y, l.z),
+                None => format!("area on '{}' radiance textured", s.name),
+            })
         })
         .collect();
     emitters.extend(desc.emitters.iter().map(|e| e.plugin().to_string()));

@@ -146,6 +146,13 @@ fn spot_reflector_matches_mitsuba() {
     check_bundled("spot-reflector", 128, 128, 256);
 }
 
+/// Textured radiance on an area light (a linear EXR) and textured GGX roughness on a rough
+/// conductor and a rough dielectric (checkerboards, whose scalar lookup follows Mitsuba's parity).
+#[test]
+fn textured_light_matches_mitsuba() {
+    check_bundled("textured-light", 96, 96, 512);
+}
+
 #[test]
 fn living_room_matches_mitsuba() {
     // The 0.5 original: environment map through windows, textures, mask, roughplastic.

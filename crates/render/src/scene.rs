@@ -7,7 +7,7 @@ use crate::camera::PerspectiveCamera;
 use crate::emitter::{AreaEmitter, Emitter, EmitterSet};
 use crate::film::FilmDesc;
 use crate::geometry::{Hit, ShapeGeometry, SurfacePoint};
-use crate::math::Rgb;
+use crate::texture::Texture;
 
 /// One shape as described: geometry, the index of its BSDF, and its area emission if any.
 #[derive(Clone, Debug)]
@@ -17,8 +17,9 @@ pub struct ShapeDesc {
     pub geometry: ShapeGeometry,
     /// Index into [`SceneDescription::bsdfs`].
     pub bsdf: usize,
-    /// Emitted radiance of an `area` emitter attached to the shape (front side only).
-    pub area_radiance: Option<Rgb>,
+    /// Emitted radiance of an `area` emitter attached to the shape (front side only; a
+    /// constant or a texture looked up by surface uv).
+    pub area_radiance: Option<Texture>,
 }
 
 /// The integrator element of a scene file.
@@ -90,12 +91,12 @@ impl Scene {
         let mut all = Vec::new();
         let mut shape_emitter = vec![None; desc.shapes.len()];
         for (i, s) in desc.shapes.iter().enumerate() {
-            if let Some(radiance) = s.area_radiance {
+            if let Some(radiance) = &s.area_radiance {
                 shape_emitter[i] = Some(all.len() as u32);
                 all.push(Emitter::Area(AreaEmitter::new(
                     i as u32,
                     &s.geometry,
-                    radiance,
+                    radiance.clone(),
                 )));
             }
         }

@@ -60,8 +60,8 @@ fn run_chi2(name: &str, bsdf: Bsdf, theta_deg: f64, seed: u64) {
 fn rough(distribution: MicrofacetDistribution, au: f32, av: f32, visible: bool) -> Bsdf {
     Bsdf::new(BsdfModel::RoughConductor(RoughConductor {
         distribution,
-        alpha_u: au,
-        alpha_v: av,
+        alpha_u: au.into(),
+        alpha_v: av.into(),
         eta: Rgb::new(0.2, 0.9, 1.4),
         k: Rgb::new(3.9, 2.4, 1.6),
         specular_reflectance: Rgb::ONE.into(),

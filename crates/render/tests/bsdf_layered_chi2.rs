@@ -74,8 +74,8 @@ fn rough_plastic(d: MicrofacetDistribution, alpha: f32) -> Bsdf {
 fn rough_glass(d: MicrofacetDistribution, au: f32, av: f32) -> Bsdf {
     Bsdf::new(BsdfModel::RoughDielectric(RoughDielectric::new(
         d,
-        au,
-        av,
+        (au).into(),
+        (av).into(),
         true,
         1.5,
         Rgb::ONE.into(),
@@ -95,8 +95,8 @@ fn ward(au: f32, av: f32) -> Bsdf {
 fn metal(alpha: f32) -> Bsdf {
     Bsdf::new(BsdfModel::RoughConductor(RoughConductor {
         distribution: Ggx,
-        alpha_u: alpha,
-        alpha_v: alpha,
+        alpha_u: alpha.into(),
+        alpha_v: alpha.into(),
         eta: Rgb::new(0.2, 0.9, 1.4),
         k: Rgb::new(3.9, 2.4, 1.6),
         specular_reflectance: Rgb::ONE.into(),

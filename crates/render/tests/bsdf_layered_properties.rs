@@ -35,8 +35,8 @@ fn metal(alpha: f32, white: bool) -> Bsdf {
     };
     Bsdf::new(BsdfModel::RoughConductor(RoughConductor {
         distribution: Ggx,
-        alpha_u: alpha,
-        alpha_v: alpha,
+        alpha_u: alpha.into(),
+        alpha_v: alpha.into(),
         eta,
         k,
         specular_reflectance: Rgb::ONE.into(),
@@ -197,8 +197,8 @@ fn rough_dielectric_conserves_energy_in_importance_mode() {
         for a in [0.05, 0.3, 0.8] {
             let b = Bsdf::new(BsdfModel::RoughDielectric(RoughDielectric::new(
                 d,
-                a,
-                a,
+                (a).into(),
+                (a).into(),
                 true,
                 1.5,
                 Rgb::ONE.into(),
@@ -240,8 +240,8 @@ fn reflection_is_reciprocal() {
         "roughdielectric".into(),
         Bsdf::new(BsdfModel::RoughDielectric(RoughDielectric::new(
             Ggx,
-            0.3,
-            0.3,
+            (0.3).into(),
+            (0.3).into(),
             true,
             1.5,
             Rgb::ONE.into(),
@@ -268,8 +268,8 @@ fn rough_dielectric_transmission_obeys_generalised_reciprocity() {
     // indices of the media of the two directions).
     let b = Bsdf::new(BsdfModel::RoughDielectric(RoughDielectric::new(
         Ggx,
-        0.3,
-        0.3,
+        (0.3).into(),
+        (0.3).into(),
         true,
         1.5,
         Rgb::ONE.into(),
@@ -498,8 +498,8 @@ fn degenerate_inputs_do_not_panic_or_produce_nan() {
         "roughdielectric".into(),
         Bsdf::new(BsdfModel::RoughDielectric(RoughDielectric::new(
             Beckmann,
-            0.0,
-            f32::NAN,
+            (0.0).into(),
+            (f32::NAN).into(),
             true,
             1.5,
             Rgb::ONE.into(),

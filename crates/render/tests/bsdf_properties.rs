@@ -37,8 +37,8 @@ fn rough(
     };
     RoughConductor {
         distribution: d,
-        alpha_u: au,
-        alpha_v: av,
+        alpha_u: au.into(),
+        alpha_v: av.into(),
         eta,
         k,
         specular_reflectance: Rgb::ONE.into(),

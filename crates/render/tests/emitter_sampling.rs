@@ -39,7 +39,7 @@ fn shape(geometry: ShapeGeometry) -> ShapeDesc {
         name: "light".into(),
         geometry,
         bsdf: 0,
-        area_radiance: Some(Rgb::ONE),
+        area_radiance: Some(Rgb::ONE.into()),
     }
 }
 
@@ -522,4 +522,48 @@ fn degenerate_inputs_do_not_panic() {
     assert!(p.sample_direct(Vec3::ZERO).is_none());
     let d = DirectionalEmitter::new(Vec3::ZERO, Rgb::ONE);
     assert_eq!(d.direction, Vec3::Z);
+}
+
+/// A textured area light: the emission weights carry L_e(uv), so their mean is the exact power
+/// π·A·mean(L_e); the power the emitter reports (estimated from 64² stratified points, used
+/// only to choose between emitters) is close to it. The rectangle spans uv ∈ [0, 1]² over area 4
+/// and the checkerboard is 2 on half of it and 0 on the other half, so Φ = π·4·1.
+#[test]
+fn textured_area_emission_power() {
+    use render::texture::{Checkerboard, Texture, UvTransform};
+    let radiance = Texture::Checkerboard(Checkerboard {
+        color0: Rgb::splat(2.0),
+        color1: Rgb::ZERO,
+        to_uv: UvTransform::scale_translate(Vec2::splat(3.0), Vec2::ZERO),
+    });
+    let geom = ShapeGeometry::Mesh(primitives::rectangle());
+    let shapes = vec![shape(geom.clone())];
+    let area = render::emitter::AreaEmitter::new(0, &geom, radiance);
+    // Each unit square of to_uv(uv) is half colour0 (2), half colour1 (0): mean(L_e) = 1.
+    let exact = PI * 4.0;
+    // The 64² points are stratified in the sampler's square, not in uv (the rectangle's two
+    // triangles warp them), so the estimate is off by a fraction of a percent here (0.8%
+    // measured); 2% still catches a wrong area or a wrong radiance scale.
+    let reported = area.power().x as f64;
+    assert!(
+        (reported / exact - 1.0).abs() < 0.02,
+        "{reported} vs {exact}"
+    );
+    let e = Emitter::Area(area);
+    let mut rng = Pcg32::new(9, 1);
+    let n = 200_000;
+    let (mut s, mut s2) = (0.0f64, 0.0f64);
+    for _ in 0..n {
+        let w = e
+            .sample_emission(&shapes, rng.next_2d(), rng.next_f32(), rng.next_2d())
+            .map_or(0.0, |es| es.weight.x as f64);
+        s += w;
+        s2 += w * w;
+    }
+    let mean = s / n as f64;
+    let sigma = ((s2 / n as f64 - mean * mean) / n as f64).sqrt();
+    assert!(
+        (mean - exact).abs() < 4.0 * sigma,
+        "mean weight {mean} vs {exact} (σ {sigma})"
+    );
 }

@@ -214,8 +214,18 @@ fn checkerboard_and_constants() {
     assert_eq!(c.eval(Vec2::new(0.75, 0.25)), Rgb::splat(0.2));
     assert_eq!(c.eval(Vec2::new(-0.25, 0.25)), Rgb::splat(0.2));
     assert!((c.mean() - 0.3).abs() < 1e-6);
+    // Scalar lookups use Mitsuba 3's eval_1 parity, the opposite of eval: mitsuba 3.9.1 gives
+    // 0.2 at (0.25, 0.25) and (0.75, 0.75), 0.4 at (0.75, 0.25), for this texture.
+    let close_f = |a: f32, b: f32| (a - b).abs() < 1e-6;
+    assert!(close_f(c.eval_f(Vec2::new(0.25, 0.25)), 0.2));
+    assert!(close_f(c.eval_f(Vec2::new(0.75, 0.75)), 0.2));
+    assert!(close_f(c.eval_f(Vec2::new(0.75, 0.25)), 0.4));
     let k = Texture::from(0.7);
-    assert_eq!(k.eval_f(Vec2::ZERO), 0.7);
+    assert!(close_f(k.eval_f(Vec2::ZERO), 0.7));
+    // A constant colour's scalar value and mean are its channel mean (mitsuba 3.9.1: srgb
+    // (1, 0, 0) gives 1/3 for both).
+    let red = Texture::from(Rgb::new(1.0, 0.0, 0.0));
+    assert!(close_f(red.eval_f(Vec2::ZERO), 1.0 / 3.0) && close_f(red.mean(), 1.0 / 3.0));
     assert_eq!(k.as_constant(), Some(Rgb::splat(0.7)));
     assert!(BitmapImage::from_linear(2, 2, 3, vec![0.0; 11]).is_none());
     assert!(BitmapImage::from_linear(1, 1, 1, vec![f32::NAN]).is_none());

@@ -93,7 +93,13 @@ fn dielectrics_ward_mask_blend_twosided_pairs() {
     let BsdfModel::RoughDielectric(r) = m else {
         panic!()
     };
-    assert_eq!((r.microfacet.alpha_u, r.microfacet.alpha_v), (0.1, 0.3));
+    assert_eq!(
+        (
+            r.microfacet(Default::default()).alpha_u,
+            r.microfacet(Default::default()).alpha_v
+        ),
+        (0.1, 0.3)
+    );
     let (m, _, _) = model(
         &d,
         r#"<bsdf type="ward"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/><rgb name="specular_reflectance" value="0.5"/></bsdf>"#,
@@ -253,4 +259,75 @@ fn bad_parameters_are_errors_with_file_and_line() {
         "{e}"
     );
     std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn textured_roughness_and_area_radiance() {
+    let d = dir("textured-roughness");
+    let checker = r#"<texture type="checkerboard" name="NAME"><rgb name="color0" value="0.05"/><rgb name="color1" value="0.3"/></texture>"#;
+    let (m, _, _) = model(
+        &d,
+        &format!(
+            r#"<bsdf type="roughconductor">{}{}</bsdf>"#,
+            checker.replace("NAME", "alpha_u"),
+            r#"<float name="alpha_v" value="0.2"/>"#
+        ),
+    );
+    let BsdfModel::RoughConductor(r) = m else {
+        panic!("{m:?}")
+    };
+    assert!(matches!(r.alpha_u, Texture::Checkerboard(_)));
+    assert_eq!(r.alpha_v.as_constant(), Some(Rgb::splat(0.2)));
+    let (m, _, _) = model(
+        &d,
+        &format!(
+            r#"<bsdf type="roughdielectric">{}</bsdf>"#,
+            checker.replace("NAME", "alpha")
+        ),
+    );
+    let BsdfModel::RoughDielectric(r) = m else {
+        panic!("{m:?}")
+    };
+    assert!(matches!(r.alpha_u, Texture::Checkerboard(_)));
+    assert!(matches!(r.alpha_v, Texture::Checkerboard(_)));
+    // roughplastic keeps a scalar roughness, as in Mitsuba 3.
+    let e = load(
+        &d,
+        &scene(&shape(&format!(
+            r#"<bsdf type="roughplastic">{}</bsdf>"#,
+            checker.replace("NAME", "alpha")
+        ))),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("scene.xml:3:"), "{e}");
+    // A value and a texture for the same roughness is an error.
+    let e = load(
+        &d,
+        &scene(&shape(&format!(
+            r#"<bsdf type="roughconductor"><float name="alpha" value="0.1"/>{}</bsdf>"#,
+            checker.replace("NAME", "alpha")
+        ))),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("given both"), "{e}");
+    // Area radiance from a bitmap.
+    let desc = load(
+        &d,
+        &scene(r#"<shape type="rectangle"><emitter type="area"><texture type="bitmap" name="radiance"><string name="filename" value="t.png"/></texture></emitter></shape>"#),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(matches!(
+        desc.shapes[0].area_radiance,
+        Some(Texture::Bitmap(_))
+    ));
+    // A negative constant radiance is still refused.
+    let e = load(
+        &d,
+        &scene(r#"<shape type="rectangle"><emitter type="area"><rgb name="radiance" value="-1"/></emitter></shape>"#),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("non-negative"), "{e}");
 }

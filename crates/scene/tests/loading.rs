@@ -153,7 +153,13 @@ fn spheres_bsdfs_and_emitters() {
         panic!()
     };
     assert_eq!((s.center, s.radius), (Vec3::new(12.0, 4.0, 6.0), 1.0));
-    assert_eq!(d.shapes[1].area_radiance, Some(Vec3::splat(3.0)));
+    assert_eq!(
+        d.shapes[1]
+            .area_radiance
+            .as_ref()
+            .and_then(|t| t.as_constant()),
+        Some(Vec3::splat(3.0))
+    );
     let ShapeGeometry::Sphere(s) = &d.shapes[1].geometry else {
         panic!()
     };
@@ -166,7 +172,10 @@ fn spheres_bsdfs_and_emitters() {
     let BsdfModel::RoughConductor(r) = &d.bsdfs[d.shapes[0].bsdf].model else {
         panic!()
     };
-    assert_eq!((r.alpha_u, r.alpha_v), (0.2, 0.3));
+    assert_eq!(
+        (r.alpha_u.as_constant(), r.alpha_v.as_constant()),
+        (Some(Vec3::splat(0.2)), Some(Vec3::splat(0.3)))
+    );
     assert_eq!(r.distribution, render::bsdf::MicrofacetDistribution::Ggx);
     assert_eq!(r.eta, Vec3::new(0.143036, 0.375307, 1.442045));
     assert!(r.sample_visible);

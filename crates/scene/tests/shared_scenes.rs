@@ -53,7 +53,10 @@ fn cornell_box() {
     assert_eq!(d.shapes.len(), 8);
     assert_eq!(emitters(&d), 1);
     let light = d.shapes.iter().find(|s| s.name == "Light").unwrap();
-    assert_eq!(light.area_radiance, Some(glam::Vec3::new(17.0, 12.0, 4.0)));
+    assert_eq!(
+        light.area_radiance.as_ref().and_then(|t| t.as_constant()),
+        Some(glam::Vec3::new(17.0, 12.0, 4.0))
+    );
     assert_eq!(d.bsdfs.len(), 8);
     assert!(d.bsdfs.iter().all(|b| b.two_sided));
     assert_eq!(count_models(&d, |m| matches!(m, BsdfModel::Diffuse(_))), 8);
@@ -110,7 +113,7 @@ fn veach_mis() {
         .bsdfs
         .iter()
         .filter_map(|b| match &b.model {
-            BsdfModel::RoughConductor(r) => Some(r.alpha_u),
+            BsdfModel::RoughConductor(r) => r.alpha_u.as_constant().map(|a| a.x),
             _ => None,
         })
         .collect();

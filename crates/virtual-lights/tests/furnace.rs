@@ -29,7 +29,7 @@ fn furnace(albedo: f32, le: f32) -> Scene {
                 flip_normals: true,
             }),
             bsdf: 0,
-            area_radiance: Some(Rgb::splat(le)),
+            area_radiance: Some(Rgb::splat(le).into()),
         }],
         bsdfs: vec![Bsdf::new(BsdfModel::Diffuse(Diffuse {
             reflectance: Rgb::splat(albedo).into(),

@@ -229,9 +229,9 @@ impl Bsdf {
         match &self.model {
             BsdfModel::Diffuse(b) => b.pdf_solid_angle(wo, wi),
             BsdfModel::Conductor(_) | BsdfModel::ThinDielectric(_) => 0.0,
-            BsdfModel::RoughConductor(b) => b.pdf_solid_angle(wo, wi),
+            BsdfModel::RoughConductor(b) => b.pdf_solid_angle(uv, wo, wi),
             BsdfModel::Dielectric(b) => b.pdf_solid_angle(wo, wi),
-            BsdfModel::RoughDielectric(b) => b.pdf_solid_angle(wo, wi),
+            BsdfModel::RoughDielectric(b) => b.pdf_solid_angle(uv, wo, wi),
             BsdfModel::Plastic(b) => b.pdf_solid_angle(uv, wo, wi),
             BsdfModel::RoughPlastic(b) => b.pdf_solid_angle(wo, wi),
             BsdfModel::Ward(b) => b.pdf_solid_angle(uv, wo, wi),

@@ -21,15 +21,15 @@ use crate::math::{Rgb, Vec2, Vec3};
 use crate::texture::Texture;
 
 /// Microfacet metal; `alpha_u`, `alpha_v` are the roughnesses along the shading tangent and
-/// bitangent (equal for isotropic).
+/// bitangent (equal for isotropic), both textures as in Mitsuba 3 (scalar lookups).
 #[derive(Clone, Debug)]
 pub struct RoughConductor {
     /// The normal distribution function.
     pub distribution: MicrofacetDistribution,
     /// Roughness along the tangent (local x); clamped to ≥ 10⁻⁴ as in Mitsuba.
-    pub alpha_u: f32,
+    pub alpha_u: Texture,
     /// Roughness along the bitangent (local y); clamped to ≥ 10⁻⁴ as in Mitsuba.
-    pub alpha_v: f32,
+    pub alpha_v: Texture,
     /// Real part η of the relative index of refraction.
     pub eta: Rgb,
     /// Imaginary part κ of the relative index of refraction.
@@ -61,12 +61,14 @@ fn finite_or_zero(c: Rgb) -> Rgb {
 }
 
 impl RoughConductor {
-    /// The microfacet distribution of this material (roughness clamped as in Mitsuba).
-    pub fn microfacet(&self) -> Microfacet {
+    /// The microfacet distribution at texture coordinates `uv` (roughness clamped as in
+    /// Mitsuba).
+    #[inline]
+    pub fn microfacet(&self, uv: Vec2) -> Microfacet {
         Microfacet::new(
             self.distribution,
-            self.alpha_u,
-            self.alpha_v,
+            self.alpha_u.eval_f(uv),
+            self.alpha_v.eval_f(uv),
             self.sample_visible,
         )
     }
@@ -79,7 +81,7 @@ impl RoughConductor {
         let Some(h) = half_vector(wo, wi) else {
             return Rgb::ZERO;
         };
-        let mf = self.microfacet();
+        let mf = self.microfacet(uv);
         let d = mf.d64(h);
         if d == 0.0 {
             return Rgb::ZERO;
@@ -92,7 +94,7 @@ impl RoughConductor {
     }
 
     /// Solid-angle density with which [`RoughConductor::sample`] produces `wi`.
-    pub fn pdf_solid_angle(&self, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf_solid_angle(&self, uv: Vec2, wo: Vec3, wi: Vec3) -> f32 {
         if !(wo.z > 0.0 && wi.z > 0.0) {
             return 0.0;
         }
@@ -104,7 +106,7 @@ impl RoughConductor {
         if !(oh > 0.0 && ih > 0.0) {
             return 0.0;
         }
-        let p = self.microfacet().pdf_normal64(o, h) / (4.0 * oh);
+        let p = self.microfacet(uv).pdf_normal64(o, h) / (4.0 * oh);
         if p.is_finite() { p as f32 } else { 0.0 }
     }
 
@@ -114,7 +116,7 @@ impl RoughConductor {
         if !(wo.z > 0.0) || !wo.is_finite() {
             return None;
         }
-        let mf = self.microfacet();
+        let mf = self.microfacet(uv);
         let o = dv(wo);
         let (m, pdf_m) = mf.sample_normal64(o, [u.x as f64, u.y as f64])?;
         let om = dot3(o, m);

@@ -31,8 +31,14 @@ use crate::texture::Texture;
 /// Mitsuba's rough dielectric.
 #[derive(Clone, Debug)]
 pub struct RoughDielectric {
-    /// The microfacet distribution.
-    pub microfacet: Microfacet,
+    /// The normal distribution function.
+    pub distribution: MicrofacetDistribution,
+    /// Roughness along the tangent (local x), a texture as in Mitsuba 3.
+    pub alpha_u: Texture,
+    /// Roughness along the bitangent (local y), a texture as in Mitsuba 3.
+    pub alpha_v: Texture,
+    /// Sample visible normals (Mitsuba's `sample_visible`, default true).
+    pub sample_visible: bool,
     /// Relative index of refraction, interior over exterior.
     pub eta: f32,
     /// Factor on reflection (textured).
@@ -55,19 +61,34 @@ impl RoughDielectric {
     /// A rough dielectric with roughnesses along the tangent and bitangent.
     pub fn new(
         distribution: MicrofacetDistribution,
-        alpha_u: f32,
-        alpha_v: f32,
+        alpha_u: Texture,
+        alpha_v: Texture,
         sample_visible: bool,
         eta: f32,
         specular_reflectance: Texture,
         specular_transmittance: Texture,
     ) -> Self {
         Self {
-            microfacet: Microfacet::new(distribution, alpha_u, alpha_v, sample_visible),
+            distribution,
+            alpha_u,
+            alpha_v,
+            sample_visible,
             eta,
             specular_reflectance,
             specular_transmittance,
         }
+    }
+
+    /// The microfacet distribution at texture coordinates `uv` (roughness clamped as in
+    /// Mitsuba).
+    #[inline]
+    pub fn microfacet(&self, uv: Vec2) -> Microfacet {
+        Microfacet::new(
+            self.distribution,
+            self.alpha_u.eval_f(uv),
+            self.alpha_v.eval_f(uv),
+            self.sample_visible,
+        )
     }
 
     fn geometry(&self, wo: Vec3, wi: Vec3) -> Option<Geometry> {
@@ -108,7 +129,7 @@ impl RoughDielectric {
         let Some(g) = self.geometry(wo, wi) else {
             return Rgb::ZERO;
         };
-        let mf = &self.microfacet;
+        let mf = self.microfacet(uv);
         let d = mf.d64(g.h);
         if d == 0.0 {
             return Rgb::ZERO;
@@ -133,13 +154,13 @@ impl RoughDielectric {
     }
 
     /// Solid-angle density of [`RoughDielectric::sample`].
-    pub fn pdf_solid_angle(&self, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf_solid_angle(&self, uv: Vec2, wo: Vec3, wi: Vec3) -> f32 {
         let Some(g) = self.geometry(wo, wi) else {
             return 0.0;
         };
         let o = dv(wo);
         let o_up = if o[2] < 0.0 { [-o[0], -o[1], -o[2]] } else { o };
-        let pdf_m = self.microfacet.pdf_normal64(o_up, g.h);
+        let pdf_m = self.microfacet(uv).pdf_normal64(o_up, g.h);
         let f = fresnel_dielectric(g.oh as f32, self.eta).reflectance as f64;
         let p = if g.reflect {
             pdf_m * f / (4.0 * g.ih.abs())
@@ -169,7 +190,7 @@ impl RoughDielectric {
         let o = dv(wo);
         let o_up = if o[2] < 0.0 { [-o[0], -o[1], -o[2]] } else { o };
         let (m, _) = self
-            .microfacet
+            .microfacet(uv)
             .sample_normal64(o_up, [u.x as f64, u.y as f64])?;
         let om = dot3(o, m);
         let fr = fresnel_dielectric(om as f32, self.eta);
@@ -204,7 +225,7 @@ impl RoughDielectric {
         if reflect != chose_reflection {
             return None;
         }
-        let pdf = self.pdf_solid_angle(wo, wi);
+        let pdf = self.pdf_solid_angle(uv, wo, wi);
         if !(pdf > 0.0) {
             return None;
         }

@@ -11,10 +11,14 @@
 //!   The integer texel indices are wrapped (repeat, mirror with period 2W, clamp).
 //! * 8- and 16-bit images are sRGB-decoded to linear unless `raw`; EXR/HDR are linear. RGBA images
 //!   lose their alpha (Mitsuba converts RGBA to RGB); one-channel images stay scalar.
-//! * A scalar lookup ([`Texture::eval_f`]) of a colour texture is its luminance (Mitsuba's
-//!   `eval_1`); [`Texture::mean`] is the mean luminance (used by lobe-sampling weights).
+//! * A scalar lookup ([`Texture::eval_f`]) follows Mitsuba's `eval_1`: a bitmap gives its
+//!   luminance (its one channel if grey), a constant colour the mean of its three channels.
+//!   [`Texture::mean`] follows Mitsuba's `mean` the same way (used by lobe-sampling weights).
 //! * `checkerboard`: with (u, v) = to_uv(uv), colour0 where (frac(u) > ½) == (frac(v) > ½), else
-//!   colour1.
+//!   colour1. Mitsuba 3's scalar lookup (`eval_1`, used for roughness, opacity and blend
+//!   weights) tests the opposite parity — colour0 where the two differ — and reads each
+//!   colour's channel mean; [`Texture::eval_f`] does the same so that scenes render as in
+//!   Mitsuba (checked against mitsuba 3.9.1's `Checkerboard::eval_1`).
 //!
 //! Evaluation never allocates and never panics: non-finite uv gives texel (0, 0).
 
@@ -29,6 +33,12 @@ use std::sync::Arc;
 #[inline]
 pub fn luminance(c: Rgb) -> f32 {
     0.212671 * c.x + 0.715160 * c.y + 0.072169 * c.z
+}
+
+/// The mean of the three channels (Mitsuba's `eval_1` and `mean` of a constant colour).
+#[inline]
+fn channel_mean(c: Rgb) -> f32 {
+    (c.x + c.y + c.z) / 3.0
 }
 
 /// An affine map of texture coordinates: uv' = M·uv + t.
@@ -135,20 +145,31 @@ impl Texture {
     #[inline]
     pub fn eval_f(&self, uv: Vec2) -> f32 {
         match self {
-            Texture::Constant(c) if c.x == c.y && c.y == c.z => c.x,
-            Texture::Bitmap(b) if b.image.channels() == 1 => {
-                b.image.lookup(b.to_uv.apply(uv), b.filter, b.wrap).x
+            Texture::Constant(c) => channel_mean(*c),
+            Texture::Bitmap(b) => {
+                let v = b.image.lookup(b.to_uv.apply(uv), b.filter, b.wrap);
+                if b.image.channels() == 1 {
+                    v.x
+                } else {
+                    luminance(v)
+                }
             }
-            _ => luminance(self.eval(uv)),
+            Texture::Checkerboard(c) => {
+                let p = c.to_uv.apply(uv);
+                let fu = p.x - p.x.floor() > 0.5;
+                let fv = p.y - p.y.floor() > 0.5;
+                // Mitsuba's eval_1 parity, the opposite of `eval` (see the module docs).
+                channel_mean(if fu != fv { c.color0 } else { c.color1 })
+            }
         }
     }
 
     /// Mean luminance over the texture's domain (Mitsuba's `Texture::mean`).
     pub fn mean(&self) -> f32 {
         match self {
-            Texture::Constant(c) => luminance(*c),
+            Texture::Constant(c) => channel_mean(*c),
             Texture::Bitmap(b) => b.image.mean(),
-            Texture::Checkerboard(c) => 0.5 * (luminance(c.color0) + luminance(c.color1)),
+            Texture::Checkerboard(c) => 0.5 * (channel_mean(c.color0) + channel_mean(c.color1)),
         }
     }
 

@@ -32,14 +32,19 @@ pub fn default_bsdf() -> Bsdf {
 }
 
 /// Which children object `i` may have besides the textures named in `textures`.
-struct Children {
+pub(super) struct Children {
     /// Nested BSDF object indices, in document order.
     bsdfs: Vec<usize>,
 }
 
 /// Checks the children of `i`: textures must be named after one of `texture_params`, BSDFs are
 /// allowed only when `max_bsdfs > 0`; anything else is rejected at its location.
-fn children(b: &Builder, i: usize, texture_params: &[&str], max_bsdfs: usize) -> Result<Children> {
+pub(super) fn children(
+    b: &Builder,
+    i: usize,
+    texture_params: &[&str],
+    max_bsdfs: usize,
+) -> Result<Children> {
     let o = b.object(i)?;
     let mut bsdfs = Vec::new();
     for (c, ci, co) in b.children(i)? {
@@ -63,7 +68,7 @@ fn children(b: &Builder, i: usize, texture_params: &[&str], max_bsdfs: usize) ->
 
 /// Parameter `name` of object `i` as a texture: the child texture of that name, else the
 /// property (`<rgb>`, `<spectrum>` or `<float>`), else `default`.
-fn texture(b: &mut Builder, i: usize, name: &str, default: DVec3) -> Result<Texture> {
+pub(super) fn texture(b: &mut Builder, i: usize, name: &str, default: DVec3) -> Result<Texture> {
     let o = b.object(i)?;
     let child = b
         .children(i)?
@@ -161,9 +166,14 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
             })
         }
         "roughconductor" => {
-            children(b, i, &["specular_reflectance"], 0)?;
+            children(
+                b,
+                i,
+                &["specular_reflectance", "alpha", "alpha_u", "alpha_v"],
+                0,
+            )?;
             let (eta, k) = conductor_ior(o)?;
-            let (alpha_u, alpha_v) = alphas(o)?;
+            let (alpha_u, alpha_v) = alpha_textures(b, i)?;
             BsdfModel::RoughConductor(RoughConductor {
                 distribution: distribution(p, o)?,
                 alpha_u,
@@ -175,7 +185,18 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
             })
         }
         "dielectric" | "thindielectric" | "roughdielectric" => {
-            children(b, i, &["specular_reflectance", "specular_transmittance"], 0)?;
+            let params: &[&str] = if o.plugin == "roughdielectric" {
+                &[
+                    "specular_reflectance",
+                    "specular_transmittance",
+                    "alpha",
+                    "alpha_u",
+                    "alpha_v",
+                ]
+            } else {
+                &["specular_reflectance", "specular_transmittance"]
+            };
+            children(b, i, params, 0)?;
             let eta = ior_ratio(o, "bk7")?;
             let r = texture(b, i, "specular_reflectance", DVec3::ONE)?;
             let t = texture(b, i, "specular_transmittance", DVec3::ONE)?;
@@ -191,7 +212,7 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
                     specular_transmittance: t,
                 }),
                 _ => {
-                    let (au, av) = alphas(o)?;
+                    let (au, av) = alpha_textures(b, i)?;
                     BsdfModel::RoughDielectric(RoughDielectric::new(
                         distribution(p, o)?,
                         au,
@@ -219,7 +240,7 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
             if o.plugin == "plastic" {
                 BsdfModel::Plastic(Plastic::new(eta, d, s, nonlinear))
             } else {
-                let (au, av) = alphas(o)?;
+                let (au, av) = alphas(b, i)?;
                 if au != av {
                     return Err(LoadError::new(
                         &o.loc,
@@ -239,7 +260,7 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
         }
         "ward" => {
             children(b, i, &["diffuse_reflectance", "specular_reflectance"], 0)?;
-            let (alpha_u, alpha_v) = alphas(o)?;
+            let (alpha_u, alpha_v) = alphas(b, i)?;
             BsdfModel::Ward(Ward {
                 alpha_u,
                 alpha_v,
@@ -313,37 +334,70 @@ fn conductor_ior(o: &Object) -> Result<(glam::Vec3, glam::Vec3)> {
     Ok((eta.as_vec3(), k.as_vec3()))
 }
 
-/// `alpha`, or both `alpha_u` and `alpha_v` (default 0.1).
-fn alphas(o: &Object) -> Result<(f32, f32)> {
-    let p = &o.props;
-    let (u, v) = if p.has("alpha_u") || p.has("alpha_v") {
-        if p.has("alpha") {
-            let loc = p.get("alpha").map(|q| &q.loc).unwrap_or(&o.loc);
+/// `alpha`, or both `alpha_u` and `alpha_v` (default 0.1), each a float or a nested texture.
+/// Constant roughness must be finite and ≥ 0; a texture is looked up as a scalar.
+fn alpha_textures(b: &mut Builder, i: usize) -> Result<(Texture, Texture)> {
+    let o = b.object(i)?;
+    let named = |n: &str| -> Result<bool> {
+        Ok(o.props.has(n)
+            || b.children(i)?
+                .iter()
+                .any(|(c, _, co)| co.kind == Kind::Texture && c.name.as_deref() == Some(n)))
+    };
+    let (has_a, has_u, has_v) = (named("alpha")?, named("alpha_u")?, named("alpha_v")?);
+    let (u, v) = if has_u || has_v {
+        if has_a {
+            let loc = o.props.get("alpha").map(|q| &q.loc).unwrap_or(&o.loc);
             return Err(LoadError::new(
                 loc,
                 "specify either 'alpha' or 'alpha_u'/'alpha_v', not both",
             ));
         }
-        if !(p.has("alpha_u") && p.has("alpha_v")) {
+        if !(has_u && has_v) {
             return Err(LoadError::new(
                 &o.loc,
                 "both 'alpha_u' and 'alpha_v' must be specified",
             ));
         }
-        (p.float("alpha_u", 0.1)?, p.float("alpha_v", 0.1)?)
+        let u = texture(b, i, "alpha_u", DVec3::splat(0.1))?;
+        let v = texture(b, i, "alpha_v", DVec3::splat(0.1))?;
+        (u, v)
     } else {
-        let a = p.float("alpha", 0.1)?;
-        (a, a)
+        let a = texture(b, i, "alpha", DVec3::splat(0.1))?;
+        (a.clone(), a)
     };
-    if !(u >= 0.0 && v >= 0.0 && u.is_finite() && v.is_finite()) {
-        let loc = p
-            .get("alpha")
-            .or_else(|| p.get("alpha_u"))
-            .map(|q| &q.loc)
-            .unwrap_or(&o.loc);
-        return Err(LoadError::new(loc, "roughness must be a finite value ≥ 0"));
+    let o = b.object(i)?;
+    for t in [&u, &v] {
+        if let Some(c) = t.as_constant()
+            && !(c.min_element() >= 0.0 && c.is_finite())
+        {
+            let loc = ["alpha", "alpha_u", "alpha_v"]
+                .iter()
+                .find_map(|n| o.props.get(n))
+                .map(|q| &q.loc)
+                .unwrap_or(&o.loc);
+            return Err(LoadError::new(loc, "roughness must be a finite value ≥ 0"));
+        }
     }
-    Ok((u as f32, v as f32))
+    Ok((u, v))
+}
+
+/// The constant roughnesses of object `i` (for models whose roughness Mitsuba 3 keeps scalar).
+fn alphas(b: &mut Builder, i: usize) -> Result<(f32, f32)> {
+    let (u, v) = alpha_textures(b, i)?;
+    match (u.as_constant(), v.as_constant()) {
+        (Some(u), Some(v)) => Ok((u.x, v.x)),
+        _ => {
+            let o = b.object(i)?;
+            Err(LoadError::new(
+                &o.loc,
+                format!(
+                    "'{}' does not accept a texture for its roughness (as in Mitsuba 3)",
+                    o.plugin
+                ),
+            ))
+        }
+    }
 }
 
 fn distribution(p: &Props, o: &Object) -> Result<MicrofacetDistribution> {

@@ -1,6 +1,7 @@
 //! Emitter plugins with Mitsuba 3's parameter names and defaults:
 //!
-//! - `area` (nested in the shape it makes emissive): `radiance` (rgb or float, default 1);
+//! - `area` (nested in the shape it makes emissive): `radiance` (rgb, float or a nested
+//!   texture, default 1);
 //! - `point`: `intensity` (default 1), `position` or `to_world` (not both);
 //! - `spot`: `intensity` (default 1), `cutoff_angle` (degrees, default 20), `beam_width`
 //!   (default `cutoff_angle`·3/4, at most `cutoff_angle`), `to_world` (looks down local +z);
@@ -19,16 +20,18 @@ use render::emitter::{
     ConstantEmitter, DirectionalEmitter, Emitter, EnvmapEmitter, PointEmitter, SpotEmitter,
 };
 use render::math::{Mat4, Rgb, Vec3};
+use render::texture::Texture;
 
 use super::Builder;
+use super::bsdfs;
 use crate::error::{LoadError, Location, Result};
 use crate::graph::Object;
 
 /// The emitter plugins this loader builds.
 pub const SUPPORTED: &[&str] = &["area", "point", "spot", "directional", "constant", "envmap"];
 
-/// The radiance of `area` emitter object `i`.
-pub fn area_radiance(b: &mut Builder, i: usize) -> Result<Rgb> {
+/// The radiance of `area` emitter object `i`: a colour or a nested `radiance` texture.
+pub fn area_radiance(b: &mut Builder, i: usize) -> Result<Texture> {
     let o = b.object(i)?;
     if o.plugin != "area" {
         return Err(LoadError::new(
@@ -39,8 +42,11 @@ pub fn area_radiance(b: &mut Builder, i: usize) -> Result<Rgb> {
             ),
         ));
     }
-    no_children(b, i)?;
-    let radiance = colour(o, "radiance")?;
+    bsdfs::children(b, i, &["radiance"], 0)?;
+    let radiance = bsdfs::texture(b, i, "radiance", DVec3::ONE)?;
+    if let Some(c) = radiance.as_constant() {
+        colour_check(o, "radiance", c)?;
+    }
     b.finish(i);
     Ok(radiance)
 }
@@ -140,11 +146,15 @@ fn both(o: &Object, name: &str) -> LoadError {
 
 /// A finite, non-negative colour property (default 1).
 fn colour(o: &Object, name: &str) -> Result<Rgb> {
-    let c = o.props.rgb(name, DVec3::ONE)?;
+    let c = o.props.rgb(name, DVec3::ONE)?.as_vec3();
+    colour_check(o, name, c)
+}
+
+fn colour_check(o: &Object, name: &str, c: Rgb) -> Result<Rgb> {
     if !c.is_finite() || c.min_element() < 0.0 {
         return Err(bad(o, name, "must be finite and non-negative"));
     }
-    Ok(c.as_vec3())
+    Ok(c)
 }
 
 fn finite_vec(o: &Object, name: &str, v: DVec3) -> Result<Vec3> {
