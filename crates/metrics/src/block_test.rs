@@ -87,6 +87,39 @@ pub fn block_test(
             }
         }
     }
+    let n_values = (ours.pixels.len() * 3) as f64;
+    let var_sum: f64 = ours
+        .variance
+        .iter()
+        .chain(&ref_var.pixels)
+        .map(|v| (v.x + v.y + v.z) as f64)
+        .sum();
+    let mean_se = var_sum.sqrt() / n_values;
+    let tests = (bx * by * 3) as f64;
+    let (max_abs_z, worst) = largest_z(&diff, &var, bx, by);
+    Ok(BlockReport {
+        blocks: bx * by,
+        max_abs_z,
+        worst,
+        z_critical: normal_upper_quantile(sidak_each(tests) / 2.0),
+        mean_rel_diff: (ours.mean() - reference.mean()) / reference.mean(),
+        mean_rel_std_error: mean_se / reference.mean(),
+    })
+}
+
+/// Per-test significance so that `tests` tests together have significance 0.01 (Šidák).
+fn sidak_each(tests: f64) -> f64 {
+    1.0 - (1.0f64 - 0.01).powf(1.0 / tests)
+}
+
+/// Largest |z| over blocks and channels, each block's variance raised to the mean over its 3×3
+/// neighbourhood (see [`block_test`]).
+fn largest_z(
+    diff: &[[f64; 3]],
+    var: &[[f64; 3]],
+    bx: usize,
+    by: usize,
+) -> (f64, (usize, usize, usize)) {
     let mut max_abs_z = 0.0f64;
     let mut worst = (0, 0, 0);
     for j in 0..by {
@@ -115,24 +148,106 @@ pub fn block_test(
             }
         }
     }
-    let n_values = (ours.pixels.len() * 3) as f64;
-    let var_sum: f64 = ours
-        .variance
+    (max_abs_z, worst)
+}
+
+/// The block test for a render made of independent passes whose pixels are correlated within a
+/// pass — a many-light render, where one set of virtual lights lights every pixel, so a pixel's
+/// own variance says nothing about its block's. The variance of each block mean comes instead
+/// from the spread of that block's mean over the `passes` (sample variance / P), plus the
+/// reference's independent per-pixel variances; the image-mean error likewise from the spread of
+/// the passes' image means. The critical value is Student's t with P − 1 degrees of freedom
+/// (the pass variance is estimated from P values), Šidák-corrected over blocks and channels.
+/// Needs at least 2 passes of the reference's size.
+pub fn block_test_passes(
+    passes: &[Image],
+    reference: &Image,
+    ref_var: &Image,
+    block: u32,
+) -> Result<BlockReport, String> {
+    let p_count = passes.len();
+    if p_count < 2 {
+        return Err(format!("{p_count} pass(es): at least 2 are needed"));
+    }
+    let (w, h) = (reference.width, reference.height);
+    if passes.iter().any(|p| (p.width, p.height) != (w, h))
+        || (ref_var.width, ref_var.height) != (w, h)
+    {
+        return Err(format!(
+            "image sizes differ from the reference's {w}×{h} (passes or reference variance)"
+        ));
+    }
+    if block == 0 || w < block || h < block {
+        return Err(format!("block size {block} does not fit a {w}×{h} image"));
+    }
+    let bx = (w / block) as usize;
+    let by = (h / block) as usize;
+    let n = (block * block) as f64;
+    let block_of = |x: u32, y: u32| (y / block) as usize * bx + (x / block) as usize;
+    let inside = |x: u32, y: u32| ((x / block) as usize) < bx && ((y / block) as usize) < by;
+    // Block means of each pass, and of the reference with its variance.
+    let mut pass_means = vec![vec![[0.0f64; 3]; bx * by]; p_count];
+    let mut ref_mean = vec![[0.0f64; 3]; bx * by];
+    let mut ref_block_var = vec![[0.0f64; 3]; bx * by];
+    for y in 0..h {
+        for x in 0..w {
+            if !inside(x, y) {
+                continue;
+            }
+            let (b, p) = (block_of(x, y), (y * w + x) as usize);
+            for c in 0..3 {
+                ref_mean[b][c] += reference.pixels[p][c] as f64 / n;
+                ref_block_var[b][c] += ref_var.pixels[p][c] as f64 / (n * n);
+                for (t, pass) in passes.iter().enumerate() {
+                    pass_means[t][b][c] += pass.pixels[p][c] as f64 / n;
+                }
+            }
+        }
+    }
+    let pf = p_count as f64;
+    let mut diff = vec![[0.0f64; 3]; bx * by];
+    let mut var = vec![[0.0f64; 3]; bx * by];
+    for b in 0..bx * by {
+        for c in 0..3 {
+            let mean = pass_means.iter().map(|m| m[b][c]).sum::<f64>() / pf;
+            let s2 = pass_means
+                .iter()
+                .map(|m| (m[b][c] - mean).powi(2))
+                .sum::<f64>()
+                / (pf - 1.0);
+            diff[b][c] = mean - ref_mean[b][c];
+            var[b][c] = s2 / pf + ref_block_var[b][c];
+        }
+    }
+    let image_means: Vec<f64> = passes.iter().map(|p| p.mean()).collect();
+    let mean = image_means.iter().sum::<f64>() / pf;
+    let s2 = image_means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (pf - 1.0);
+    let ref_var_sum: f64 = ref_var
+        .pixels
         .iter()
-        .chain(&ref_var.pixels)
         .map(|v| (v.x + v.y + v.z) as f64)
         .sum();
-    let mean_se = var_sum.sqrt() / n_values;
+    let n_values = (reference.pixels.len() * 3) as f64;
+    let mean_se = (s2 / pf + ref_var_sum / (n_values * n_values)).sqrt();
     let tests = (bx * by * 3) as f64;
-    let alpha_each = 1.0 - (1.0f64 - 0.01).powf(1.0 / tests);
+    let (max_abs_z, worst) = largest_z(&diff, &var, bx, by);
     Ok(BlockReport {
         blocks: bx * by,
         max_abs_z,
         worst,
-        z_critical: normal_upper_quantile(alpha_each / 2.0),
-        mean_rel_diff: (ours.mean() - reference.mean()) / reference.mean(),
+        z_critical: student_t_upper_quantile(sidak_each(tests) / 2.0, pf - 1.0),
+        mean_rel_diff: (mean - reference.mean()) / reference.mean(),
         mean_rel_std_error: mean_se / reference.mean(),
     })
+}
+
+/// Upper-tail quantile of Student's t with `dof` degrees of freedom: the t with P(T > t) = p.
+pub fn student_t_upper_quantile(p: f64, dof: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    match StudentsT::new(0.0, 1.0, dof) {
+        Ok(t) => t.inverse_cdf(1.0 - p),
+        Err(_) => f64::INFINITY,
+    }
 }
 
 impl BlockReport {

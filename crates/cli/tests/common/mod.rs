@@ -59,4 +59,5 @@ pub fn render_path(desc: render::scene::SceneDescription, spp: u32, seed: u64) -
     .image
 }
 
+#[allow(unused_imports)] // not every test binary uses both
 pub use metrics::block_test::{BlockReport, block_test};

@@ -1,0 +1,130 @@
+//! Many-light throughput: `cargo bench -p virtual-lights --bench vpl [-- SCENE...]`.
+//!
+//! For cornell-box (diffuse) and spot-reflector (glossy: a spot light on rough copper), at about
+//! 10³, 10⁴ and 10⁵ VPLs, it prints
+//! - VPL generation: light paths and VPLs stored per second (`trace_vpls`, all threads);
+//! - gather: VPL·pixel evaluations per second and shadow rays per second for one pass of the
+//!   `vpl` integrator (full BSDF emission, no clamp, 1 spp) at a resolution chosen so that each
+//!   row does a similar amount of work (128², 64², 32² pixels).
+//!
+//! The light-path count for a target VPL count comes from a calibration run (VPLs per path
+//! depend on the scene's albedo). Each figure is the median of 3 runs. Thread count: rayon's
+//! default (`RAYON_NUM_THREADS` to change it).
+
+use render::integrator::{self, RenderSettings};
+use render::scene::Scene;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+use virtual_lights::passes::max_bounce_for_depth;
+use virtual_lights::{ClampMode, LightTracer, VplEmission, VplIntegrator, trace_vpls};
+
+const RUNS: usize = 3;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let wanted: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    println!(
+        "threads {}; medians of {RUNS} runs",
+        rayon::current_num_threads()
+    );
+    println!(
+        "{:<15} {:>8} {:>8} {:>12} {:>12} {:>7} {:>14} {:>14}",
+        "scene", "paths", "VPLs", "paths/s", "VPLs/s", "pixels", "VPL·px/s", "shadow rays/s"
+    );
+    for name in ["cornell-box", "spot-reflector"] {
+        if !wanted.is_empty() && !wanted.iter().any(|w| name.contains(w.as_str())) {
+            continue;
+        }
+        let path = root.join("scenes").join(name).join("scene.xml");
+        let options = scene::LoadOptions {
+            defines: vec![("integrator".into(), "path".into())],
+        };
+        let desc = match scene::load_file(&path, &options) {
+            Ok(d) => d,
+            Err(e) => {
+                eprintln!("{e}");
+                continue;
+            }
+        };
+        let max_depth = desc.integrator.max_depth;
+        let scene = Scene::build(desc);
+        let max_bounce = max_bounce_for_depth(max_depth);
+        let calibration = trace_vpls(
+            &scene,
+            &LightTracer {
+                n_paths: 10_000,
+                max_bounce,
+            },
+            1,
+            1,
+        );
+        let per_path = (calibration.len() as f64 / 10_000.0).max(1e-3);
+        for (target, side) in [(1_000u32, 128u32), (10_000, 64), (100_000, 32)] {
+            let tracer = LightTracer {
+                n_paths: ((target as f64 / per_path).round() as u32).max(1),
+                max_bounce,
+            };
+            let mut gen_times = Vec::new();
+            let mut vpls = None;
+            for run in 0..RUNS {
+                let t0 = Instant::now();
+                let set = trace_vpls(&scene, &tracer, 7, run as u64 + 1);
+                gen_times.push(t0.elapsed().as_secs_f64());
+                vpls = Some(set);
+            }
+            let vpls = vpls.unwrap();
+            let gen_t = median(gen_times);
+            let integrator = VplIntegrator {
+                vpls: &vpls,
+                emission: VplEmission::Full,
+                clamp: ClampMode::None,
+                max_depth,
+                hide_emitters: false,
+                compensate: false,
+            };
+            let settings = RenderSettings {
+                width: side,
+                height: side,
+                spp: 1,
+                seed: 3,
+                spp_per_pass: 1,
+            };
+            let mut times = Vec::new();
+            let mut shadow = 0u64;
+            for _ in 0..RUNS {
+                let t0 = Instant::now();
+                let out = integrator::render(
+                    &scene,
+                    &integrator,
+                    &settings,
+                    &|_, _| {},
+                    &AtomicBool::new(false),
+                );
+                times.push(t0.elapsed().as_secs_f64());
+                shadow = out.counters.shadow;
+            }
+            let t = median(times);
+            let pixels = (side * side) as f64;
+            println!(
+                "{:<15} {:>8} {:>8} {:>12.3e} {:>12.3e} {:>7} {:>14.3e} {:>14.3e}",
+                name,
+                tracer.n_paths,
+                vpls.len(),
+                tracer.n_paths as f64 / gen_t,
+                vpls.len() as f64 / gen_t,
+                side * side,
+                vpls.len() as f64 * pixels / t,
+                shadow as f64 / t,
+            );
+        }
+    }
+}
