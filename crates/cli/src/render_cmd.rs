@@ -11,7 +11,8 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use virtual_lights::light_tracer::LightTracer;
-use virtual_lights::passes::{VplRenderConfig, max_bounce_for_depth, render_vpl_passes};
+use virtual_lights::passes::{VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes};
+use virtual_lights::radius::RadiusRule;
 use virtual_lights::{ClampMode, VplEmission};
 
 #[derive(Args)]
@@ -94,6 +95,22 @@ pub struct VplArgs {
     /// vpl: recover the energy the geometry clamp removes (Kollig–Keller bias compensation).
     #[arg(long)]
     compensate: bool,
+    /// vsl: radius rule, `knn` (scale × distance to the k-th nearest VPL) or `global`
+    /// (fraction × scene radius) (default knn).
+    #[arg(long)]
+    radius: Option<String>,
+    /// vsl: k of --radius knn (default 10).
+    #[arg(long)]
+    knn: Option<u32>,
+    /// vsl: scale s of --radius knn (default 1).
+    #[arg(long)]
+    radius_scale: Option<f32>,
+    /// vsl: fraction p of the scene's bounding radius for --radius global (default 0.05).
+    #[arg(long)]
+    radius_fraction: Option<f32>,
+    /// vsl: most cone-integral samples per strategy and light (default 64).
+    #[arg(long)]
+    vsl_samples: Option<u32>,
 }
 
 /// Largest film accepted (pixels), far above any real use; guards against absurd input.
@@ -159,7 +176,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         }
     };
     if !is_supported(&kind) {
-        bail!("unknown integrator '{kind}' (supported: path, vpl)");
+        bail!("unknown integrator '{kind}' (supported: path, vpl, vsl)");
     }
     let max_depth = args.max_depth.unwrap_or(desc.integrator.max_depth);
     let tracer = PathTracer {
@@ -177,13 +194,14 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let t1 = Instant::now();
     let scene = Scene::build(desc);
     let build_s = t1.elapsed().as_secs_f64();
-    let vpl_config = if kind == "vpl" {
+    let vpl_config = if kind == "vpl" || kind == "vsl" {
         Some(vpl_config(
             &args.vpl,
             &file_props,
             &scene,
             max_depth,
             hide_emitters,
+            kind == "vsl",
         )?)
     } else {
         None
@@ -346,7 +364,7 @@ fn variance_path(output: &Path) -> PathBuf {
 }
 
 fn is_supported(kind: &str) -> bool {
-    matches!(kind, "path" | "vpl")
+    matches!(kind, "path" | "vpl" | "vsl")
 }
 
 /// Reads a `vpl` option from the command line, else from the scene file's integrator properties.
@@ -388,6 +406,7 @@ fn vpl_config(
     scene: &Scene,
     max_depth: i32,
     hide_emitters: bool,
+    spheres: bool,
 ) -> Result<VplRenderConfig> {
     let n_paths = option(a.vpls, props, "vpls")?.unwrap_or(1024);
     let passes = option(a.passes, props, "passes")?.unwrap_or(1).max(1);
@@ -425,6 +444,16 @@ fn vpl_config(
     if compensate && !matches!(clamp, ClampMode::Geometry(_)) {
         bail!("--compensate recovers what a geometry clamp removes; use it with --clamp geometry");
     }
+    let spheres = if spheres {
+        if emission != VplEmission::Full || clamp != ClampMode::None || compensate {
+            bail!(
+                "vsl: virtual spherical lights always emit with the full BSDF and are never clamped; drop --emission, --clamp and --compensate"
+            );
+        }
+        Some(vsl_config(a, props)?)
+    } else {
+        None
+    };
     Ok(VplRenderConfig {
         tracer: LightTracer {
             n_paths,
@@ -437,6 +466,45 @@ fn vpl_config(
         max_depth,
         hide_emitters,
         compensate,
+        spheres,
+    })
+}
+
+/// The `vsl` options: radius rule and sample cap.
+fn vsl_config(a: &VplArgs, props: &[(String, String)]) -> Result<VslConfig> {
+    let positive = |name: &str, v: f32| -> Result<f32> {
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            bail!("--{name} must be a positive number, got {v}")
+        }
+    };
+    let radius = match option(a.radius.clone(), props, "radius")?
+        .as_deref()
+        .unwrap_or("knn")
+    {
+        "knn" => RadiusRule::Knn {
+            k: option(a.knn, props, "knn")?.unwrap_or(10).max(1),
+            scale: positive(
+                "radius-scale",
+                option(a.radius_scale, props, "radius_scale")?.unwrap_or(1.0),
+            )?,
+        },
+        "global" => RadiusRule::Global {
+            fraction: positive(
+                "radius-fraction",
+                option(a.radius_fraction, props, "radius_fraction")?.unwrap_or(0.05),
+            )?,
+        },
+        other => bail!("--radius: unknown value '{other}' (expected knn or global)"),
+    };
+    let max_samples = option(a.vsl_samples, props, "vsl_samples")?.unwrap_or(64);
+    if max_samples == 0 {
+        bail!("--vsl-samples must be at least 1");
+    }
+    Ok(VslConfig {
+        radius,
+        max_samples,
     })
 }
 

@@ -61,6 +61,7 @@ fn vpl_passes(
         max_depth,
         hide_emitters: desc.integrator.hide_emitters,
         compensate: false,
+        spheres: None,
     };
     let scene = Scene::build(desc);
     let settings = RenderSettings {

@@ -85,6 +85,7 @@ fn main() {
             let gen_t = median(gen_times);
             let integrator = VplIntegrator {
                 vpls: &vpls,
+                spheres: None,
                 emission: VplEmission::Full,
                 clamp: ClampMode::None,
                 max_depth,

@@ -66,7 +66,8 @@ pub fn pair_terms(
     let in_y = frame_y.to_local(v.w_in);
     let ctx_y = ShadingContext::new(v.uv);
     let f_y = match emission {
-        VplEmission::Full => bsdf_y.eval(&ctx_y, out_y, in_y, TransportMode::Importance),
+        // As the light tracer sampled it: fixed direction ω_in, adjoint (importance) mode.
+        VplEmission::Full => bsdf_y.eval(&ctx_y, in_y, out_y, TransportMode::Importance),
         VplEmission::DiffuseOnly => {
             // The diffuse albedo is zero on a one-sided BSDF's black side.
             let same_side = out_y.z * in_y.z > 0.0;

@@ -9,9 +9,12 @@
 pub mod gather;
 pub mod light_tracer;
 pub mod passes;
+pub mod radius;
 pub mod vpl;
 pub mod vpl_integrator;
+pub mod vsl;
+pub mod vsl_ends;
 
 pub use light_tracer::{LightTracer, trace_vpls};
 pub use vpl::VplSet;
-pub use vpl_integrator::{ClampMode, VplEmission, VplIntegrator};
+pub use vpl_integrator::{ClampMode, SphereLights, VplEmission, VplIntegrator};

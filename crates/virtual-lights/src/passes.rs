@@ -1,10 +1,12 @@
 //! Independent passes: each pass traces a fresh VPL set and renders the image with it; the output
 //! is the mean of the passes, and the variance of that mean comes from the spread between passes.
 //! With `progressive`, the clamp bound grows per pass as b_t = b_0 · t^β (t = 1, 2, …), so the
-//! average converges to the unclamped answer for 0 < β < 1 (ALGORITHMS.md §7).
+//! average converges to the unclamped answer for 0 < β < 1 (ALGORITHMS.md §7). For virtual
+//! spherical lights, `progressive` instead shrinks the radii per pass (`radius`, §3.5).
 
 use crate::light_tracer::{LightTracer, trace_vpls};
-use crate::vpl_integrator::{ClampMode, VplEmission, VplIntegrator};
+use crate::radius::{RadiusRule, progressive_radius_scale, radii};
+use crate::vpl_integrator::{ClampMode, SphereLights, VplEmission, VplIntegrator};
 use render::film::Image;
 use render::integrator::{self, RayCounters, RenderOutput, RenderSettings};
 use render::math::Rgb;
@@ -25,6 +27,15 @@ pub struct VplRenderConfig {
     pub hide_emitters: bool,
     /// Kollig–Keller compensation of a geometry clamp.
     pub compensate: bool,
+    /// Render the VPLs as virtual spherical lights (the `vsl` integrator).
+    pub spheres: Option<VslConfig>,
+}
+
+/// Settings of the `vsl` integrator: how radii are chosen and the cap on samples per strategy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VslConfig {
+    pub radius: RadiusRule,
+    pub max_samples: u32,
 }
 
 /// Largest VPL bounce that can contribute under `max_depth` (a VPL at bounce k completes paths of
@@ -72,8 +83,27 @@ pub fn render_vpl_passes(
             break;
         }
         let vpls = trace_vpls(scene, &config.tracer, settings.seed, t as u64);
+        // VSL radii for this set, shrunk per pass when progressive (§3.5).
+        let radius: Vec<f32> = match &config.spheres {
+            None => Vec::new(),
+            Some(vsl) => {
+                let shrink = if config.progressive.is_some() {
+                    progressive_radius_scale(t)
+                } else {
+                    1.0
+                };
+                radii(&vpls.position, vsl.radius, scene.bounding_sphere.1)
+                    .into_iter()
+                    .map(|r| r * shrink)
+                    .collect()
+            }
+        };
         let integrator = VplIntegrator {
             vpls: &vpls,
+            spheres: config.spheres.map(|vsl| SphereLights {
+                radius: &radius,
+                max_samples: vsl.max_samples,
+            }),
             emission: config.emission,
             clamp: clamp_for_pass(config.clamp, config.progressive, t),
             max_depth: config.max_depth,

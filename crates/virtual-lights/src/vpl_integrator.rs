@@ -19,6 +19,8 @@
 pub use crate::gather::VplEmission;
 use crate::gather::pair_terms;
 use crate::vpl::VplSet;
+use crate::vsl::{self, ConeGeometry, Strategies};
+use crate::vsl_ends::{LightEnd, ReceiverEnd};
 use render::bsdf::{ShadingContext, TransportMode};
 use render::integrator::direct::{emitted, escaped, next_event};
 use render::integrator::path::UNBOUNDED_DEPTH_CAP;
@@ -56,9 +58,19 @@ impl ClampMode {
 /// Longest chain of delta bounces followed from the camera before giving up.
 const MAX_DELTA_CHAIN: i32 = 64;
 
-/// Instant radiosity over one VPL set.
+/// The VPLs as virtual spherical lights ([`crate::vsl`]): one radius per VPL and the cap on
+/// samples per strategy. Emission is then always the full BSDF and nothing is clamped.
+#[derive(Clone, Copy, Debug)]
+pub struct SphereLights<'a> {
+    pub radius: &'a [f32],
+    pub max_samples: u32,
+}
+
+/// Instant radiosity over one VPL set (point lights, or spheres when `spheres` is set).
 pub struct VplIntegrator<'a> {
     pub vpls: &'a VplSet,
+    /// Gather from virtual spherical lights instead of points.
+    pub spheres: Option<SphereLights<'a>>,
     pub emission: VplEmission,
     pub clamp: ClampMode,
     /// Mitsuba's meaning (segments from the camera; −1 unbounded).
@@ -123,7 +135,12 @@ impl VplIntegrator<'_> {
             }
         }
         // Indirect light from the VPLs.
-        radiance += self.gather(scene, sp, bsdf, wo, segments, counters);
+        radiance += match self.spheres {
+            None => self.gather(scene, sp, bsdf, wo, segments, counters),
+            Some(spheres) => {
+                self.gather_spheres(scene, sp, bsdf, wo, segments, spheres, rng, counters)
+            }
+        };
         // The energy the geometry clamp removed.
         if let (true, ClampMode::Geometry(b)) = (self.compensate, self.clamp)
             && segments + 2 <= max_depth
@@ -193,6 +210,65 @@ impl VplIntegrator<'_> {
             counters.shadow += 1;
             if !scene.accel.occluded(&shadow, dist) {
                 sum += c;
+            }
+        }
+        sum
+    }
+}
+
+impl VplIntegrator<'_> {
+    /// Sum of VSL contributions at the non-delta point reached after `segments` segments: the
+    /// cone integral of each light that survives culling, times its visibility from the centre.
+    #[allow(clippy::too_many_arguments)]
+    fn gather_spheres(
+        &self,
+        scene: &Scene,
+        sp: &render::geometry::SurfacePoint,
+        bsdf: &render::bsdf::Bsdf,
+        wo: render::math::Vec3,
+        segments: i32,
+        spheres: SphereLights<'_>,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let max_depth = self.depth_cap();
+        let receiver = ReceiverEnd::new(sp, bsdf, wo);
+        let mut sum = Rgb::ZERO;
+        for i in 0..self.vpls.len() {
+            let bounce = self.vpls.bounce[i] as i32;
+            if segments + 1 + bounce > max_depth {
+                continue;
+            }
+            let v = self.vpls.get(i);
+            let to_light = v.position - sp.p;
+            let dist = to_light.length();
+            let Some(light) = LightEnd::new(&v, scene.bsdf_of(v.shape)) else {
+                continue;
+            };
+            if !(dist > 0.0) {
+                continue;
+            }
+            let geometry = ConeGeometry {
+                axis: to_light / dist,
+                dist,
+                radius: spheres.radius.get(i).copied().unwrap_or(0.0),
+            };
+            let est = vsl::estimate(
+                &receiver,
+                &light,
+                v.power,
+                geometry,
+                spheres.max_samples,
+                Strategies::ALL,
+                rng,
+            );
+            if est.radiance == Rgb::ZERO {
+                continue;
+            }
+            let (shadow, seg) = spawn_segment(sp.p, sp.ng, v.position, v.normal_geometric);
+            counters.shadow += 1;
+            if !scene.accel.occluded(&shadow, seg) {
+                sum += est.radiance;
             }
         }
         sum

@@ -113,6 +113,7 @@ fn render_mean_with(
         max_depth: -1,
         hide_emitters: false,
         compensate,
+        spheres: None,
     };
     let settings = RenderSettings {
         width: 8,
@@ -191,6 +192,7 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
         max_depth: -1,
         hide_emitters: false,
         compensate: true,
+        spheres: None,
     };
     let settings = RenderSettings {
         width: 8,

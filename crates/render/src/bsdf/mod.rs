@@ -372,6 +372,28 @@ impl Bsdf {
         }
     }
 
+    /// True when the non-delta part is a plain Lambertian lobe (sampling it adds nothing to
+    /// cone sampling of a virtual spherical light).
+    pub fn is_lambertian(&self) -> bool {
+        match &self.model {
+            BsdfModel::Diffuse(_) => true,
+            BsdfModel::TwoSided(t) => t.front.is_lambertian() && t.back.is_lambertian(),
+            _ => false,
+        }
+    }
+
+    /// True when the non-delta part can carry light through the surface (rough dielectrics);
+    /// a surface that does not may ignore light from behind its tangent plane.
+    pub fn transmits(&self) -> bool {
+        match &self.model {
+            BsdfModel::RoughDielectric(_) => true,
+            BsdfModel::Mask(m) => m.nested.transmits(),
+            BsdfModel::Blend(b) => b.a.transmits() || b.b.transmits(),
+            BsdfModel::TwoSided(t) => t.front.transmits() || t.back.transmits(),
+            _ => false,
+        }
+    }
+
     /// Diffuse albedo of the model seen from the side of `w` (local frame; zero for models
     /// without a diffuse lobe or for a black side); used for the classic diffuse-only VPL
     /// emission. Plastics report their base layer's reflectance, as Mitsuba's

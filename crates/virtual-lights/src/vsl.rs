@@ -1,0 +1,263 @@
+//! The contribution of one virtual spherical light (Hašan, Křivánek, Walter, Bala, "Virtual
+//! Spherical Lights for Many-Light Rendering of Glossy Scenes", SIGGRAPH Asia 2009;
+//! ALGORITHMS.md §3.2–§3.9).
+//!
+//! A VSL is a VPL (position y, power Φ, BSDF f_y, incident direction ω_in) whose power is spread
+//! over a sphere of radius r. Its reflected radiance at a receiver x is the integral over the cone
+//! of directions ω (at x, solid angle measure) that the sphere subtends,
+//!
+//! L = V(x, y) · Φ / (π r²) · ∫_cone f_x(ω → ω_o) cos θ_x · f_y(ω_in → −ω) cos θ_y dω,
+//!
+//! with the half-angle θ_max = asin(min(1, r/d)) about ω_c = (y − x)/d (the hemisphere about ω_c
+//! when x is inside the sphere, §3.4), and visibility tested once, to the centre (§3.2).
+//!
+//! The integral is estimated with three strategies over the same variable ω — uniform cone
+//! sampling, sampling f_x, and sampling f_y (ω = −u for a sampled light direction u, no
+//! Jacobian), each stratified by its own scrambling of a (0, 2) sequence — combined with the balance heuristic in its
+//! multi-sample form (Veach 1997, §9.2): every sample is divided by Σ_t n_t p_t(ω), all three
+//! pdfs evaluated for every sample, also where the integrand is zero (§3.6). A Lambertian end
+//! draws no samples (n_t = 0): cone sampling already follows its cosine closely. The sample
+//! count per strategy grows with the cone, n = ⌈n_max √(1 − cos θ_max)⌉ clamped to [1, n_max]
+//! (§3.6), and for r/d below [`FAR_FIELD_RATIO`] the VPL formula is used (relative difference
+//! ≈ (r/d)²/4, §3.7).
+//!
+//! The two ends are abstract ([`ConeEnd`]): a surface with its BSDF in a renderer, or the
+//! constant and analytic lobes the tests use.
+
+use render::math::{Frame, Rgb, Vec2, Vec3};
+use render::sampling::Pcg32;
+use render::sampling::sobol::sobol_2d;
+use std::f32::consts::PI;
+
+/// Below this r/d the VSL is evaluated as a VPL (relative difference ≈ 2.5·10⁻⁷).
+pub const FAR_FIELD_RATIO: f32 = 1e-3;
+
+/// A BSDF strategy is used when its density at the cone's axis exceeds this multiple of the
+/// uniform cone density 1/Ω.
+pub const LOBE_CONCENTRATION: f32 = 1.0;
+
+/// One end of a VSL–receiver pair, seen through world-space unit directions that point away
+/// from its surface.
+pub trait ConeEnd {
+    /// f · cos θ for direction `w`: at the receiver f_x(w → ω_o) |cos θ_x|, at the light
+    /// f_y(ω_in → w) |cos θ_y| (with the adjoint shading correction).
+    fn value(&self, w: Vec3) -> Rgb;
+    /// Solid-angle density with which [`ConeEnd::sample`] draws `w`.
+    fn pdf(&self, w: Vec3) -> f32;
+    /// A direction drawn from this end's BSDF (`None` when the draw fails).
+    fn sample(&self, u_lobe: f32, u: Vec2) -> Option<Vec3>;
+    /// Whether sampling this end adds anything to cone sampling (false for Lambertian lobes).
+    fn worth_sampling(&self) -> bool;
+    /// Whether every direction of the cone about `axis` (half-angle sine `sin_max`) is behind
+    /// this end's surface, where it neither reflects nor transmits.
+    fn cone_hidden(&self, _axis: Vec3, _sin_max: f32) -> bool {
+        false
+    }
+}
+
+/// Which strategies to use (all three in rendering; single ones to test the combination).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Strategies {
+    pub cone: bool,
+    pub receiver: bool,
+    pub light: bool,
+}
+
+impl Strategies {
+    /// Cone, receiver-BSDF and light-BSDF sampling.
+    pub const ALL: Self = Self {
+        cone: true,
+        receiver: true,
+        light: true,
+    };
+}
+
+/// The geometry of one pair: receiver → light direction, distance, and the light's radius.
+#[derive(Clone, Copy, Debug)]
+pub struct ConeGeometry {
+    /// Unit direction from the receiver to the VSL's centre (ω_c).
+    pub axis: Vec3,
+    /// Distance d from the receiver to the centre.
+    pub dist: f32,
+    /// The sphere's radius r.
+    pub radius: f32,
+}
+
+impl ConeGeometry {
+    /// r/d capped at 1 (the receiver inside the sphere sees the whole hemisphere about ω_c).
+    #[inline]
+    pub fn ratio(&self) -> f32 {
+        (self.radius / self.dist).min(1.0)
+    }
+
+    /// 1 − cos θ_max, computed stably as s² / (1 + √(1 − s²)).
+    #[inline]
+    pub fn one_minus_cos_max(&self) -> f32 {
+        let s = self.ratio();
+        if s >= 1.0 {
+            1.0
+        } else {
+            s * s / (1.0 + (1.0 - s * s).sqrt())
+        }
+    }
+
+    /// Solid angle of the cone, 2π (1 − cos θ_max).
+    #[inline]
+    pub fn solid_angle(&self) -> f32 {
+        2.0 * PI * self.one_minus_cos_max()
+    }
+}
+
+/// The estimate of one VSL's contribution, before visibility.
+#[derive(Clone, Copy, Debug)]
+pub struct VslEstimate {
+    pub radiance: Rgb,
+    /// Directions drawn (over all strategies); 0 for the far-field formula or a culled pair.
+    pub samples: u32,
+}
+
+/// Samples per strategy for a cone with 1 − cos θ_max = `one_minus_cos`.
+#[inline]
+pub fn samples_per_strategy(one_minus_cos: f32, max_samples: u32) -> u32 {
+    let n = (max_samples as f32 * one_minus_cos.max(0.0).sqrt()).ceil();
+    (n as u32).clamp(1, max_samples.max(1))
+}
+
+/// Direction in the cone about `frame`'s normal with 1 − cos θ_max = `one_minus_cos`, uniform in
+/// solid angle, from `u` ∈ [0, 1)².
+#[inline]
+fn cone_direction(frame: &Frame, one_minus_cos: f32, u: Vec2) -> Vec3 {
+    // 1 − cos θ = u₁ (1 − cos θ_max), and sin θ from it without cancellation.
+    let a = u.x * one_minus_cos;
+    let cos_theta = 1.0 - a;
+    let sin_theta = (a * (2.0 - a)).max(0.0).sqrt();
+    let phi = 2.0 * PI * u.y;
+    frame.to_world(Vec3::new(
+        sin_theta * phi.cos(),
+        sin_theta * phi.sin(),
+        cos_theta,
+    ))
+}
+
+/// Estimates the contribution of a VSL of power `power` to the receiver (before visibility),
+/// with at most `max_samples` samples per strategy.
+pub fn estimate(
+    receiver: &impl ConeEnd,
+    light: &impl ConeEnd,
+    power: Rgb,
+    geometry: ConeGeometry,
+    max_samples: u32,
+    strategies: Strategies,
+    rng: &mut Pcg32,
+) -> VslEstimate {
+    let none = VslEstimate {
+        radiance: Rgb::ZERO,
+        samples: 0,
+    };
+    let axis = geometry.axis;
+    if !(geometry.dist > 0.0) || !(geometry.radius > 0.0) || !axis.is_finite() {
+        return none;
+    }
+    let s = geometry.ratio();
+    if s < FAR_FIELD_RATIO {
+        // Far field: the unclamped VPL formula (§3.7).
+        let radiance =
+            power * receiver.value(axis) * light.value(-axis) / (geometry.dist * geometry.dist);
+        return VslEstimate {
+            radiance,
+            samples: 0,
+        };
+    }
+    let one_minus_cos = geometry.one_minus_cos_max();
+    let cos_max = 1.0 - one_minus_cos;
+    let sin_max = (one_minus_cos * (2.0 - one_minus_cos)).max(0.0).sqrt();
+    // Cull only when the whole cone is behind one of the surfaces (§3.6).
+    if receiver.cone_hidden(axis, sin_max) || light.cone_hidden(-axis, sin_max) {
+        return none;
+    }
+    let n = samples_per_strategy(one_minus_cos, max_samples);
+    let p_cone = 1.0 / (2.0 * PI * one_minus_cos);
+    // A BSDF strategy draws samples only where its lobe is more concentrated than the cone at
+    // the cone's axis; a broader lobe mostly misses the cone, and its few hits would dilute the
+    // stratified cone estimate (T5). Only the cone is always used — unless the caller forces
+    // single strategies. The choice depends on the geometry alone, so the estimate stays
+    // unbiased.
+    let all = strategies == Strategies::ALL;
+    let concentrated = |p_axis: f32| !all || p_axis > LOBE_CONCENTRATION * p_cone;
+    let n_cone = if strategies.cone { n } else { 0 };
+    let n_recv =
+        if strategies.receiver && receiver.worth_sampling() && concentrated(receiver.pdf(axis)) {
+            n
+        } else {
+            0
+        };
+    let n_light = if strategies.light && light.worth_sampling() && concentrated(light.pdf(-axis)) {
+        n
+    } else {
+        0
+    };
+    if n_cone + n_recv + n_light == 0 {
+        return none;
+    }
+    let frame = Frame::from_normal(axis);
+    // The balance-heuristic contribution of direction w: F(w) / Σ_t n_t p_t(w).
+    let weighted = |w: Vec3| -> Rgb {
+        if !(w.dot(axis) >= cos_max) {
+            return Rgb::ZERO; // outside the cone: F = 0 (its pdfs would only divide zero)
+        }
+        let f = receiver.value(w) * light.value(-w);
+        if f == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        let mut denom = n_cone as f32 * p_cone;
+        if n_recv > 0 {
+            denom += n_recv as f32 * receiver.pdf(w);
+        }
+        if n_light > 0 {
+            denom += n_light as f32 * light.pdf(-w);
+        }
+        if denom > 0.0 && denom.is_finite() {
+            f / denom
+        } else {
+            Rgb::ZERO
+        }
+    };
+    // Every strategy draws its 2D points from its own scrambling of the (0, 2) sequence: a
+    // stratified cone estimate alone is very precise for broad lobes, and unstratified BSDF
+    // samples beside it would add more variance than the combination removes
+    // (A random XOR scramble keeps each point uniformly distributed, and the lobe choice is
+    // stratified by a random rotation of i/n, so each sample is still drawn from its p_t.)
+    let mut sum = Rgb::ZERO;
+    let mut scramble = || [rng.next_u32(), rng.next_u32()];
+    let (sc_cone, sc_recv, sc_light) = (scramble(), scramble(), scramble());
+    let (shift_recv, shift_light) = (rng.next_f32(), rng.next_f32());
+    let rotated = |i: u32, n: u32, shift: f32| {
+        let u = i as f32 / n as f32 + shift;
+        let u = u - u.floor();
+        if u < 1.0 { u } else { 0.0 }
+    };
+    for i in 0..n_cone {
+        sum += weighted(cone_direction(&frame, one_minus_cos, sobol_2d(i, sc_cone)));
+    }
+    for i in 0..n_recv {
+        let u_lobe = rotated(i, n_recv, shift_recv);
+        if let Some(w) = receiver.sample(u_lobe, sobol_2d(i, sc_recv)) {
+            sum += weighted(w);
+        }
+    }
+    for i in 0..n_light {
+        let u_lobe = rotated(i, n_light, shift_light);
+        if let Some(u_dir) = light.sample(u_lobe, sobol_2d(i, sc_light)) {
+            sum += weighted(-u_dir);
+        }
+    }
+    let radiance = sum * (power / (PI * geometry.radius * geometry.radius));
+    VslEstimate {
+        radiance: if radiance.is_finite() {
+            radiance
+        } else {
+            Rgb::ZERO
+        },
+        samples: n_cone + n_recv + n_light,
+    }
+}

@@ -1,0 +1,145 @@
+//! The two ends of a VSL–receiver pair as renderer surfaces ([`crate::vsl::ConeEnd`]): the
+//! receiver's BSDF towards the eye, and the VSL's BSDF for the light that arrived from ω_in,
+//! with the same conventions as the VPL pair terms of [`crate::gather`] — the receiver's cosine in
+//! its shading frame, the light's on its geometric normal times the adjoint shading correction
+//! |ω_in·n_s| / |ω_in·n_g| (Veach 1997, §5.3), the light's BSDF in importance mode.
+
+use crate::vpl::Vpl;
+use crate::vsl::ConeEnd;
+use render::bsdf::{Bsdf, ShadingContext, TransportMode};
+use render::geometry::SurfacePoint;
+use render::math::{Frame, Rgb, Vec2, Vec3};
+
+/// The receiver x: f_x(ω → ω_o) |cos θ_x|.
+pub struct ReceiverEnd<'a> {
+    bsdf: &'a Bsdf,
+    ctx: ShadingContext,
+    shading: Frame,
+    /// Direction to the eye in the shading frame.
+    wo_local: Vec3,
+    /// Geometric normal turned to the side the eye is on.
+    ng_facing: Vec3,
+}
+
+impl<'a> ReceiverEnd<'a> {
+    pub fn new(x: &SurfacePoint, bsdf: &'a Bsdf, wo_local: Vec3) -> Self {
+        let wo_world = x.shading.to_world(wo_local);
+        let ng_facing = if wo_world.dot(x.ng) < 0.0 {
+            -x.ng
+        } else {
+            x.ng
+        };
+        Self {
+            bsdf,
+            ctx: ShadingContext::from(x),
+            shading: x.shading,
+            wo_local,
+            ng_facing,
+        }
+    }
+}
+
+impl ConeEnd for ReceiverEnd<'_> {
+    #[inline]
+    fn value(&self, w: Vec3) -> Rgb {
+        let wi = self.shading.to_local(w);
+        self.bsdf
+            .eval(&self.ctx, self.wo_local, wi, TransportMode::Radiance)
+            * wi.z.abs()
+    }
+
+    #[inline]
+    fn pdf(&self, w: Vec3) -> f32 {
+        self.bsdf
+            .pdf_solid_angle(&self.ctx, self.wo_local, self.shading.to_local(w))
+    }
+
+    fn sample(&self, u_lobe: f32, u: Vec2) -> Option<Vec3> {
+        let bs = self
+            .bsdf
+            .sample(&self.ctx, self.wo_local, u_lobe, u, TransportMode::Radiance)?;
+        (!bs.is_delta && bs.pdf > 0.0).then(|| self.shading.to_world(bs.wi))
+    }
+
+    fn worth_sampling(&self) -> bool {
+        !self.bsdf.is_lambertian()
+    }
+
+    fn cone_hidden(&self, axis: Vec3, sin_max: f32) -> bool {
+        !self.bsdf.transmits() && self.ng_facing.dot(axis) < -sin_max
+    }
+}
+
+/// The VSL at y: f_y(ω_in → u) |cos θ_y| for a direction u leaving y.
+pub struct LightEnd<'a> {
+    bsdf: &'a Bsdf,
+    ctx: ShadingContext,
+    shading: Frame,
+    ng: Vec3,
+    /// ω_in in the shading frame.
+    w_in_local: Vec3,
+    /// |ω_in·n_s| / |ω_in·n_g|.
+    adjoint: f32,
+    /// Geometric normal turned to the side the light arrived from.
+    ng_facing: Vec3,
+}
+
+impl<'a> LightEnd<'a> {
+    /// `None` when ω_in grazes the geometric surface (no light can leave).
+    pub fn new(v: &Vpl, bsdf: &'a Bsdf) -> Option<Self> {
+        let shading = Frame::from_normal_tangent(v.normal_shading, v.tangent_shading);
+        let w_in_local = shading.to_local(v.w_in);
+        let in_ng = v.w_in.dot(v.normal_geometric);
+        if in_ng == 0.0 || !in_ng.is_finite() {
+            return None;
+        }
+        Some(Self {
+            bsdf,
+            ctx: ShadingContext::new(v.uv),
+            shading,
+            ng: v.normal_geometric,
+            w_in_local,
+            adjoint: w_in_local.z.abs() / in_ng.abs(),
+            ng_facing: if in_ng < 0.0 {
+                -v.normal_geometric
+            } else {
+                v.normal_geometric
+            },
+        })
+    }
+}
+
+impl ConeEnd for LightEnd<'_> {
+    #[inline]
+    fn value(&self, u: Vec3) -> Rgb {
+        let out = self.shading.to_local(u);
+        self.bsdf
+            .eval(&self.ctx, self.w_in_local, out, TransportMode::Importance)
+            * (u.dot(self.ng).abs() * self.adjoint)
+    }
+
+    #[inline]
+    fn pdf(&self, u: Vec3) -> f32 {
+        self.bsdf
+            .pdf_solid_angle(&self.ctx, self.w_in_local, self.shading.to_local(u))
+    }
+
+    fn sample(&self, u_lobe: f32, u: Vec2) -> Option<Vec3> {
+        let bs = self.bsdf.sample(
+            &self.ctx,
+            self.w_in_local,
+            u_lobe,
+            u,
+            TransportMode::Importance,
+        )?;
+        (!bs.is_delta && bs.pdf > 0.0).then(|| self.shading.to_world(bs.wi))
+    }
+
+    fn worth_sampling(&self) -> bool {
+        !self.bsdf.is_lambertian()
+    }
+
+    fn cone_hidden(&self, axis: Vec3, sin_max: f32) -> bool {
+        !self.bsdf.transmits() && self.ng_facing.dot(axis) < -sin_max
+    }
+}
