@@ -16,7 +16,7 @@ pub struct CompareArgs {
     image: PathBuf,
     /// The reference image, same size.
     reference: PathBuf,
-    /// Print only this metric's value: mse, rmse, relmse, smape, psnr, flip, bias-block, bias-mean.
+    /// Print only this metric's value: mse, rmse, relmse, smape, psnr, relerr-p999, flip, bias-block, bias-mean.
     #[arg(long)]
     metric: Option<String>,
     /// Print all metrics as JSON.
@@ -224,6 +224,11 @@ pub(crate) fn table(m: &Metrics) -> String {
         ("relMSE", m.means.relmse, "(x−r)²/(r²+0.01)".into()),
         ("SMAPE", m.means.smape, "2|x−r|/(|x|+|r|+0.01)".into()),
         ("PSNR (dB)", m.means.psnr, "sRGB, clamped to [0,1]".into()),
+        (
+            "rel. error p99.9",
+            m.means.rel_error_p999,
+            "99.9th percentile of |x−r|/(|r|+0.01) per pixel".into(),
+        ),
         ("FLIP", m.flip, flip_detail),
         (
             "bias, 8×8 block",

@@ -170,3 +170,108 @@ fn info_lists_what_was_loaded() {
         );
     }
 }
+
+/// The many-light integrators from the command line and from `<integrator>` properties: they
+/// render finite images, the same for 1 and 2 threads, and contradictory options are one-line
+/// errors with no output.
+#[test]
+fn vpl_and_vsl_integrators_run_and_reject_bad_options() {
+    let dir = temp_dir("manylights");
+    let scene = cornell();
+    let s = scene.to_str().unwrap();
+    let render = |out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            s,
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "16",
+            "--quiet",
+            "-D",
+            "integrator=path",
+        ];
+        args.extend_from_slice(extra);
+        bin().args(&args).output().unwrap()
+    };
+    let mut images = Vec::new();
+    for (name, extra) in [
+        (
+            "vpl",
+            &["--integrator", "vpl", "--vpls", "40", "--passes", "2"][..],
+        ),
+        (
+            "vsl",
+            &["--integrator", "vsl", "--vpls", "40", "--radius", "global"][..],
+        ),
+        (
+            "vsl-1",
+            &[
+                "--integrator",
+                "vsl",
+                "--vpls",
+                "40",
+                "--radius",
+                "global",
+                "--threads",
+                "1",
+            ][..],
+        ),
+    ] {
+        let out = dir.join(format!("{name}.exr"));
+        let o = render(&out, extra);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let img = render::image_io::read_exr(&out).unwrap();
+        assert!(img.pixels.iter().all(|p| p.is_finite()) && img.mean() > 0.0);
+        images.push(img);
+    }
+    assert_eq!(images[1].pixels, images[2].pixels, "vsl: 1 vs 2 threads");
+    for (extra, needle) in [
+        (
+            &["--integrator", "vsl", "--clamp", "geometry"][..],
+            "never clamped",
+        ),
+        (&["--integrator", "vsl", "--radius", "wide"][..], "--radius"),
+        (
+            &["--integrator", "vsl", "--radius-scale", "0"][..],
+            "radius-scale",
+        ),
+        (
+            &["--integrator", "vpl", "--emission", "half"][..],
+            "--emission",
+        ),
+    ] {
+        let out = dir.join("bad.exr");
+        let o = render(&out, extra);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert!(!out.exists(), "{extra:?} wrote an image");
+    }
+    // The same options as scene-file properties.
+    let xml = std::fs::read_to_string(&scene).unwrap().replace(
+        "<integrator type=\"$integrator\">",
+        "<integrator type=\"vsl\"><integer name=\"vpls\" value=\"30\"/><string name=\"radius\" value=\"global\"/><float name=\"radius_fraction\" value=\"0.02\"/>",
+    );
+    let file = dir.join("vsl-props.xml"); // the Cornell box has no external files
+    std::fs::write(&file, xml).unwrap();
+    let out = dir.join("props.exr");
+    let o = bin()
+        .args([
+            "render",
+            file.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .args(["--width", "16", "--height", "16", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+}

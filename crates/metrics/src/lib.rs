@@ -160,6 +160,7 @@ impl Metrics {
             "relmse" => self.means.relmse,
             "smape" => self.means.smape,
             "psnr" => self.means.psnr,
+            "relerr-p999" => self.means.rel_error_p999,
             "flip" => self.flip,
             "bias-block" => self.bias.block_max,
             "bias-mean" => self.bias.mean,

@@ -24,6 +24,8 @@ use serde::Serialize;
 pub const RELMSE_EPSILON: f64 = 0.01;
 /// ε of SMAPE's denominator |x| + |r| + ε.
 pub const SMAPE_EPSILON: f64 = 0.01;
+/// ε of the per-pixel relative error |x − r| / (|r| + ε) behind [`PixelMeans::rel_error_p999`].
+pub const REL_ERROR_EPSILON: f64 = 0.01;
 /// ε of the block-bias denominator |m_r| + ε.
 pub const BLOCK_BIAS_EPSILON: f64 = 0.01;
 
@@ -104,13 +106,25 @@ pub struct PixelMeans {
     pub smape: f64,
     /// PSNR (dB) of the display-tone-mapped images; +∞ (JSON null) when they are equal.
     pub psnr: f64,
+    /// The 99.9th percentile over pixels of the relative error |x − r| / (|r| + 0.01), averaged
+    /// over the three channels: how bad the worst 0.1% of pixels are (splotches, fireflies).
+    pub rel_error_p999: f64,
 }
 
 /// Computes [`PixelMeans`] of two images of equal size (checked by the caller).
 pub fn pixel_means(test: &Image, reference: &Image) -> PixelMeans {
     let n = (3 * test.pixels.len().max(1)) as f64;
     let (mut se, mut rel, mut sm, mut tm) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut pixel_rel = Vec::with_capacity(test.pixels.len());
     for (x, r) in test.pixels.iter().zip(&reference.pixels) {
+        let e: f64 = x
+            .to_array()
+            .into_iter()
+            .zip(r.to_array())
+            .map(|(x, r)| (x as f64 - r as f64).abs() / ((r as f64).abs() + REL_ERROR_EPSILON))
+            .sum::<f64>()
+            / 3.0;
+        pixel_rel.push(if e.is_nan() { f64::INFINITY } else { e });
         for (x, r) in x.to_array().into_iter().zip(r.to_array()) {
             let (xd, rd) = (x as f64, r as f64);
             let d2 = (xd - rd).powi(2);
@@ -122,7 +136,15 @@ pub fn pixel_means(test: &Image, reference: &Image) -> PixelMeans {
     }
     let mse = se / n;
     let tm_mse = tm / n;
+    let rel_error_p999 = if pixel_rel.is_empty() {
+        0.0
+    } else {
+        // Nearest rank: the smallest value with at least 99.9% of the pixels at or below it.
+        let k = ((0.999 * pixel_rel.len() as f64).ceil() as usize).clamp(1, pixel_rel.len()) - 1;
+        *pixel_rel.select_nth_unstable_by(k, f64::total_cmp).1
+    };
     PixelMeans {
+        rel_error_p999,
         mse,
         rmse: mse.sqrt(),
         relmse: rel / n,

@@ -201,3 +201,21 @@ fn invalid_inputs_are_errors_not_panics() {
         Err(MetricsError::Malformed { .. })
     ));
 }
+
+/// The 99.9th-percentile relative error is the 999th smallest of 1000 pixel errors (nearest
+/// rank): one bad pixel in 1000 does not move it, two do.
+#[test]
+fn relative_error_percentile() {
+    let reference = {
+        let mut r = Image::new(40, 25);
+        r.pixels.iter_mut().for_each(|p| *p = Rgb::ONE);
+        r
+    };
+    let mut test = reference.clone();
+    test.pixels[7] = Rgb::splat(3.0);
+    let one = metrics::pixel::pixel_means(&test, &reference).rel_error_p999;
+    assert_eq!(one, 0.0);
+    test.pixels[300] = Rgb::splat(1.5);
+    let two = metrics::pixel::pixel_means(&test, &reference).rel_error_p999;
+    assert!((two - 0.5 / 1.01).abs() < 1e-12, "{two}");
+}

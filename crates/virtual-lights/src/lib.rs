@@ -3,8 +3,9 @@
 //! Light paths are traced from the emitters and every non-delta vertex becomes a virtual point
 //! light (VPL) — Keller's instant radiosity (SIGGRAPH 1997). The `vpl` integrator gathers them at
 //! the first non-delta camera vertex, with the classic baselines (diffuse-only emission,
-//! clamping), Kollig–Keller bias compensation and progressive passes. Equations and tests:
-//! `../shared/docs/ALGORITHMS.md` §2, §5, §7.
+//! clamping), Kollig–Keller bias compensation and progressive passes. The `vsl` integrator
+//! gathers the same lights as virtual spherical lights (Hašan et al. 2009: [`vsl`], radii in
+//! [`radius`]). Equations and tests: `../shared/docs/ALGORITHMS.md` §2, §3, §5, §7.
 
 pub mod gather;
 pub mod light_tracer;

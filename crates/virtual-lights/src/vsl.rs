@@ -19,7 +19,13 @@
 //! draws no samples (n_t = 0): cone sampling already follows its cosine closely. The sample
 //! count per strategy grows with the cone, n = ⌈n_max √(1 − cos θ_max)⌉ clamped to [1, n_max]
 //! (§3.6), and for r/d below [`FAR_FIELD_RATIO`] the VPL formula is used (relative difference
-//! ≈ (r/d)²/4, §3.7).
+//! ≈ (r/d)²/4, §3.7). A pair whose centres are behind either surface is culled (see
+//! [`estimate`]).
+//!
+//! The approximations behind the integral (§3.3): the surfaces inside the sphere are replaced by
+//! the VPL's own plane, normal and BSDF; all of its light arrives from ω_in; visibility is the
+//! centre's; the sphere's cone weighted by cos θ_y stands in for the disc that carries the power;
+//! illumination is blurred over about r (bias O(r²) where it is smooth, more near creases).
 //!
 //! The two ends are abstract ([`ConeEnd`]): a surface with its BSDF in a renderer, or the
 //! constant and analytic lobes the tests use.
@@ -48,9 +54,9 @@ pub trait ConeEnd {
     fn sample(&self, u_lobe: f32, u: Vec2) -> Option<Vec3>;
     /// Whether sampling this end adds anything to cone sampling (false for Lambertian lobes).
     fn worth_sampling(&self) -> bool;
-    /// Whether every direction of the cone about `axis` (half-angle sine `sin_max`) is behind
-    /// this end's surface, where it neither reflects nor transmits.
-    fn cone_hidden(&self, _axis: Vec3, _sin_max: f32) -> bool {
+    /// Whether the other end's centre, in direction `axis`, lies behind this end's surface,
+    /// where it neither reflects nor transmits (then the pair exchanges no light).
+    fn behind(&self, _axis: Vec3) -> bool {
         false
     }
 }
@@ -168,13 +174,17 @@ pub fn estimate(
             samples: 0,
         };
     }
-    let one_minus_cos = geometry.one_minus_cos_max();
-    let cos_max = 1.0 - one_minus_cos;
-    let sin_max = (one_minus_cos * (2.0 - one_minus_cos)).max(0.0).sqrt();
-    // Cull only when the whole cone is behind one of the surfaces (§3.6).
-    if receiver.cone_hidden(axis, sin_max) || light.cone_hidden(-axis, sin_max) {
+    // Cull the pair when either centre is behind the other's surface. §3.6 suggests culling only
+    // when the whole cone is below a horizon, but the cone integral knows nothing of positions:
+    // a VPL on the lit inside of a thin two-sided shell (a lamp shade) would then light points
+    // on the outside that lie within r of it, through the surface — on veach-bidir such leaks
+    // made pixels 100× too bright. Testing the centres (as the public ports do) removes them,
+    // at the price of the part of a cone that straddles a horizon.
+    if receiver.behind(axis) || light.behind(-axis) {
         return none;
     }
+    let one_minus_cos = geometry.one_minus_cos_max();
+    let cos_max = 1.0 - one_minus_cos;
     let n = samples_per_strategy(one_minus_cos, max_samples);
     let p_cone = 1.0 / (2.0 * PI * one_minus_cos);
     // A BSDF strategy draws samples only where its lobe is more concentrated than the cone at

@@ -65,8 +65,8 @@ impl ConeEnd for ReceiverEnd<'_> {
         !self.bsdf.is_lambertian()
     }
 
-    fn cone_hidden(&self, axis: Vec3, sin_max: f32) -> bool {
-        !self.bsdf.transmits() && self.ng_facing.dot(axis) < -sin_max
+    fn behind(&self, axis: Vec3) -> bool {
+        !self.bsdf.transmits() && self.ng_facing.dot(axis) <= 0.0
     }
 }
 
@@ -139,7 +139,7 @@ impl ConeEnd for LightEnd<'_> {
         !self.bsdf.is_lambertian()
     }
 
-    fn cone_hidden(&self, axis: Vec3, sin_max: f32) -> bool {
-        !self.bsdf.transmits() && self.ng_facing.dot(axis) < -sin_max
+    fn behind(&self, axis: Vec3) -> bool {
+        !self.bsdf.transmits() && self.ng_facing.dot(axis) <= 0.0
     }
 }

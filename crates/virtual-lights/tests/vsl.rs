@@ -419,3 +419,36 @@ fn t8_swapping_the_ends_mirrors_the_value() {
         );
     }
 }
+
+/// No light through a thin two-sided sheet: a VSL lit from below the plane z = 0 does not reach
+/// a receiver just above it, within its radius (the centre-behind culling of `estimate`), while
+/// a receiver on a floor below the sheet, facing its lit side, does receive light.
+#[test]
+fn no_leak_through_a_two_sided_sheet() {
+    let sheet = Bsdf {
+        two_sided: true,
+        ..ggx(0.25)
+    };
+    let vsl = vpl_at(Vec3::ZERO, Vec3::Z, -Vec3::Z); // lit from below
+    let light = LightEnd::new(&vsl, &sheet).unwrap();
+    let mut rng = Pcg32::new(91, 0);
+    for (p, wo, lit) in [
+        (
+            Vec3::new(0.05, 0.0, 0.001),
+            Vec3::new(0.3, 0.0, 0.95),
+            false,
+        ),
+        (Vec3::new(0.05, 0.0, -0.15), Vec3::new(0.3, 0.0, 0.95), true),
+    ] {
+        let x = surface(p, Vec3::Z);
+        let recv = ReceiverEnd::new(&x, &sheet, x.shading.to_local(wo.normalize()));
+        let to = vsl.position - p;
+        let g = ConeGeometry {
+            axis: to.normalize(),
+            dist: to.length(),
+            radius: 0.2,
+        };
+        let e = estimate(&recv, &light, Rgb::ONE, g, 32, Strategies::ALL, &mut rng);
+        assert_eq!(e.radiance.x > 0.0, lit, "receiver at {p}: {:?}", e.radiance);
+    }
+}
