@@ -1,6 +1,7 @@
 //! `manylight`: render Mitsuba scenes, inspect them, and measure the renderer.
 
 mod compare_cmd;
+mod experiment_cmd;
 mod info_cmd;
 mod render_cmd;
 mod report_cmd;
@@ -29,6 +30,8 @@ enum Command {
     Compare(compare_cmd::CompareArgs),
     /// Write a self-contained HTML report comparing images with a reference.
     Report(report_cmd::ReportArgs),
+    /// Render a scene with several methods for the same time each and report error against time.
+    Experiment(experiment_cmd::ExperimentArgs),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +41,7 @@ fn main() -> ExitCode {
         Command::Info(args) => info_cmd::run(args),
         Command::Compare(args) => compare_cmd::run(args),
         Command::Report(args) => report_cmd::run(args),
+        Command::Experiment(args) => experiment_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

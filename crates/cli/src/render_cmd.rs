@@ -400,7 +400,7 @@ pub fn default_contribution_clamp(scene: &Scene, n_paths: u32) -> f32 {
     10.0 * power / (std::f32::consts::PI * area.max(1e-12)) / n_paths.max(1) as f32
 }
 
-fn vpl_config(
+pub(crate) fn vpl_config(
     a: &VplArgs,
     props: &[(String, String)],
     scene: &Scene,

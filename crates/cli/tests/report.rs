@@ -315,3 +315,91 @@ fn report_opens_in_headless_chromium() {
         "reference sky colour not on screen ({sky_pixels} pixels)"
     );
 }
+
+/// `manylight experiment`: each method renders for the same budget, the report carries every
+/// method's image, its time and the error-against-time plot (one line per method); with
+/// Chromium, the page loads without script errors. Bad method lists are one-line errors.
+#[test]
+fn experiment_renders_each_method_for_equal_time_and_plots_the_error() {
+    let dir = tmp_dir("experiment");
+    let cornell = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell-box/scene.xml");
+    let reference = dir.join("ref.exr");
+    let o = bin()
+        .args([
+            "render",
+            s(&cornell),
+            "-o",
+            s(&reference),
+            "-D",
+            "integrator=path",
+        ])
+        .args(["--width", "32", "--height", "24", "--spp", "128", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let page = dir.join("experiment.html");
+    let images = dir.join("images");
+    let methods = "path,vpl:vpls=64,emission=diffuse,clamp=geometry";
+    let o = bin()
+        .args(["experiment", s(&cornell), "--reference", s(&reference)])
+        .args(["--methods", methods, "--time", "1", "-o", s(&page)])
+        .args(["-D", "integrator=path", "--images", s(&images)])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.lines().any(|l| l.starts_with("path ")), "{stdout}");
+    assert!(
+        stdout
+            .lines()
+            .any(|l| l.starts_with("vpl:vpls=64,emission=diffuse,clamp=geometry")),
+        "{stdout}"
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("<svg") && html.matches("<polyline").count() >= 2);
+    assert!(html.contains("vpl:vpls=64,emission=diffuse,clamp=geometry"));
+    assert_eq!(std::fs::read_dir(&images).unwrap().count(), 2);
+    for (bad, needle) in [
+        ("pt", "unknown method"),
+        ("vpl:colour=red", "unknown option"),
+    ] {
+        let o = bin()
+            .args(["experiment", s(&cornell), "--reference", s(&reference)])
+            .args([
+                "--methods",
+                bad,
+                "--time",
+                "1",
+                "-o",
+                s(&dir.join("bad.html")),
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{bad}: {err}");
+        assert!(
+            err.contains(needle) && err.trim().lines().count() == 1,
+            "{bad}: {err}"
+        );
+    }
+    let found = Command::new("chromium")
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status();
+    if !found.map(|s| s.success()).unwrap_or(false) {
+        println!("SKIPPED (browser part): `chromium` not found");
+        return;
+    }
+    let o = chromium(&["--dump-dom"], &page, &dir.join("profile"));
+    let dom = String::from_utf8_lossy(&o.stdout);
+    let status = dom
+        .find("id=\"status\"")
+        .map(|i| &dom[i..(i + 120).min(dom.len())])
+        .unwrap_or("<no #status element>");
+    assert!(
+        status.contains("report-ok") && !status.contains("report-error"),
+        "{status}; stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
