@@ -214,19 +214,27 @@ fn run_path(
     }
 }
 
+/// A scene's name for titles: its folder's name when the file is the usual `scene.xml`.
+fn scene_name(path: &std::path::Path) -> String {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    match path.parent().and_then(|p| p.file_name()) {
+        Some(dir) if stem == "scene" => dir.to_string_lossy().into_owned(),
+        _ => stem,
+    }
+}
+
 pub fn run(args: ExperimentArgs) -> Result<()> {
     if !(args.time > 0.0 && args.time.is_finite()) {
         bail!("--time must be a positive number of seconds");
     }
     let methods = parse_methods(&args.methods)?;
-    let output = args.output.clone().unwrap_or_else(|| {
-        let stem = args
-            .scene
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "scene".into());
-        PathBuf::from(format!("{stem}-experiment.html"))
-    });
+    let output = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{}-experiment.html", scene_name(&args.scene))));
     if !output
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("html"))
@@ -326,10 +334,7 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     let input = ReportInput {
         title: format!(
             "{}: equal time, {} s per method",
-            args.scene
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default(),
+            scene_name(&args.scene),
             args.time
         ),
         reference: ReportImage {

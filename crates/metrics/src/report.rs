@@ -583,7 +583,15 @@ pub fn error_plot(series: &[ErrorSeries], metric: &str) -> String {
         (lo, if hi > lo { hi } else { lo + 1.0 })
     };
     let ((x0, x1), (y0, y1)) = (range(|p| p.0), range(|p| p.1));
-    let (pw, ph, ml, mb, mt, mr) = (520.0, 320.0, 70.0, 40.0, 10.0, 130.0);
+    // The right margin holds the legend: wide enough for the longest label (about 7 px per
+    // character at font size 12).
+    let longest = series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    let legend = 36.0 + 7.0 * longest as f64 + 10.0;
+    let (pw, ph, ml, mb, mt, mr) = (520.0, 320.0, 70.0, 40.0, 10.0, legend.max(130.0));
     let px = |t: f64| ml + (t.log10() - x0) / (x1 - x0) * pw;
     let py = |e: f64| mt + (1.0 - (e.log10() - y0) / (y1 - y0)) * ph;
     let mut s = String::new();
