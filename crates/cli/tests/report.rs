@@ -192,6 +192,15 @@ fn run_with_timeout(mut cmd: Command, limit: Duration, dir: &Path) -> Output {
     }
 }
 
+fn chromium_available() -> bool {
+    Command::new("chromium")
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
 fn chromium(extra: &[&str], page: &Path, profile: &Path) -> Output {
     let mut cmd = Command::new("chromium");
     cmd.args([
@@ -214,12 +223,7 @@ fn chromium(extra: &[&str], page: &Path, profile: &Path) -> Output {
 
 #[test]
 fn report_opens_in_headless_chromium() {
-    let found = Command::new("chromium")
-        .arg("--version")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status();
-    if !found.map(|s| s.success()).unwrap_or(false) {
+    if !chromium_available() {
         println!(
             "SKIPPED: `chromium` not found (Debian: apt-get install -y chromium); the report was not opened in a browser"
         );
@@ -382,12 +386,7 @@ fn experiment_renders_each_method_for_equal_time_and_plots_the_error() {
             "{bad}: {err}"
         );
     }
-    let found = Command::new("chromium")
-        .arg("--version")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status();
-    if !found.map(|s| s.success()).unwrap_or(false) {
+    if !chromium_available() {
         println!("SKIPPED (browser part): `chromium` not found");
         return;
     }

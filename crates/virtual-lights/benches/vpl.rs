@@ -35,6 +35,32 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// Median seconds of one 1-spp pass of `integrator` on `side`² pixels, and its shadow rays.
+fn time_one_pass(scene: &Scene, integrator: &VplIntegrator, side: u32) -> (f64, u64) {
+    let settings = RenderSettings {
+        width: side,
+        height: side,
+        spp: 1,
+        seed: 3,
+        spp_per_pass: 1,
+    };
+    let mut times = Vec::new();
+    let mut shadow = 0u64;
+    for _ in 0..RUNS {
+        let t0 = Instant::now();
+        let out = integrator::render(
+            scene,
+            integrator,
+            &settings,
+            &|_, _| {},
+            &AtomicBool::new(false),
+        );
+        times.push(t0.elapsed().as_secs_f64());
+        shadow = out.counters.shadow;
+    }
+    (median(times), shadow)
+}
+
 /// The same VPL set as virtual spherical lights (10-NN radii, at most 64 samples per strategy)
 /// on `side`² pixels: VSL·pixel evaluations per second, shadow rays per second, and the mean
 /// number of cone-integral samples per evaluation (over the camera's first hits, before
@@ -57,28 +83,7 @@ fn vsl_row(scene: &Scene, vpls: &VplSet, max_depth: i32, side: u32) {
         hide_emitters: false,
         compensate: false,
     };
-    let settings = RenderSettings {
-        width: side,
-        height: side,
-        spp: 1,
-        seed: 3,
-        spp_per_pass: 1,
-    };
-    let mut times = Vec::new();
-    let mut shadow = 0u64;
-    for _ in 0..RUNS {
-        let t0 = Instant::now();
-        let out = integrator::render(
-            scene,
-            &integrator,
-            &settings,
-            &|_, _| {},
-            &AtomicBool::new(false),
-        );
-        times.push(t0.elapsed().as_secs_f64());
-        shadow = out.counters.shadow;
-    }
-    let t = median(times);
+    let (t, shadow) = time_one_pass(scene, &integrator, side);
     // Samples per evaluation at the first hits of a 16 × 16 grid of camera rays.
     let (mut samples, mut evals) = (0u64, 0u64);
     let mut rng = Pcg32::new(1, 1);
@@ -190,28 +195,7 @@ fn main() {
                 hide_emitters: false,
                 compensate: false,
             };
-            let settings = RenderSettings {
-                width: side,
-                height: side,
-                spp: 1,
-                seed: 3,
-                spp_per_pass: 1,
-            };
-            let mut times = Vec::new();
-            let mut shadow = 0u64;
-            for _ in 0..RUNS {
-                let t0 = Instant::now();
-                let out = integrator::render(
-                    &scene,
-                    &integrator,
-                    &settings,
-                    &|_, _| {},
-                    &AtomicBool::new(false),
-                );
-                times.push(t0.elapsed().as_secs_f64());
-                shadow = out.counters.shadow;
-            }
-            let t = median(times);
+            let (t, shadow) = time_one_pass(&scene, &integrator, side);
             let pixels = (side * side) as f64;
             println!(
                 "{:<15} {:>8} {:>8} {:>12.3e} {:>12.3e} {:>7} {:>14.3e} {:>14.3e}",

@@ -1,4 +1,6 @@
-//! The `vpl` integrator: instant radiosity with a fixed VPL set (one pass).
+//! The `vpl` integrator: instant radiosity with a fixed VPL set (one pass); with
+//! [`SphereLights`] set, the same camera paths gather the VPLs as virtual spherical lights (the
+//! `vsl` integrator, [`crate::vsl`]).
 //!
 //! Camera paths follow delta surfaces to the first non-delta hit x. There, direct light is
 //! computed as in the path tracer (next-event estimation and BSDF sampling with MIS, never

@@ -31,6 +31,7 @@
 //! differs.
 
 use crate::math::{Vec2, Vec3};
+use crate::texture::Texture;
 use std::f64::consts::PI;
 
 /// Which normal distribution function.
@@ -95,6 +96,23 @@ impl Microfacet {
             alpha_v: clamp(alpha_v),
             sample_visible,
         }
+    }
+
+    /// The distribution at texture coordinates `uv` of textured roughnesses (scalar lookups).
+    #[inline]
+    pub fn at_uv(
+        distribution: MicrofacetDistribution,
+        alpha_u: &Texture,
+        alpha_v: &Texture,
+        sample_visible: bool,
+        uv: Vec2,
+    ) -> Self {
+        Self::new(
+            distribution,
+            alpha_u.eval_f(uv),
+            alpha_v.eval_f(uv),
+            sample_visible,
+        )
     }
 
     /// Whether [`Microfacet::sample_normal`] samples visible normals (rather than D cos θm).

@@ -83,11 +83,12 @@ impl RoughDielectric {
     /// Mitsuba).
     #[inline]
     pub fn microfacet(&self, uv: Vec2) -> Microfacet {
-        Microfacet::new(
+        Microfacet::at_uv(
             self.distribution,
-            self.alpha_u.eval_f(uv),
-            self.alpha_v.eval_f(uv),
+            &self.alpha_u,
+            &self.alpha_v,
             self.sample_visible,
+            uv,
         )
     }
 
