@@ -13,10 +13,12 @@
 //!
 //! The integral is estimated with three strategies over the same variable ω — uniform cone
 //! sampling, sampling f_x, and sampling f_y (ω = −u for a sampled light direction u, no
-//! Jacobian), each stratified by its own scrambling of a (0, 2) sequence — combined with the balance heuristic in its
-//! multi-sample form (Veach 1997, §9.2): every sample is divided by Σ_t n_t p_t(ω), all three
-//! pdfs evaluated for every sample, also where the integrand is zero (§3.6). A Lambertian end
-//! draws no samples (n_t = 0): cone sampling already follows its cosine closely. The sample
+//! Jacobian), each stratified by its own scrambling of a (0, 2) sequence — combined with the
+//! balance heuristic in its multi-sample form (Veach 1997, §9.2): every sample is divided by
+//! Σ_t n_t p_t(ω), with the pdfs of all strategies in use evaluated for every sample inside the
+//! cone (outside it the integrand is zero, §3.6). A Lambertian end draws no samples (n_t = 0):
+//! cone sampling already follows its cosine closely; nor does a lobe broader than the cone at
+//! its axis ([`LOBE_CONCENTRATION`]). The sample
 //! count per strategy grows with the cone, n = ⌈n_max √(1 − cos θ_max)⌉ clamped to [1, n_max]
 //! (§3.6), and for r/d below [`FAR_FIELD_RATIO`] the VPL formula is used (relative difference
 //! ≈ (r/d)²/4, §3.7). A pair whose centres are behind either surface is culled (see
