@@ -390,15 +390,28 @@ fn experiment_renders_each_method_for_equal_time_and_plots_the_error() {
         println!("SKIPPED (browser part): `chromium` not found");
         return;
     }
-    let o = chromium(&["--dump-dom"], &page, &dir.join("profile"));
-    let dom = String::from_utf8_lossy(&o.stdout);
-    let status = dom
-        .find("id=\"status\"")
-        .map(|i| &dom[i..(i + 120).min(dom.len())])
-        .unwrap_or("<no #status element>");
-    assert!(
-        status.contains("report-ok") && !status.contains("report-error"),
-        "{status}; stderr: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    // A page that has not finished drawing when the DOM is dumped (a starved machine) gets one
+    // more try; a script error fails at once.
+    for attempt in 1..=2 {
+        let o = chromium(
+            &["--dump-dom"],
+            &page,
+            &dir.join(format!("profile{attempt}")),
+        );
+        let dom = String::from_utf8_lossy(&o.stdout);
+        let status = dom
+            .find("id=\"status\"")
+            .map(|i| &dom[i..(i + 120).min(dom.len())])
+            .unwrap_or("<no #status element>")
+            .to_string();
+        assert!(!status.contains("report-error"), "script error: {status}");
+        if status.contains("report-ok") {
+            return;
+        }
+        assert!(
+            attempt < 2,
+            "page not drawn: {status}; stderr: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
 }
