@@ -275,3 +275,49 @@ fn vpl_and_vsl_integrators_run_and_reject_bad_options() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Ctrl-C (SIGINT) during a long render: the process finishes the samples under way, writes a
+/// valid, finite image of what it had, says so, and exits successfully.
+#[cfg(unix)]
+#[test]
+fn interrupted_render_writes_what_it_had() {
+    let dir = temp_dir("sigint");
+    let out = dir.join("partial.exr");
+    let stats = dir.join("stats.json");
+    let child = bin()
+        .args([
+            "render",
+            cornell().to_str().unwrap(),
+            "-D",
+            "integrator=path",
+        ])
+        .args([
+            "--width", "32", "--height", "32", "--spp", "10000000", "--quiet",
+        ])
+        .args([
+            "-o",
+            out.to_str().unwrap(),
+            "--stats",
+            stats.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Loading and building the Cornell box take milliseconds; 10⁷ spp take hours.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    // SAFETY: sending a signal to our own child process, by its id.
+    let sent = unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    assert_eq!(sent, 0, "could not signal the render");
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    let img = render::image_io::read_exr(&out).unwrap();
+    assert_eq!((img.width, img.height), (32, 32));
+    assert!(img.pixels.iter().all(|p| p.is_finite()) && img.mean() > 0.0);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    let spp = json["spp"].as_u64().unwrap();
+    assert!((1..10_000_000).contains(&spp), "spp {spp}");
+    std::fs::remove_dir_all(&dir).ok();
+}
