@@ -137,12 +137,7 @@ impl VplIntegrator<'_> {
             }
         }
         // Indirect light from the VPLs.
-        radiance += match self.spheres {
-            None => self.gather(scene, sp, bsdf, wo, segments, counters),
-            Some(spheres) => {
-                self.gather_spheres(scene, sp, bsdf, wo, segments, spheres, rng, counters)
-            }
-        };
+        radiance += self.gather(scene, sp, bsdf, wo, segments, rng, counters);
         // The energy the geometry clamp removed.
         if let (true, ClampMode::Geometry(b)) = (self.compensate, self.clamp)
             && segments + 2 <= max_depth
@@ -182,7 +177,9 @@ impl VplIntegrator<'_> {
         radiance
     }
 
-    /// Sum of VPL contributions at the non-delta point reached after `segments` segments.
+    /// Sum of VPL (or VSL) contributions at the non-delta point reached after `segments`
+    /// segments, each with one shadow ray to the light's position.
+    #[allow(clippy::too_many_arguments)]
     fn gather(
         &self,
         scene: &Scene,
@@ -190,9 +187,11 @@ impl VplIntegrator<'_> {
         bsdf: &render::bsdf::Bsdf,
         wo: render::math::Vec3,
         segments: i32,
+        rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
         let max_depth = self.depth_cap();
+        let receiver = self.spheres.map(|_| ReceiverEnd::new(sp, bsdf, wo));
         let mut sum = Rgb::ZERO;
         for i in 0..self.vpls.len() {
             let bounce = self.vpls.bounce[i] as i32;
@@ -201,10 +200,14 @@ impl VplIntegrator<'_> {
             }
             let v = self.vpls.get(i);
             let bsdf_y = scene.bsdf_of(v.shape);
-            let Some(t) = pair_terms(sp, bsdf, wo, &v, bsdf_y, self.emission) else {
-                continue;
+            let c = match (self.spheres, &receiver) {
+                (Some(spheres), Some(receiver)) => {
+                    let radius = spheres.radius.get(i).copied().unwrap_or(0.0);
+                    sphere_contribution(sp, receiver, &v, bsdf_y, radius, spheres.max_samples, rng)
+                }
+                _ => pair_terms(sp, bsdf, wo, &v, bsdf_y, self.emission)
+                    .map_or(Rgb::ZERO, |t| self.clamp.apply(t.power_bsdfs, t.g)),
             };
-            let c = self.clamp.apply(t.power_bsdfs, t.g);
             if c == Rgb::ZERO {
                 continue;
             }
@@ -218,63 +221,39 @@ impl VplIntegrator<'_> {
     }
 }
 
-impl VplIntegrator<'_> {
-    /// Sum of VSL contributions at the non-delta point reached after `segments` segments: the
-    /// cone integral of each light that survives culling, times its visibility from the centre.
-    #[allow(clippy::too_many_arguments)]
-    fn gather_spheres(
-        &self,
-        scene: &Scene,
-        sp: &render::geometry::SurfacePoint,
-        bsdf: &render::bsdf::Bsdf,
-        wo: render::math::Vec3,
-        segments: i32,
-        spheres: SphereLights<'_>,
-        rng: &mut Pcg32,
-        counters: &mut RayCounters,
-    ) -> Rgb {
-        let max_depth = self.depth_cap();
-        let receiver = ReceiverEnd::new(sp, bsdf, wo);
-        let mut sum = Rgb::ZERO;
-        for i in 0..self.vpls.len() {
-            let bounce = self.vpls.bounce[i] as i32;
-            if segments + 1 + bounce > max_depth {
-                continue;
-            }
-            let v = self.vpls.get(i);
-            let to_light = v.position - sp.p;
-            let dist = to_light.length();
-            let Some(light) = LightEnd::new(&v, scene.bsdf_of(v.shape)) else {
-                continue;
-            };
-            if !(dist > 0.0) {
-                continue;
-            }
-            let geometry = ConeGeometry {
-                axis: to_light / dist,
-                dist,
-                radius: spheres.radius.get(i).copied().unwrap_or(0.0),
-            };
-            let est = vsl::estimate(
-                &receiver,
-                &light,
-                v.power,
-                geometry,
-                spheres.max_samples,
-                Strategies::ALL,
-                rng,
-            );
-            if est.radiance == Rgb::ZERO {
-                continue;
-            }
-            let (shadow, seg) = spawn_segment(sp.p, sp.ng, v.position, v.normal_geometric);
-            counters.shadow += 1;
-            if !scene.accel.occluded(&shadow, seg) {
-                sum += est.radiance;
-            }
-        }
-        sum
+/// The cone integral of VSL `v` (radius `radius`) at `sp`, before visibility.
+fn sphere_contribution(
+    sp: &render::geometry::SurfacePoint,
+    receiver: &ReceiverEnd,
+    v: &crate::vpl::Vpl,
+    bsdf_y: &render::bsdf::Bsdf,
+    radius: f32,
+    max_samples: u32,
+    rng: &mut Pcg32,
+) -> Rgb {
+    let to_light = v.position - sp.p;
+    let dist = to_light.length();
+    let Some(light) = LightEnd::new(v, bsdf_y) else {
+        return Rgb::ZERO;
+    };
+    if !(dist > 0.0) {
+        return Rgb::ZERO;
     }
+    let geometry = ConeGeometry {
+        axis: to_light / dist,
+        dist,
+        radius,
+    };
+    vsl::estimate(
+        receiver,
+        &light,
+        v.power,
+        geometry,
+        max_samples,
+        Strategies::ALL,
+        rng,
+    )
+    .radiance
 }
 
 impl Integrator for VplIntegrator<'_> {
