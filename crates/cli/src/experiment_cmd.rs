@@ -72,6 +72,9 @@ const METHOD_OPTIONS: &[&str] = &[
     "radius_scale",
     "radius_fraction",
     "vsl_samples",
+    "gather",
+    "rows",
+    "columns",
 ];
 
 /// One method: integrator, options, and the label it is reported under.
@@ -310,9 +313,9 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
                     &mut keep_going,
                     &mut on_pass,
                 );
-                let increments = out.spp_done / spp;
+                let increments = out.output.spp_done / spp;
                 Outcome {
-                    image: out.image,
+                    image: out.output.image,
                     seconds: start.elapsed().as_secs_f64(),
                     series,
                     increments,

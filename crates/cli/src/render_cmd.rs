@@ -11,7 +11,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use virtual_lights::light_tracer::LightTracer;
-use virtual_lights::passes::{VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes};
+use virtual_lights::mrcs::{MrcsConfig, MrcsStats};
+use virtual_lights::passes::{
+    Gather, VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes,
+};
 use virtual_lights::radius::RadiusRule;
 use virtual_lights::{ClampMode, VplEmission};
 
@@ -111,6 +114,16 @@ pub struct VplArgs {
     /// vsl: most cone-integral samples per strategy and light (default 64).
     #[arg(long)]
     vsl_samples: Option<u32>,
+    /// vpl, vsl: how lights are summed at each pixel, `brute` (every light) or `mrcs` (matrix
+    /// row-column sampling: one scaled representative per cluster of lights) (default brute).
+    #[arg(long)]
+    gather: Option<String>,
+    /// mrcs: sampled rows (pixels) per pass, rounded to a grid over the image (default 256).
+    #[arg(long)]
+    rows: Option<u32>,
+    /// mrcs: clusters, i.e. representative lights gathered at every pixel (default 1024).
+    #[arg(long)]
+    columns: Option<u32>,
 }
 
 /// Largest film accepted (pixels), far above any real use; guards against absurd input.
@@ -251,6 +264,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         spp_per_pass: spp.min(16),
     };
     let t2 = Instant::now();
+    let mut mrcs_stats: Option<MrcsStats> = None;
     let out = match &vpl_config {
         None => {
             let integrator: &dyn Integrator = &tracer;
@@ -281,7 +295,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
                     eprintln!("warning: checkpoint after pass {t}: {e}");
                 }
             };
-            render_vpl_passes(
+            let passes = render_vpl_passes(
                 &scene,
                 config,
                 &settings,
@@ -289,7 +303,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
                 &cancel,
                 &mut keep_going,
                 &mut on_pass,
-            )
+            );
+            if let Gather::Mrcs(_) = config.gather {
+                mrcs_stats = Some(passes.mrcs);
+            }
+            passes.output
         }
     };
     let render_s = t2.elapsed().as_secs_f64();
@@ -328,8 +346,22 @@ pub fn run(args: RenderArgs) -> Result<()> {
             out.counters.dropped_nonfinite
         );
     }
+    if let Some(m) = &mrcs_stats {
+        eprintln!(
+            "mrcs: {} passes, {} rows, {} columns; {} of {} lights seen by no row (left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
+            m.passes,
+            m.rows,
+            m.columns,
+            m.unseen_lights,
+            m.lights,
+            m.rows_s,
+            m.cluster_s,
+            m.columns_s,
+            m.matrix_bytes as f64 / 1e6
+        );
+    }
     if let Some(path) = &args.stats {
-        let stats = serde_json::json!({
+        let mut stats = serde_json::json!({
             "scene": args.scene.display().to_string(),
             "output": output.display().to_string(),
             "integrator": kind,
@@ -348,6 +380,20 @@ pub fn run(args: RenderArgs) -> Result<()> {
             "samples_per_s": samples as f64 / render_s,
             "dropped_nonfinite": out.counters.dropped_nonfinite,
         });
+        if let Some(m) = &mrcs_stats {
+            stats["mrcs"] = serde_json::json!({
+                "passes": m.passes,
+                "rows": m.rows,
+                "columns": m.columns,
+                "lights": m.lights,
+                "unseen_lights": m.unseen_lights,
+                "rows_s": m.rows_s,
+                "cluster_s": m.cluster_s,
+                "columns_s": m.columns_s,
+                "matrix_bytes": m.matrix_bytes,
+                "row_rays": m.row_counters.rays(),
+            });
+        }
         std::fs::write(path, serde_json::to_string_pretty(&stats)? + "\n")
             .with_context(|| format!("{}: writing stats", path.display()))?;
     }
@@ -454,7 +500,32 @@ pub(crate) fn vpl_config(
     } else {
         None
     };
+    let gather = match option(a.gather.clone(), props, "gather")?
+        .as_deref()
+        .unwrap_or("brute")
+    {
+        "brute" => Gather::Brute,
+        "mrcs" => {
+            let d = MrcsConfig::default();
+            let rows = option(a.rows, props, "rows")?.unwrap_or(d.rows);
+            let columns = option(a.columns, props, "columns")?.unwrap_or(d.columns);
+            if rows == 0 || columns == 0 {
+                bail!("--rows and --columns must be at least 1, got {rows} and {columns}");
+            }
+            if compensate {
+                bail!(
+                    "--gather mrcs does not combine with --compensate (its gather rays sum every light again); use --gather brute"
+                );
+            }
+            Gather::Mrcs(MrcsConfig { rows, columns })
+        }
+        other => bail!("--gather: unknown value '{other}' (expected brute or mrcs)"),
+    };
+    if gather == Gather::Brute && (a.rows.is_some() || a.columns.is_some()) {
+        bail!("--rows and --columns are options of --gather mrcs");
+    }
     Ok(VplRenderConfig {
+        gather,
         tracer: LightTracer {
             n_paths,
             max_bounce: max_bounce_for_depth(max_depth),

@@ -16,7 +16,7 @@ use render::integrator::RenderSettings;
 use render::scene::Scene;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use virtual_lights::passes::{VplRenderConfig, max_bounce_for_depth, render_vpl_passes};
+use virtual_lights::passes::{Gather, VplRenderConfig, max_bounce_for_depth, render_vpl_passes};
 use virtual_lights::{ClampMode, LightTracer, VplEmission};
 
 /// Size of the images compared (the blocks are 8×8).
@@ -62,6 +62,7 @@ fn vpl_passes(
         hide_emitters: desc.integrator.hide_emitters,
         compensate: false,
         spheres: None,
+        gather: Gather::Brute,
     };
     let scene = Scene::build(desc);
     let settings = RenderSettings {

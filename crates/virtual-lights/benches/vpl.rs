@@ -82,6 +82,7 @@ fn vsl_row(scene: &Scene, vpls: &VplSet, max_depth: i32, side: u32) {
         max_depth,
         hide_emitters: false,
         compensate: false,
+        light_scale: None,
     };
     let (t, shadow) = time_one_pass(scene, &integrator, side);
     // Samples per evaluation at the first hits of a 16 × 16 grid of camera rays.
@@ -194,6 +195,7 @@ fn main() {
                 max_depth,
                 hide_emitters: false,
                 compensate: false,
+                light_scale: None,
             };
             let (t, shadow) = time_one_pass(&scene, &integrator, side);
             let pixels = (side * side) as f64;

@@ -5,10 +5,14 @@
 //! the first non-delta camera vertex, with the classic baselines (diffuse-only emission,
 //! clamping), Kollig–Keller bias compensation and progressive passes. The `vsl` integrator
 //! gathers the same lights as virtual spherical lights (Hašan et al. 2009: [`vsl`], radii in
-//! [`radius`]). Equations and tests: `../shared/docs/ALGORITHMS.md` §2, §3, §5, §7.
+//! [`radius`]). Either sums every light at every pixel or, with matrix row-column sampling
+//! ([`mrcs`]), one scaled representative per cluster of lights. Equations and tests:
+//! `../shared/docs/ALGORITHMS.md` §2, §3, §4, §5, §7.
 
 pub mod gather;
 pub mod light_tracer;
+pub mod mrcs;
+pub mod mrcs_cluster;
 pub mod passes;
 pub mod radius;
 pub mod vpl;

@@ -2,9 +2,12 @@
 //! is the mean of the passes, and the variance of that mean comes from the spread between passes.
 //! With `progressive`, the clamp bound grows per pass as b_t = b_0 · t^β (t = 1, 2, …), so the
 //! average converges to the unclamped answer for 0 < β < 1 (ALGORITHMS.md §7). For virtual
-//! spherical lights, `progressive` instead shrinks the radii per pass (`radius`, §3.5).
+//! spherical lights, `progressive` instead shrinks the radii per pass (`radius`, §3.5). With
+//! [`Gather::Mrcs`], each pass gathers a reduced set of scaled representatives instead of every
+//! light (matrix row-column sampling, [`crate::mrcs`]).
 
 use crate::light_tracer::{LightTracer, trace_vpls};
+use crate::mrcs::{MrcsConfig, MrcsStats, reduce_lights};
 use crate::radius::{RadiusRule, progressive_radius_scale, radii};
 use crate::vpl_integrator::{ClampMode, SphereLights, VplEmission, VplIntegrator};
 use render::film::Image;
@@ -13,6 +16,7 @@ use render::math::Rgb;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
 
 /// Settings of a multi-pass VPL render.
 #[derive(Clone, Debug)]
@@ -29,6 +33,25 @@ pub struct VplRenderConfig {
     pub compensate: bool,
     /// Render the VPLs as virtual spherical lights (the `vsl` integrator).
     pub spheres: Option<VslConfig>,
+    /// How the lights are summed at each pixel.
+    pub gather: Gather,
+}
+
+/// How the many-light sum is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Gather {
+    /// Every light at every pixel.
+    #[default]
+    Brute,
+    /// Matrix row-column sampling: scaled cluster representatives at every pixel.
+    Mrcs(MrcsConfig),
+}
+
+/// The passes' image and counters, and what MRCS did (all zero for [`Gather::Brute`]).
+#[derive(Clone, Debug)]
+pub struct PassesOutput {
+    pub output: RenderOutput,
+    pub mrcs: MrcsStats,
 }
 
 /// Settings of the `vsl` integrator: how radii are chosen and the cap on samples per strategy.
@@ -69,7 +92,7 @@ pub fn render_vpl_passes(
     cancel: &AtomicBool,
     keep_going: &mut dyn FnMut(u32) -> bool,
     on_pass: &mut dyn FnMut(u32, &Image),
-) -> RenderOutput {
+) -> PassesOutput {
     let n_pixels = (settings.width * settings.height) as usize;
     let mut sum = vec![[0.0f64; 3]; n_pixels];
     let mut sum_sq = vec![[0.0f64; 3]; n_pixels];
@@ -77,6 +100,7 @@ pub fn render_vpl_passes(
     let per_pass = n_pixels as u64 * settings.spp as u64;
     let total = per_pass * config.passes as u64;
     let mut done = 0u32;
+    let mut mrcs = MrcsStats::default();
     let mut image = Image::new(settings.width, settings.height);
     for t in 1..=config.passes {
         if cancel.load(Ordering::Relaxed) || !keep_going(t) {
@@ -98,6 +122,7 @@ pub fn render_vpl_passes(
                     .collect()
             }
         };
+        let pass_seed = mix64(settings.seed ^ mix64(t as u64));
         let integrator = VplIntegrator {
             vpls: &vpls,
             spheres: config.spheres.map(|vsl| SphereLights {
@@ -109,20 +134,46 @@ pub fn render_vpl_passes(
             max_depth: config.max_depth,
             hide_emitters: config.hide_emitters,
             compensate: config.compensate,
+            light_scale: None,
         };
         let pass_settings = RenderSettings {
-            seed: mix64(settings.seed ^ mix64(t as u64)),
+            seed: pass_seed,
             spp_per_pass: settings.spp,
             ..settings.clone()
         };
         let offset = per_pass * (t as u64 - 1);
-        let out = integrator::render(
-            scene,
-            &integrator,
-            &pass_settings,
-            &|d, _| progress(offset + d, total),
-            cancel,
-        );
+        let progress = |d, _| progress(offset + d, total);
+        let out = match config.gather {
+            Gather::Brute => {
+                integrator::render(scene, &integrator, &pass_settings, &progress, cancel)
+            }
+            Gather::Mrcs(mrcs_config) => {
+                let reduced = reduce_lights(
+                    scene,
+                    &integrator,
+                    &radius,
+                    &mrcs_config,
+                    (settings.width, settings.height),
+                    pass_seed,
+                );
+                let columns = VplIntegrator {
+                    vpls: &reduced.vpls,
+                    spheres: integrator.spheres.map(|s| SphereLights {
+                        radius: &reduced.radius,
+                        ..s
+                    }),
+                    light_scale: Some(&reduced.scale),
+                    ..integrator
+                };
+                let t0 = Instant::now();
+                let out = integrator::render(scene, &columns, &pass_settings, &progress, cancel);
+                let mut stats = reduced.stats;
+                stats.columns_s = t0.elapsed().as_secs_f64();
+                counters.add(&stats.row_counters);
+                mrcs.add(&stats);
+                out
+            }
+        };
         if out.spp_done < settings.spp {
             break; // interrupted inside the pass: keep only complete passes
         }
@@ -156,9 +207,12 @@ pub fn render_vpl_passes(
             image.variance[p] = Rgb::new(var(0), var(1), var(2));
         }
     }
-    RenderOutput {
-        image,
-        counters,
-        spp_done: done * settings.spp,
+    PassesOutput {
+        output: RenderOutput {
+            image,
+            counters,
+            spp_done: done * settings.spp,
+        },
+        mrcs,
     }
 }

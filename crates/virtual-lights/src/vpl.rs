@@ -98,6 +98,18 @@ impl VplSet {
         self.n_paths += other.n_paths;
     }
 
+    /// The VPLs at `indices`, in that order (`n_paths` kept: powers are not rescaled).
+    pub fn subset(&self, indices: &[u32]) -> VplSet {
+        let mut out = VplSet {
+            n_paths: self.n_paths,
+            ..VplSet::default()
+        };
+        for &i in indices {
+            out.push(self.get(i as usize));
+        }
+        out
+    }
+
     /// Total power of the VPLs at each bounce (index 0 = bounce 1).
     pub fn power_per_bounce(&self) -> Vec<Rgb> {
         let mut out: Vec<Rgb> = Vec::new();

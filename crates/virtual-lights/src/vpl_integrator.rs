@@ -80,6 +80,21 @@ pub struct VplIntegrator<'a> {
     pub hide_emitters: bool,
     /// Kollig–Keller compensation of the geometry clamp (ignored for other clamp modes).
     pub compensate: bool,
+    /// Factor on each light's contribution, applied after clamping: the scale of a cluster's
+    /// representative in matrix row-column sampling ([`crate::mrcs`]); `None` is 1 for all.
+    pub light_scale: Option<&'a [f32]>,
+}
+
+/// The first non-delta vertex of a camera path: where the many-light sum is gathered.
+struct GatherVertex<'s> {
+    sp: render::geometry::SurfacePoint,
+    bsdf: &'s render::bsdf::Bsdf,
+    /// Outgoing direction in the shading frame.
+    wo: render::math::Vec3,
+    /// Product of the delta BSDF weights before it.
+    throughput: Rgb,
+    /// Segments from the camera to it.
+    segments: i32,
 }
 
 /// Deepest recursion of compensation gather rays (each level is a hop shorter than 1/√b whose
@@ -97,7 +112,8 @@ impl VplIntegrator<'_> {
     }
 
     /// Radiance reflected at the non-delta point `sp` (reached after `segments` segments)
-    /// towards `wo`, without its emission: direct light, the VPL sum and the compensation.
+    /// towards `wo`, without its emission: direct light, the VPL sum (with `pair_seed`, see
+    /// [`Self::pair_seed`]) and the compensation.
     #[allow(clippy::too_many_arguments)]
     fn reflected(
         &self,
@@ -106,6 +122,7 @@ impl VplIntegrator<'_> {
         bsdf: &render::bsdf::Bsdf,
         wo: render::math::Vec3,
         segments: i32,
+        pair_seed: u64,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
         level: u32,
@@ -137,7 +154,7 @@ impl VplIntegrator<'_> {
             }
         }
         // Indirect light from the VPLs.
-        radiance += self.gather(scene, sp, bsdf, wo, segments, rng, counters);
+        radiance += self.gather(scene, sp, bsdf, wo, segments, pair_seed, counters);
         // The energy the geometry clamp removed.
         if let (true, ClampMode::Geometry(b)) = (self.compensate, self.clamp)
             && segments + 2 <= max_depth
@@ -159,12 +176,14 @@ impl VplIntegrator<'_> {
                     let bsdf_y = scene.bsdf_of(hit.shape);
                     if removed > 0.0 && !bsdf_y.is_delta() {
                         let wo_y = y.shading.to_local(-dir);
+                        let seed_y = self.pair_seed(rng);
                         let l_y = self.reflected(
                             scene,
                             &y,
                             bsdf_y,
                             wo_y,
                             segments + 1,
+                            seed_y,
                             rng,
                             counters,
                             level + 1,
@@ -177,6 +196,16 @@ impl VplIntegrator<'_> {
         radiance
     }
 
+    /// Seed of the random numbers of the light contributions at one gather vertex, drawn from
+    /// the path's generator (also for point lights, which use none, so that point and sphere
+    /// renders draw the same numbers for everything else). Each sphere then draws from its own
+    /// generator (seed, light key), so that its contribution does not depend on which other
+    /// lights are gathered with it: the columns of matrix row-column sampling are those of the
+    /// brute-force sum.
+    fn pair_seed(&self, rng: &mut Pcg32) -> u64 {
+        ((rng.next_u32() as u64) << 32) | rng.next_u32() as u64
+    }
+
     /// Sum of VPL (or VSL) contributions at the non-delta point reached after `segments`
     /// segments, each with one shadow ray to the light's position.
     #[allow(clippy::too_many_arguments)]
@@ -187,37 +216,181 @@ impl VplIntegrator<'_> {
         bsdf: &render::bsdf::Bsdf,
         wo: render::math::Vec3,
         segments: i32,
-        rng: &mut Pcg32,
+        pair_seed: u64,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let max_depth = self.depth_cap();
         let receiver = self.spheres.map(|_| ReceiverEnd::new(sp, bsdf, wo));
         let mut sum = Rgb::ZERO;
         for i in 0..self.vpls.len() {
-            let bounce = self.vpls.bounce[i] as i32;
-            if segments + 1 + bounce > max_depth {
-                continue;
-            }
-            let v = self.vpls.get(i);
-            let bsdf_y = scene.bsdf_of(v.shape);
-            let c = match (self.spheres, &receiver) {
-                (Some(spheres), Some(receiver)) => {
-                    let radius = spheres.radius.get(i).copied().unwrap_or(0.0);
-                    sphere_contribution(sp, receiver, &v, bsdf_y, radius, spheres.max_samples, rng)
-                }
-                _ => pair_terms(sp, bsdf, wo, &v, bsdf_y, self.emission)
-                    .map_or(Rgb::ZERO, |t| self.clamp.apply(t.power_bsdfs, t.g)),
-            };
-            if c == Rgb::ZERO {
-                continue;
-            }
-            let (shadow, dist) = spawn_segment(sp.p, sp.ng, v.position, v.normal_geometric);
-            counters.shadow += 1;
-            if !scene.accel.occluded(&shadow, dist) {
-                sum += c;
-            }
+            sum += self.light_contribution(
+                scene,
+                sp,
+                bsdf,
+                wo,
+                receiver.as_ref(),
+                i,
+                segments,
+                pair_seed,
+                counters,
+            );
         }
         sum
+    }
+
+    /// Contribution of light `i` at the non-delta point `sp` (reached after `segments`
+    /// segments), visibility and `light_scale` included: one entry of the many-light matrix.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn light_contribution(
+        &self,
+        scene: &Scene,
+        sp: &render::geometry::SurfacePoint,
+        bsdf: &render::bsdf::Bsdf,
+        wo: render::math::Vec3,
+        receiver: Option<&ReceiverEnd>,
+        i: usize,
+        segments: i32,
+        pair_seed: u64,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let bounce = self.vpls.bounce[i] as i32;
+        if segments + 1 + bounce > self.depth_cap() {
+            return Rgb::ZERO;
+        }
+        let v = self.vpls.get(i);
+        let bsdf_y = scene.bsdf_of(v.shape);
+        let c = match (self.spheres, receiver) {
+            (Some(spheres), Some(receiver)) => {
+                let radius = spheres.radius.get(i).copied().unwrap_or(0.0);
+                // A VPL is the `bounce`-th vertex of light path `path`: a key unique in its set.
+                let key = ((v.path as u64) << 16) | v.bounce as u64;
+                let mut rng = Pcg32::new(pair_seed, key);
+                sphere_contribution(
+                    sp,
+                    receiver,
+                    &v,
+                    bsdf_y,
+                    radius,
+                    spheres.max_samples,
+                    &mut rng,
+                )
+            }
+            _ => pair_terms(sp, bsdf, wo, &v, bsdf_y, self.emission)
+                .map_or(Rgb::ZERO, |t| self.clamp.apply(t.power_bsdfs, t.g)),
+        };
+        if c == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        let (shadow, dist) = spawn_segment(sp.p, sp.ng, v.position, v.normal_geometric);
+        counters.shadow += 1;
+        if scene.accel.occluded(&shadow, dist) {
+            return Rgb::ZERO;
+        }
+        match self.light_scale {
+            Some(scale) => c * scale[i],
+            None => c,
+        }
+    }
+
+    /// Follows the camera ray through delta surfaces: the emission seen on the way, and the
+    /// first non-delta vertex if the path gets there within `max_depth`.
+    fn first_gather_vertex<'s>(
+        &self,
+        scene: &'s Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> (Rgb, Option<GatherVertex<'s>>) {
+        let max_depth = self.depth_cap();
+        let mut radiance = Rgb::ZERO;
+        let mut throughput = Rgb::ONE;
+        let mut ray = *camera_ray;
+        let mut ray_t_max = t_max;
+        let mut depth = 0i32;
+        loop {
+            counters.closest += 1;
+            let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
+                if !(depth == 0 && self.hide_emitters) {
+                    radiance += throughput * escaped(scene, ray.dir, None);
+                }
+                return (radiance, None);
+            };
+            let sp = scene.surface_point(&hit);
+            let wo_world = -ray.dir;
+            if !(depth == 0 && self.hide_emitters) {
+                radiance += throughput * emitted(scene, hit.shape, &sp, wo_world, None);
+            }
+            if depth + 1 >= max_depth {
+                return (radiance, None);
+            }
+            let bsdf = scene.bsdf_of(hit.shape);
+            let wo = sp.shading.to_local(wo_world);
+            if !bsdf.is_delta() {
+                let vertex = GatherVertex {
+                    sp,
+                    bsdf,
+                    wo,
+                    throughput,
+                    segments: depth + 1,
+                };
+                return (radiance, Some(vertex));
+            }
+            if depth >= MAX_DELTA_CHAIN {
+                return (radiance, None);
+            }
+            let u_lobe = rng.next_f32();
+            let u = rng.next_2d();
+            let Some(bs) = bsdf.sample(
+                &ShadingContext::from(&sp),
+                wo,
+                u_lobe,
+                u,
+                TransportMode::Radiance,
+            ) else {
+                return (radiance, None);
+            };
+            throughput *= bs.weight;
+            ray = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
+            ray_t_max = f32::INFINITY;
+            depth += 1;
+        }
+    }
+
+    /// One row of the many-light matrix at one camera sample: adds the contribution of each
+    /// light `i` to the radiance along `camera_ray` to `row[i]` (`row.len()` = number of
+    /// lights). Emission and direct light, which are not virtual-light terms, are left out.
+    pub fn add_light_contributions(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+        row: &mut [Rgb],
+    ) {
+        let (_, Some(x)) = self.first_gather_vertex(scene, camera_ray, t_max, rng, counters) else {
+            return;
+        };
+        if x.segments >= self.depth_cap() {
+            return;
+        }
+        let pair_seed = self.pair_seed(rng);
+        let receiver = self.spheres.map(|_| ReceiverEnd::new(&x.sp, x.bsdf, x.wo));
+        for (i, entry) in row.iter_mut().enumerate().take(self.vpls.len()) {
+            let c = self.light_contribution(
+                scene,
+                &x.sp,
+                x.bsdf,
+                x.wo,
+                receiver.as_ref(),
+                i,
+                x.segments,
+                pair_seed,
+                counters,
+            );
+            *entry += x.throughput * c;
+        }
     }
 }
 
@@ -265,55 +438,16 @@ impl Integrator for VplIntegrator<'_> {
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let max_depth = self.depth_cap();
-        let mut radiance = Rgb::ZERO;
-        let mut throughput = Rgb::ONE;
-        let mut ray = *camera_ray;
-        let mut ray_t_max = t_max;
-        let mut depth = 0i32;
-        loop {
-            counters.closest += 1;
-            let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
-                if !(depth == 0 && self.hide_emitters) {
-                    radiance += throughput * escaped(scene, ray.dir, None);
-                }
-                return radiance;
-            };
-            let sp = scene.surface_point(&hit);
-            let wo_world = -ray.dir;
-            if !(depth == 0 && self.hide_emitters) {
-                radiance += throughput * emitted(scene, hit.shape, &sp, wo_world, None);
-            }
-            if depth + 1 >= max_depth {
-                return radiance;
-            }
-            let bsdf = scene.bsdf_of(hit.shape);
-            let wo = sp.shading.to_local(wo_world);
-            if bsdf.is_delta() {
-                if depth >= MAX_DELTA_CHAIN {
-                    return radiance;
-                }
-                let u_lobe = rng.next_f32();
-                let u = rng.next_2d();
-                let Some(bs) = bsdf.sample(
-                    &ShadingContext::from(&sp),
-                    wo,
-                    u_lobe,
-                    u,
-                    TransportMode::Radiance,
-                ) else {
-                    return radiance;
-                };
-                throughput *= bs.weight;
-                ray = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
-                ray_t_max = f32::INFINITY;
-                depth += 1;
-                continue;
-            }
-
-            radiance +=
-                throughput * self.reflected(scene, &sp, bsdf, wo, depth + 1, rng, counters, 0);
-            return radiance;
+        let (mut radiance, vertex) =
+            self.first_gather_vertex(scene, camera_ray, t_max, rng, counters);
+        if let Some(x) = vertex {
+            // Drawn first, as `add_light_contributions` does, so rows see the same numbers.
+            let pair_seed = self.pair_seed(rng);
+            radiance += x.throughput
+                * self.reflected(
+                    scene, &x.sp, x.bsdf, x.wo, x.segments, pair_seed, rng, counters, 0,
+                );
         }
+        radiance
     }
 }

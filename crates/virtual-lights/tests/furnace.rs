@@ -14,7 +14,7 @@ use render::math::{Rgb, Vec3};
 use render::scene::{Scene, SceneDescription, ShapeDesc};
 use std::sync::atomic::AtomicBool;
 use virtual_lights::light_tracer::{LightTracer, trace_vpls};
-use virtual_lights::passes::{VplRenderConfig, render_vpl_passes};
+use virtual_lights::passes::{Gather, VplRenderConfig, render_vpl_passes};
 use virtual_lights::{ClampMode, VplEmission};
 
 const R: f32 = 1.0;
@@ -114,6 +114,7 @@ fn render_mean_with(
         hide_emitters: false,
         compensate,
         spheres: None,
+        gather: Gather::Brute,
     };
     let settings = RenderSettings {
         width: 8,
@@ -131,7 +132,7 @@ fn render_mean_with(
         &mut |_| true,
         &mut |_, _| {},
     );
-    let img = out.image;
+    let img = out.output.image;
     let var: f64 = img
         .variance
         .iter()
@@ -193,6 +194,7 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
         hide_emitters: false,
         compensate: true,
         spheres: None,
+        gather: Gather::Brute,
     };
     let settings = RenderSettings {
         width: 8,
@@ -216,6 +218,7 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
                 &mut |_| true,
                 &mut |_, _| {},
             )
+            .output
             .image
             .pixels
         })

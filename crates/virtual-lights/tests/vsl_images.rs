@@ -9,7 +9,9 @@ use render::integrator::{self, PathTracer, RenderSettings};
 use render::scene::Scene;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use virtual_lights::passes::{VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes};
+use virtual_lights::passes::{
+    Gather, VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes,
+};
 use virtual_lights::radius::RadiusRule;
 use virtual_lights::{
     ClampMode, LightTracer, SphereLights, VplEmission, VplIntegrator, trace_vpls,
@@ -68,6 +70,7 @@ fn t6_small_spheres_give_the_vpl_image() {
         max_depth: -1,
         hide_emitters: false,
         compensate: false,
+        light_scale: None,
     };
     let s = settings(24, 1);
     let vpl_image = render(&scene, &base, &s);
@@ -145,6 +148,7 @@ fn t7_progressive_radii_move_towards_the_reference() {
         max_depth: 65,
         hide_emitters: false,
         compensate: false,
+        gather: Gather::Brute,
         spheres: Some(VslConfig {
             radius: RadiusRule::Knn { k: 10, scale: 3.0 },
             max_samples: 16,

@@ -11,6 +11,7 @@ pub mod path;
 
 pub use path::PathTracer;
 
+use crate::camera::CameraRays;
 use crate::film::Image;
 use crate::math::{Ray, Rgb};
 use crate::sampling::Pcg32;
@@ -78,8 +79,88 @@ pub struct RenderOutput {
 
 const TILE: u32 = 16;
 
+/// The film sample (unit square, before the filter) and the generator of sample `sample` of
+/// pixel `pixel` (row-major index): the film positions of one pixel follow one scrambled
+/// (0,2)-sequence, and each sample has its own generator.
+pub fn pixel_sample(seed: u64, pixel: usize, sample: u32) -> (glam::Vec2, Pcg32) {
+    let hash = mix64(seed ^ mix64(pixel as u64 ^ 0x5eed_f11e));
+    let scramble = [hash as u32, (hash >> 32) as u32];
+    let rng = Pcg32::for_item(seed, pixel as u64, sample as u64);
+    (sobol_2d(sample, scramble), rng)
+}
+
 /// Per-pixel sums of one tile for one pass: (pixel index, Σ L, Σ L²).
 type TileSums = Vec<(usize, [f64; 3], [f64; 3])>;
+
+/// Sums of the radiance and of its square over samples `samples` of pixel (x, y) of a w × h
+/// film; a non-finite sample is dropped and counted.
+fn pixel_sums(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    camera: &CameraRays,
+    (x, y, w, h): (u32, u32, u32, u32),
+    seed: u64,
+    samples: std::ops::Range<u32>,
+    counters: &mut RayCounters,
+) -> ([f64; 3], [f64; 3]) {
+    let pixel = (y * w + x) as usize;
+    let mut s = [0.0f64; 3];
+    let mut s2 = [0.0f64; 3];
+    for sample in samples {
+        let (u_film, mut rng) = pixel_sample(seed, pixel, sample);
+        let film = scene.film.filter.sample_film_position(x, y, w, h, u_film);
+        let (ray, t_max) = camera.ray(film);
+        let l = integrator.radiance(scene, &ray, t_max, &mut rng, counters);
+        if !l.is_finite() {
+            counters.dropped_nonfinite += 1;
+            continue;
+        }
+        for c in 0..3 {
+            let v = l[c] as f64;
+            s[c] += v;
+            s2[c] += v * v;
+        }
+    }
+    (s, s2)
+}
+
+/// The mean radiance of the listed pixels exactly as [`render`] computes them for the same
+/// settings (same samples, same generators), without rendering the rest of the film: for
+/// measuring an expensive reference on a subset of pixels.
+pub fn render_pixels(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    settings: &RenderSettings,
+    pixels: &[(u32, u32)],
+) -> (Vec<Rgb>, RayCounters) {
+    let camera = scene.camera.prepare(settings.width, settings.height);
+    let dims = (settings.width, settings.height);
+    let results: Vec<(Rgb, RayCounters)> = pixels
+        .par_iter()
+        .map(|&(x, y)| {
+            let mut local = RayCounters::default();
+            let (s, _) = pixel_sums(
+                scene,
+                integrator,
+                &camera,
+                (x, y, dims.0, dims.1),
+                settings.seed,
+                0..settings.spp,
+                &mut local,
+            );
+            let n = settings.spp.max(1) as f64;
+            let mean = Rgb::new((s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32);
+            (mean, local)
+        })
+        .collect();
+    let mut counters = RayCounters::default();
+    let mut out = Vec::with_capacity(results.len());
+    for (m, c) in results {
+        counters.add(&c);
+        out.push(m);
+    }
+    (out, counters)
+}
 
 /// Renders `scene` with `integrator`. `progress(done, total)` is called with sample counts as
 /// tiles finish; setting `cancel` stops after the pass under way, and the output holds the
@@ -93,7 +174,6 @@ pub fn render(
 ) -> RenderOutput {
     let (w, h) = (settings.width, settings.height);
     let camera = scene.camera.prepare(w, h);
-    let filter = scene.film.filter;
     let n_pixels = (w * h) as usize;
     let mut sum = vec![[0.0f64; 3]; n_pixels];
     let mut sum_sq = vec![[0.0f64; 3]; n_pixels];
@@ -123,28 +203,15 @@ pub fn render(
                 for y in ty * TILE..((ty + 1) * TILE).min(h) {
                     for x in tx * TILE..((tx + 1) * TILE).min(w) {
                         let pixel = (y * w + x) as usize;
-                        // Film positions of one pixel follow one scrambled (0,2)-sequence.
-                        let hash = mix64(settings.seed ^ mix64(pixel as u64 ^ 0x5eed_f11e));
-                        let scramble = [hash as u32, (hash >> 32) as u32];
-                        let mut s = [0.0f64; 3];
-                        let mut s2 = [0.0f64; 3];
-                        for sample in s0..s1 {
-                            let mut rng =
-                                Pcg32::for_item(settings.seed, pixel as u64, sample as u64);
-                            let u_film = sobol_2d(sample, scramble);
-                            let film = filter.sample_film_position(x, y, w, h, u_film);
-                            let (ray, t_max) = camera.ray(film);
-                            let l = integrator.radiance(scene, &ray, t_max, &mut rng, &mut local);
-                            if !l.is_finite() {
-                                local.dropped_nonfinite += 1;
-                                continue;
-                            }
-                            for c in 0..3 {
-                                let v = l[c] as f64;
-                                s[c] += v;
-                                s2[c] += v * v;
-                            }
-                        }
+                        let (s, s2) = pixel_sums(
+                            scene,
+                            integrator,
+                            &camera,
+                            (x, y, w, h),
+                            settings.seed,
+                            s0..s1,
+                            &mut local,
+                        );
                         out.push((pixel, s, s2));
                     }
                 }

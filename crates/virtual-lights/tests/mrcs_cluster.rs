@@ -1,0 +1,213 @@
+//! Clustering and representatives of matrix row-column sampling on synthetic reduced matrices
+//! (ALGORITHMS.md §4.1 tests (i)–(iii) at the matrix level; the image-level tests are in
+//! `mrcs_images.rs`).
+
+use render::sampling::Pcg32;
+use virtual_lights::mrcs_cluster::{ReducedColumns, cluster_columns, dot, pick_representatives};
+
+/// `n` columns of length `dim` with entries from `entry(light, k)`.
+fn columns(n: usize, dim: usize, mut entry: impl FnMut(usize, usize) -> f32) -> ReducedColumns {
+    let mut c = ReducedColumns::zeros(dim, n);
+    for j in 0..n {
+        for (k, x) in c.column_mut(j).iter_mut().enumerate() {
+            *x = entry(j, k);
+        }
+    }
+    c
+}
+
+/// Random non-negative columns: a few "families" (shared direction) times a per-light factor,
+/// plus noise — the structure MRCS relies on.
+fn family_columns(n: usize, dim: usize, families: usize, seed: u64) -> ReducedColumns {
+    let mut rng = Pcg32::new(seed, 1);
+    let directions: Vec<Vec<f32>> = (0..families)
+        .map(|_| (0..dim).map(|_| rng.next_f32()).collect())
+        .collect();
+    let picks: Vec<(usize, f32)> = (0..n)
+        .map(|_| {
+            let f = ((rng.next_f32() * families as f32) as usize).min(families - 1);
+            (f, 0.1 + rng.next_f32())
+        })
+        .collect();
+    let mut noise = Pcg32::new(seed, 2);
+    columns(n, dim, |j, k| {
+        let (f, s) = picks[j];
+        s * directions[f][k] + 0.05 * noise.next_f32()
+    })
+}
+
+/// Σ_j of all columns (f64).
+fn total(c: &ReducedColumns, members: impl Iterator<Item = usize>) -> Vec<f64> {
+    let mut t = vec![0.0f64; c.dim];
+    for j in members {
+        for (s, &x) in t.iter_mut().zip(c.column(j)) {
+            *s += x as f64;
+        }
+    }
+    t
+}
+
+#[test]
+fn clusters_partition_the_seen_columns_into_the_requested_count() {
+    // Columns 0, 7, 14, … are zero: unseen lights, left out of every cluster.
+    let base = family_columns(300, 24, 5, 3);
+    let c = columns(
+        300,
+        24,
+        |j, k| {
+            if j % 7 == 0 { 0.0 } else { base.column(j)[k] }
+        },
+    );
+    let norm = c.norms();
+    for target in [1, 2, 10, 50, 257] {
+        let clusters = cluster_columns(&c, &norm, target, &mut Pcg32::new(9, target as u64));
+        assert_eq!(clusters.len(), target, "asked for {target}");
+        let mut all: Vec<u32> = clusters.concat();
+        all.sort_unstable();
+        let seen: Vec<u32> = (0..300).filter(|j| j % 7 != 0).collect();
+        assert_eq!(
+            all, seen,
+            "every seen column exactly once ({target} clusters)"
+        );
+    }
+    // As many clusters as seen columns (or more): singletons, each its own representative.
+    let clusters = cluster_columns(&c, &norm, 300, &mut Pcg32::new(9, 0));
+    assert!(clusters.iter().all(|m| m.len() == 1));
+    let reps = pick_representatives(&norm, &clusters, &mut Pcg32::new(1, 1));
+    assert_eq!(reps.len(), 257);
+    assert!(reps.iter().all(|r| r.scale == 1.0));
+}
+
+/// Columns that are exact multiples of a few directions cluster with zero cost: with as many
+/// clusters as directions, one scaled representative per cluster reproduces the total exactly
+/// (to f32 rounding) for every draw.
+#[test]
+fn parallel_columns_are_reproduced_by_one_representative() {
+    let dirs = [
+        [1.0f32, 0.0, 2.0, 0.5],
+        [0.0, 3.0, 0.1, 0.0],
+        [0.2, 0.2, 0.0, 1.0],
+    ];
+    let c = columns(90, 4, |j, k| {
+        dirs[j % 3][k] * (1.0 + (j as f32 * 0.37).sin().abs())
+    });
+    let norm = c.norms();
+    let clusters = cluster_columns(&c, &norm, 3, &mut Pcg32::new(4, 4));
+    let exact = total(&c, 0..90);
+    for draw in 0..20 {
+        let reps = pick_representatives(&norm, &clusters, &mut Pcg32::new(draw, 7));
+        let mut estimate = vec![0.0f64; 4];
+        for r in &reps {
+            for (e, &x) in estimate.iter_mut().zip(c.column(r.light as usize)) {
+                *e += r.scale as f64 * x as f64;
+            }
+        }
+        for k in 0..4 {
+            assert!(
+                (estimate[k] - exact[k]).abs() <= 1e-4 * exact[k].abs().max(1.0),
+                "draw {draw}, entry {k}: {} vs {}",
+                estimate[k],
+                exact[k]
+            );
+        }
+    }
+}
+
+/// For a fixed clustering, the mean of the scaled representatives over independent draws
+/// converges to the sum of all columns: 4000 draws (seeds 0…3999), every entry within 4
+/// standard errors of the draws' mean (the SE from the draws' own spread).
+#[test]
+fn representative_draws_are_unbiased_for_a_fixed_clustering() {
+    let c = family_columns(400, 12, 6, 11);
+    let norm = c.norms();
+    let clusters = cluster_columns(&c, &norm, 20, &mut Pcg32::new(2, 2));
+    let exact = total(&c, 0..400);
+    let draws = 4000u64;
+    let mut sum = vec![0.0f64; c.dim];
+    let mut sum_sq = vec![0.0f64; c.dim];
+    for d in 0..draws {
+        let reps = pick_representatives(&norm, &clusters, &mut Pcg32::new(d, 3));
+        let mut est = vec![0.0f64; c.dim];
+        for r in &reps {
+            for (e, &x) in est.iter_mut().zip(c.column(r.light as usize)) {
+                *e += r.scale as f64 * x as f64;
+            }
+        }
+        for k in 0..c.dim {
+            sum[k] += est[k];
+            sum_sq[k] += est[k] * est[k];
+        }
+    }
+    let n = draws as f64;
+    for k in 0..c.dim {
+        let mean = sum[k] / n;
+        let se = ((sum_sq[k] / n - mean * mean).max(0.0) / (n - 1.0)).sqrt();
+        assert!(
+            se > 0.0,
+            "entry {k}: draws do not vary, the test would be empty"
+        );
+        let z = (mean - exact[k]) / se;
+        assert!(
+            z.abs() < 4.0,
+            "entry {k}: mean {mean}, exact {}, z = {z}",
+            exact[k]
+        );
+    }
+}
+
+/// Error of one draw against the exact total, as the clusters grow: the squared error averaged
+/// over 200 draws falls at each 4× step, and clustering beats putting the same number of
+/// clusters of consecutive lights (no similarity used) at 64 clusters.
+#[test]
+fn error_falls_as_clusters_grow_and_clustering_beats_arbitrary_groups() {
+    let c = family_columns(2000, 16, 12, 5);
+    let norm = c.norms();
+    let exact = total(&c, 0..2000);
+    let exact_sq: f64 = exact.iter().map(|x| x * x).sum();
+    let mean_sq_error = |clusters: &[Vec<u32>]| {
+        let mut acc = 0.0;
+        for d in 0..200u64 {
+            let reps = pick_representatives(&norm, clusters, &mut Pcg32::new(d, 5));
+            let mut est = vec![0.0f64; c.dim];
+            for r in &reps {
+                for (e, &x) in est.iter_mut().zip(c.column(r.light as usize)) {
+                    *e += r.scale as f64 * x as f64;
+                }
+            }
+            acc += est
+                .iter()
+                .zip(&exact)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                / exact_sq;
+        }
+        acc / 200.0
+    };
+    let errors: Vec<f64> = [4usize, 16, 64, 256]
+        .iter()
+        .map(|&k| mean_sq_error(&cluster_columns(&c, &norm, k, &mut Pcg32::new(8, k as u64))))
+        .collect();
+    for w in errors.windows(2) {
+        assert!(
+            w[1] < w[0],
+            "relative squared error does not fall: {errors:?}"
+        );
+    }
+    let arbitrary: Vec<Vec<u32>> = (0..64u32)
+        .map(|g| (g * 2000 / 64..(g + 1) * 2000 / 64).collect())
+        .collect();
+    let arbitrary_error = mean_sq_error(&arbitrary);
+    assert!(
+        errors[2] < 0.5 * arbitrary_error,
+        "64 clusters: {} clustered vs {arbitrary_error} arbitrary",
+        errors[2]
+    );
+}
+
+#[test]
+fn dot_matches_a_plain_sum() {
+    let a: Vec<f32> = (0..37).map(|i| (i as f32 * 0.3).sin()).collect();
+    let b: Vec<f32> = (0..37).map(|i| (i as f32 * 0.7).cos()).collect();
+    let plain: f64 = a.iter().zip(&b).map(|(x, y)| *x as f64 * *y as f64).sum();
+    assert!((dot(&a, &b) as f64 - plain).abs() < 1e-5);
+}
