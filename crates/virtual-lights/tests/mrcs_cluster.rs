@@ -96,7 +96,7 @@ fn parallel_columns_are_reproduced_by_one_representative() {
     let exact = total(&c, 0..90);
     for draw in 0..20 {
         let reps = pick_representatives(&norm, &clusters, &mut Pcg32::new(draw, 7));
-        let mut estimate = vec![0.0f64; 4];
+        let mut estimate = [0.0f64; 4];
         for r in &reps {
             for (e, &x) in estimate.iter_mut().zip(c.column(r.light as usize)) {
                 *e += r.scale as f64 * x as f64;
