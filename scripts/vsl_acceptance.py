@@ -3,10 +3,11 @@
 scenes/ and on staircase2 and veach-bidir from ../shared, each at its Mitsuba 3 reference's size.
 
     python3 scripts/vsl_acceptance.py [--vpls 256] [--spp 8] [--scenes a,b,...] [--reports docs/results]
+                                      [--vsl-options "--gather mrcs --columns 128"]
 
 For every scene it renders, all with seed 7 and --spp camera samples per pixel per pass (so
 that camera noise does not hide the differences between the light models):
-  * `vsl` with N light paths (one pass), timed: T;
+  * `vsl` with N light paths (one pass, with --vsl-options), timed: T;
   * at the same N light paths (one pass): `vpl --emission diffuse --clamp geometry` (the classic
     instant radiosity) and `vpl --emission full --clamp none`;
   * at about the same time: both `vpl` variants with as many passes of N paths as fit in T
@@ -16,7 +17,7 @@ each against the reference (`manylight compare --json`), with times, and writes 
 HTML report per scene (`manylight report`: reference, clamped VPL, full VPL, VSL, error maps).
 Builds nothing: run `cargo build --release -p manylight` first.
 """
-import argparse, json, os, re, subprocess, sys, tempfile, time
+import argparse, json, os, re, shlex, subprocess, sys, tempfile, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "target", "release", "manylight")
@@ -60,9 +61,10 @@ def main():
     ap.add_argument("--spp", type=int, default=8, help="camera samples per pixel per pass")
     ap.add_argument("--scenes", default="spot-reflector,brushed-metal,textured-light,staircase2,veach-bidir")
     ap.add_argument("--reports", default=None, help="folder for the HTML reports")
+    ap.add_argument("--vsl-options", default="", help="extra render flags of the vsl run")
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="vsl-acceptance-")
-    print(f"{args.vpls} light paths per pass, seed 7, {args.spp} spp per pass; relMSE / p99.9 rel. error / mean bias vs Mitsuba 3")
+    print(f"{args.vpls} light paths per pass, seed 7, {args.spp} spp per pass, vsl options '{args.vsl_options}'; relMSE / p99.9 rel. error / mean bias vs Mitsuba 3")
     print(f"{'scene':<15} {'method':<34} {'passes':>6} {'s':>7} {'relMSE':>9} {'p99.9':>8} {'bias':>7}")
     for name in args.scenes.split(","):
         found = locate(name)
@@ -73,8 +75,9 @@ def main():
         w, h = map(int, re.search(r"ref-(\d+)x(\d+)", ref).groups())
         base = os.path.join(tmp, name)
         runs = []
-        t_vsl, _ = render(scene, base + "-vsl.exr", w, h, args.vpls, ["--integrator", "vsl"], args.spp)
-        runs.append(("vsl", "VSL (knn radius)", base + "-vsl.exr", t_vsl, 1))
+        vsl_extra = ["--integrator", "vsl"] + shlex.split(args.vsl_options)
+        t_vsl, _ = render(scene, base + "-vsl.exr", w, h, args.vpls, vsl_extra, args.spp)
+        runs.append(("vsl", " ".join(["VSL"] + vsl_extra[2:]), base + "-vsl.exr", t_vsl, 1))
         diffuse = ["--integrator", "vpl", "--emission", "diffuse", "--clamp", "geometry"]
         full = ["--integrator", "vpl", "--emission", "full", "--clamp", "none"]
         for key, label, extra in [("vpl-diffuse", "VPL diffuse + geometry clamp", diffuse),

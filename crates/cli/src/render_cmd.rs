@@ -348,10 +348,10 @@ pub fn run(args: RenderArgs) -> Result<()> {
     }
     if let Some(m) = &mrcs_stats {
         eprintln!(
-            "mrcs: {} passes, {} rows, {} columns; {} of {} lights seen by no row (left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
-            m.passes,
+            "mrcs: {} rows and {} columns per pass, {} pass(es); {} of {} lights seen by no row (left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
             m.rows,
             m.columns,
+            m.passes,
             m.unseen_lights,
             m.lights,
             m.rows_s,

@@ -276,6 +276,102 @@ fn vpl_and_vsl_integrators_run_and_reject_bad_options() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `--gather mrcs`: runs for vpl and vsl, gives the same image for 1 and 2 threads, reports its
+/// rows, columns, unseen lights and phase times in `--stats`, and refuses bad options.
+#[test]
+fn mrcs_gather_runs_reports_and_rejects_bad_options() {
+    let dir = temp_dir("mrcs");
+    let scene = cornell();
+    let render = |out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "16",
+            "--quiet",
+            "-D",
+            "integrator=path",
+            "--vpls",
+            "60",
+        ];
+        args.extend_from_slice(extra);
+        bin().args(&args).output().unwrap()
+    };
+    let mrcs = ["--gather", "mrcs", "--rows", "16", "--columns", "8"];
+    let mut images = Vec::new();
+    for (name, integrator, threads) in [
+        ("vpl", "vpl", "2"),
+        ("vsl-2", "vsl", "2"),
+        ("vsl-1", "vsl", "1"),
+    ] {
+        let out = dir.join(format!("{name}.exr"));
+        let stats = dir.join(format!("{name}.json"));
+        let mut extra = vec!["--integrator", integrator, "--threads", threads];
+        extra.extend_from_slice(&mrcs);
+        extra.extend_from_slice(&["--stats", stats.to_str().unwrap()]);
+        let o = render(&out, &extra);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{name}: {err}");
+        assert!(
+            err.contains("mrcs: 16 rows and 8 columns per pass, 1 pass(es)"),
+            "{name}: {err}"
+        );
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        let m = &json["mrcs"];
+        assert_eq!(m["rows"], 16, "{name}: {json}");
+        assert_eq!(m["columns"], 8, "{name}: {json}");
+        assert!(m["lights"].as_u64().unwrap() > 8, "{name}: {json}");
+        assert!(m["unseen_lights"].as_u64().unwrap() < m["lights"].as_u64().unwrap());
+        for key in ["rows_s", "cluster_s", "columns_s"] {
+            assert!(m[key].as_f64().unwrap() >= 0.0, "{name}: {key} in {json}");
+        }
+        let img = render::image_io::read_exr(&out).unwrap();
+        assert!(img.pixels.iter().all(|p| p.is_finite()) && img.mean() > 0.0);
+        images.push(img);
+    }
+    assert_eq!(
+        images[1].pixels, images[2].pixels,
+        "vsl mrcs: 1 vs 2 threads"
+    );
+    for (extra, needle) in [
+        (&["--integrator", "vsl", "--gather", "fast"][..], "--gather"),
+        (
+            &["--integrator", "vsl", "--gather", "mrcs", "--rows", "0"][..],
+            "--rows",
+        ),
+        (
+            &["--integrator", "vpl", "--columns", "8"][..],
+            "--gather mrcs",
+        ),
+        (
+            &[
+                "--integrator",
+                "vpl",
+                "--gather",
+                "mrcs",
+                "--clamp",
+                "geometry",
+                "--compensate",
+            ][..],
+            "--compensate",
+        ),
+    ] {
+        let out = dir.join("bad.exr");
+        let o = render(&out, extra);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{extra:?}: {err}");
+        assert!(!out.exists(), "{extra:?} wrote an image");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Ctrl-C (SIGINT) during a long render: the process finishes the samples under way, writes a
 /// valid, finite image of what it had, says so, and exits successfully.
 #[cfg(unix)]

@@ -155,37 +155,80 @@ fn write_png(path: &Path, image: &Image) -> Result<(), ImageError> {
     .map_err(|e| io_err(path, e))
 }
 
+/// Largest image read (pixels): far above any texture in use, and a guard against headers that
+/// claim absurd sizes.
+pub const MAX_READ_PIXELS: u64 = 1 << 28;
+
 /// Reads the first RGB(A) layer of an OpenEXR file as linear RGB (alpha dropped).
 pub fn read_exr(path: &Path) -> Result<Image, ImageError> {
-    let img = exr::prelude::read_first_rgba_layer_from_file(
-        path,
-        |res, _| Image::new(res.width() as u32, res.height() as u32),
-        |img: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-            let w = img.width as usize;
-            img.pixels[pos.y() * w + pos.x()] = Rgb::new(r, g, b);
-        },
-    )
-    .map_err(|e| io_err(path, e))?;
-    Ok(img.layer_data.channel_data.pixels)
+    let bytes = crate::files::read_regular_file(path).map_err(|e| io_err(path, e))?;
+    decode_exr(&bytes).map_err(|e| io_err(path, e))
 }
 
 /// Reads an image by extension: EXR as linear, PNG/JPEG decoded from sRGB to linear.
 pub fn read_image(path: &Path) -> Result<Image, ImageError> {
-    match ImageFormat::from_path(path) {
-        Some(ImageFormat::Exr) => read_exr(path),
-        _ => {
-            let img = image::open(path).map_err(|e| io_err(path, e))?.to_rgb8();
-            let mut out = Image::new(img.width(), img.height());
-            for (dst, px) in out.pixels.iter_mut().zip(img.pixels()) {
-                *dst = Rgb::new(
-                    srgb_to_linear(px[0] as f32 / 255.0),
-                    srgb_to_linear(px[1] as f32 / 255.0),
-                    srgb_to_linear(px[2] as f32 / 255.0),
-                );
-            }
-            Ok(out)
+    let bytes = crate::files::read_regular_file(path).map_err(|e| io_err(path, e))?;
+    let decoded = match ImageFormat::from_path(path) {
+        Some(ImageFormat::Exr) => decode_exr(&bytes),
+        _ => decode_ldr(&bytes),
+    };
+    decoded.map_err(|e| io_err(path, e))
+}
+
+/// Decodes OpenEXR bytes (first RGB(A) layer, alpha dropped). The header is read first, so that
+/// a file claiming more than [`MAX_READ_PIXELS`] pixels is refused before anything is allocated.
+pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
+    let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
+        .map_err(|e| e.to_string())?;
+    for header in &meta.headers {
+        let size = header.layer_size;
+        let pixels = size.width() as u64 * size.height() as u64;
+        if pixels > MAX_READ_PIXELS {
+            return Err(format!(
+                "EXR layer of {}×{} pixels is larger than the {MAX_READ_PIXELS} accepted",
+                size.width(),
+                size.height()
+            ));
         }
     }
+    use exr::prelude::{ReadChannels as _, ReadLayers as _};
+    let img = exr::prelude::read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |res, _| Image::new(res.width() as u32, res.height() as u32),
+            |img: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+                let w = img.width as usize;
+                img.pixels[pos.y() * w + pos.x()] = Rgb::new(r, g, b);
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(std::io::Cursor::new(bytes))
+        .map_err(|e| e.to_string())?;
+    Ok(img.layer_data.channel_data.pixels)
+}
+
+/// Decodes PNG or JPEG bytes from sRGB to linear RGB, within the image crate's allocation limit
+/// (512 MB) and at most 65 536 pixels a side.
+pub fn decode_ldr(bytes: &[u8]) -> Result<Image, String> {
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| e.to_string())?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(1 << 16);
+    limits.max_image_height = Some(1 << 16);
+    reader.limits(limits);
+    let img = reader.decode().map_err(|e| e.to_string())?.to_rgb8();
+    let mut out = Image::new(img.width(), img.height());
+    for (dst, px) in out.pixels.iter_mut().zip(img.pixels()) {
+        *dst = Rgb::new(
+            srgb_to_linear(px[0] as f32 / 255.0),
+            srgb_to_linear(px[1] as f32 / 255.0),
+            srgb_to_linear(px[2] as f32 / 255.0),
+        );
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -1,0 +1,74 @@
+//! The fuzz targets' bodies: each takes arbitrary bytes and feeds them to one reader exactly as
+//! the loader would, and must return (with an error or not) without panicking, hanging or
+//! allocating beyond what the bytes hold. `fuzz/` runs them under libFuzzer (nightly,
+//! `cargo fuzz run TARGET`); `tests/corpus.rs` replays every saved input in the ordinary suite.
+
+use render::scene::Scene;
+use scene::meshfile::{self, FilePos, MeshData};
+use std::path::{Path, PathBuf};
+
+/// The folder the `xml` target's scenes are loaded from: files to include (one of them
+/// including itself), meshes of every format and textures.
+pub fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/fixtures")
+}
+
+/// A Mitsuba XML scene as if read from `fixtures()/main.xml`; a scene that loads is also built
+/// (BVH, emitters) — unless it asks for more than a small film, which building does not need.
+pub fn xml(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let path = fixtures().join("main.xml");
+    if let Ok(desc) = scene::load_str(text, &path, &scene::LoadOptions::default()) {
+        let _ = Scene::build(desc);
+    }
+}
+
+/// Validation as the loader does it, on whatever a reader returned.
+fn validate(mesh: &MeshData) {
+    let _ = meshfile::validate(mesh, |_| FilePos::File, |_| FilePos::File);
+}
+
+/// OBJ text (bytes that are not UTF-8 are read lossily, as the loader does).
+pub fn obj(data: &[u8]) {
+    let text = String::from_utf8_lossy(data);
+    if let Ok(out) = scene::obj::parse(&text, true) {
+        let m = out.mesh;
+        validate(&MeshData {
+            positions: m.positions,
+            normals: m.normals,
+            uvs: m.uvs,
+            indices: m.indices,
+        });
+    }
+}
+
+/// PLY, ASCII or binary.
+pub fn ply(data: &[u8]) {
+    if let Ok(out) = scene::ply::parse(data) {
+        validate(&out.mesh);
+    }
+}
+
+/// Mitsuba `.serialized`: the first shapes of the file.
+pub fn serialized(data: &[u8]) {
+    let count = scene::serialized::mesh_count(data).unwrap_or(1).clamp(1, 4);
+    for index in 0..count {
+        if let Ok(out) = scene::serialized::parse(data, index) {
+            validate(&out.mesh);
+        }
+    }
+}
+
+/// A texture file: the first byte picks the reader (even: EXR, odd: PNG/JPEG by content).
+pub fn texture(data: &[u8]) {
+    let Some((&pick, bytes)) = data.split_first() else {
+        return;
+    };
+    let _ = if pick % 2 == 0 {
+        render::image_io::decode_exr(bytes)
+    } else {
+        render::image_io::decode_ldr(bytes)
+    };
+}
