@@ -16,8 +16,12 @@
 //! - the speed-up: brute force (scaled) / MRCS (median).
 //!
 //! Environment: `MRCS_RUNS`, `MRCS_SIDE` (film side, default 512), `MRCS_TARGETS` (comma-separated
-//! light counts), `RAYON_NUM_THREADS`.
+//! light counts), `MRCS_ROWS` and `MRCS_COLUMNS` (instead of the CLI defaults),
+//! `RAYON_NUM_THREADS`.
 
+mod common;
+
+use common::{median, vpls_per_path};
 use render::film::Image;
 use render::image_io::read_exr;
 use render::integrator::{self, RenderSettings, render_pixels};
@@ -44,11 +48,6 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 /// relMSE of `test` against `reference` over paired pixel lists (metrics' definition).
 fn rel_mse(test: &[Rgb], reference: &[Rgb]) -> f64 {
     let as_image = |p: &[Rgb]| {
@@ -71,7 +70,11 @@ fn main() {
         .ok()
         .map(|s| s.split(',').filter_map(|t| t.trim().parse().ok()).collect())
         .unwrap_or_else(|| vec![1_000, 10_000, 100_000]);
-    let config = MrcsConfig::default();
+    let defaults = MrcsConfig::default();
+    let config = MrcsConfig {
+        rows: env_or("MRCS_ROWS", defaults.rows),
+        columns: env_or("MRCS_COLUMNS", defaults.columns),
+    };
     println!(
         "threads {}; {side}² at 1 spp; MRCS {} rows, {} columns, median of {runs}; brute force under every {STRIDE}th reference pixel, scaled",
         rayon::current_num_threads(),
@@ -131,16 +134,7 @@ fn main() {
         let max_depth = desc.integrator.max_depth;
         let scene = Scene::build(desc);
         let max_bounce = max_bounce_for_depth(max_depth);
-        let calibration = trace_vpls(
-            &scene,
-            &LightTracer {
-                n_paths: 10_000,
-                max_bounce,
-            },
-            1,
-            1,
-        );
-        let per_path = (calibration.len() as f64 / 10_000.0).max(1e-3);
+        let per_path = vpls_per_path(&scene, max_bounce);
         let settings = RenderSettings {
             width: side,
             height: side,
@@ -225,15 +219,7 @@ fn main() {
                     (side, side),
                     settings.seed,
                 );
-                let columns = VplIntegrator {
-                    vpls: &reduced.vpls,
-                    spheres: Some(SphereLights {
-                        radius: &reduced.radius,
-                        max_samples: VSL_SAMPLES,
-                    }),
-                    light_scale: Some(&reduced.scale),
-                    ..brute
-                };
+                let columns = reduced.integrator(&brute);
                 let t1 = Instant::now();
                 let out = integrator::render(
                     &scene,

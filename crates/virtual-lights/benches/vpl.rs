@@ -13,6 +13,9 @@
 //! depend on the scene's albedo). Each figure is the median of 3 runs. Thread count: rayon's
 //! default (`RAYON_NUM_THREADS` to change it).
 
+mod common;
+
+use common::{median, vpls_per_path};
 use render::integrator::{self, RenderSettings};
 use render::math::Vec2;
 use render::sampling::Pcg32;
@@ -29,11 +32,6 @@ use virtual_lights::{
 };
 
 const RUNS: usize = 3;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 /// Median seconds of one 1-spp pass of `integrator` on `side`² pixels, and its shadow rays.
 fn time_one_pass(scene: &Scene, integrator: &VplIntegrator, side: u32) -> (f64, u64) {
@@ -162,16 +160,7 @@ fn main() {
         let max_depth = desc.integrator.max_depth;
         let scene = Scene::build(desc);
         let max_bounce = max_bounce_for_depth(max_depth);
-        let calibration = trace_vpls(
-            &scene,
-            &LightTracer {
-                n_paths: 10_000,
-                max_bounce,
-            },
-            1,
-            1,
-        );
-        let per_path = (calibration.len() as f64 / 10_000.0).max(1e-3);
+        let per_path = vpls_per_path(&scene, max_bounce);
         for (target, side) in [(1_000u32, 128u32), (10_000, 64), (100_000, 32)] {
             let tracer = LightTracer {
                 n_paths: ((target as f64 / per_path).round() as u32).max(1),

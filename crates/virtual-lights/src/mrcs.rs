@@ -18,7 +18,7 @@
 
 use crate::mrcs_cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
 use crate::vpl::VplSet;
-use crate::vpl_integrator::VplIntegrator;
+use crate::vpl_integrator::{SphereLights, VplIntegrator};
 use rayon::prelude::*;
 use render::integrator::{RayCounters, pixel_sample};
 use render::math::Rgb;
@@ -160,6 +160,22 @@ pub struct ReducedLights {
     pub radius: Vec<f32>,
     pub scale: Vec<f32>,
     pub stats: MrcsStats,
+}
+
+impl ReducedLights {
+    /// The integrator that gathers only the representatives, scaled: `full` (the integrator the
+    /// lights were reduced for) with this light set, its radii and scales.
+    pub fn integrator<'a>(&'a self, full: &VplIntegrator<'a>) -> VplIntegrator<'a> {
+        VplIntegrator {
+            vpls: &self.vpls,
+            spheres: full.spheres.map(|s| SphereLights {
+                radius: &self.radius,
+                ..s
+            }),
+            light_scale: Some(&self.scale),
+            ..*full
+        }
+    }
 }
 
 /// Rows, clustering and representatives for the lights of `integrator` (whose `light_scale`

@@ -156,15 +156,7 @@ pub fn render_vpl_passes(
                     (settings.width, settings.height),
                     pass_seed,
                 );
-                let columns = VplIntegrator {
-                    vpls: &reduced.vpls,
-                    spheres: integrator.spheres.map(|s| SphereLights {
-                        radius: &reduced.radius,
-                        ..s
-                    }),
-                    light_scale: Some(&reduced.scale),
-                    ..integrator
-                };
+                let columns = reduced.integrator(&integrator);
                 let t0 = Instant::now();
                 let out = integrator::render(scene, &columns, &pass_settings, &progress, cancel);
                 let mut stats = reduced.stats;

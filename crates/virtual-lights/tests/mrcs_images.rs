@@ -2,10 +2,12 @@
 //! lights reproduces brute force exactly; a single light, or many coincident copies of one, is
 //! exact with one column; the error against brute force falls as the columns grow.
 
+mod common;
+
+use common::load;
 use render::film::Image;
 use render::integrator::{self, RenderSettings};
 use render::scene::Scene;
-use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use virtual_lights::mrcs::{MrcsConfig, reduce_lights};
 use virtual_lights::passes::{
@@ -15,22 +17,6 @@ use virtual_lights::radius::RadiusRule;
 use virtual_lights::{
     ClampMode, LightTracer, SphereLights, VplEmission, VplIntegrator, VplSet, trace_vpls,
 };
-
-fn load(name: &str, size: u32) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes")
-        .join(name)
-        .join("scene.xml");
-    let s = size.to_string();
-    let options = scene::LoadOptions {
-        defines: vec![
-            ("integrator".into(), "path".into()),
-            ("resx".into(), s.clone()),
-            ("resy".into(), s),
-        ],
-    };
-    Scene::build(scene::load_file(&path, &options).unwrap_or_else(|e| panic!("{e}")))
-}
 
 fn settings(size: u32) -> RenderSettings {
     RenderSettings {
@@ -164,15 +150,7 @@ fn one_light_and_coincident_copies_are_exact_with_one_column() {
             let reduced = reduce_lights(&scene, &full, &radius, &config, (16, 16), s.seed);
             assert_eq!(reduced.vpls.len(), 1, "{label}");
             assert_eq!(reduced.stats.unseen_lights, 0, "{label}");
-            let columns = VplIntegrator {
-                vpls: &reduced.vpls,
-                spheres: full.spheres.map(|sl| SphereLights {
-                    radius: &reduced.radius,
-                    ..sl
-                }),
-                light_scale: Some(&reduced.scale),
-                ..full
-            };
+            let columns = reduced.integrator(&full);
             let cancel = AtomicBool::new(false);
             let a = integrator::render(&scene, &full, &s, &|_, _| {}, &cancel).image;
             let b = integrator::render(&scene, &columns, &s, &|_, _| {}, &cancel).image;

@@ -4,10 +4,12 @@
 //! - T7: progressive radius shrinking moves the average of passes towards the path-traced
 //!   reference on the glossy spot-reflector scene, where large fixed radii blur energy away.
 
+mod common;
+
+use common::load;
 use render::film::Image;
 use render::integrator::{self, PathTracer, RenderSettings};
 use render::scene::Scene;
-use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use virtual_lights::passes::{
     Gather, VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes,
@@ -16,22 +18,6 @@ use virtual_lights::radius::RadiusRule;
 use virtual_lights::{
     ClampMode, LightTracer, SphereLights, VplEmission, VplIntegrator, trace_vpls,
 };
-
-fn load(name: &str, size: u32) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes")
-        .join(name)
-        .join("scene.xml");
-    let s = size.to_string();
-    let options = scene::LoadOptions {
-        defines: vec![
-            ("integrator".into(), "path".into()),
-            ("resx".into(), s.clone()),
-            ("resy".into(), s),
-        ],
-    };
-    Scene::build(scene::load_file(&path, &options).unwrap_or_else(|e| panic!("{e}")))
-}
 
 fn settings(size: u32, spp: u32) -> RenderSettings {
     RenderSettings {
