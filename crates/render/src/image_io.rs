@@ -159,6 +159,17 @@ fn write_png(path: &Path, image: &Image) -> Result<(), ImageError> {
 /// claim absurd sizes.
 pub const MAX_READ_PIXELS: u64 = 1 << 28;
 
+/// Most pixels `n_bytes` of a compressed file can honestly hold: deflate expands at most about
+/// 1032:1 and a pixel takes at least one bit (1-bit PNG) or two bytes (one half-float EXR
+/// channel), so 8 256 pixels a byte bounds every format read here, with 2¹⁶ pixels of slack for
+/// tiny files. A header claiming more is refused before anything is allocated.
+fn pixel_budget(n_bytes: usize) -> u64 {
+    (n_bytes as u64)
+        .saturating_mul(8256)
+        .saturating_add(1 << 16)
+        .min(MAX_READ_PIXELS)
+}
+
 /// Reads the first RGB(A) layer of an OpenEXR file as linear RGB (alpha dropped).
 pub fn read_exr(path: &Path) -> Result<Image, ImageError> {
     let bytes = crate::files::read_regular_file(path).map_err(|e| io_err(path, e))?;
@@ -176,18 +187,20 @@ pub fn read_image(path: &Path) -> Result<Image, ImageError> {
 }
 
 /// Decodes OpenEXR bytes (first RGB(A) layer, alpha dropped). The header is read first, so that
-/// a file claiming more than [`MAX_READ_PIXELS`] pixels is refused before anything is allocated.
+/// a layer larger than the file can hold (or than [`MAX_READ_PIXELS`]) is refused before
+/// anything is allocated.
 pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
         .map_err(|e| e.to_string())?;
     for header in &meta.headers {
         let size = header.layer_size;
         let pixels = size.width() as u64 * size.height() as u64;
-        if pixels > MAX_READ_PIXELS {
+        if pixels > pixel_budget(bytes.len()) {
             return Err(format!(
-                "EXR layer of {}×{} pixels is larger than the {MAX_READ_PIXELS} accepted",
+                "EXR layer of {}×{} pixels cannot be held by a file of {} bytes (or exceeds the {MAX_READ_PIXELS} accepted)",
                 size.width(),
-                size.height()
+                size.height(),
+                bytes.len()
             ));
         }
     }
@@ -210,7 +223,7 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
 }
 
 /// Decodes PNG or JPEG bytes from sRGB to linear RGB, within the image crate's allocation limit
-/// (512 MB) and at most 65 536 pixels a side.
+/// (512 MB), at most 65 536 pixels a side and no more pixels than the bytes can hold.
 pub fn decode_ldr(bytes: &[u8]) -> Result<Image, String> {
     let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
@@ -218,6 +231,17 @@ pub fn decode_ldr(bytes: &[u8]) -> Result<Image, String> {
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(1 << 16);
     limits.max_image_height = Some(1 << 16);
+    reader.limits(limits.clone());
+    let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
+    if w as u64 * h as u64 > pixel_budget(bytes.len()) {
+        return Err(format!(
+            "image of {w}×{h} pixels cannot be held by a file of {} bytes (or exceeds the {MAX_READ_PIXELS} accepted)",
+            bytes.len()
+        ));
+    }
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| e.to_string())?;
     reader.limits(limits);
     let img = reader.decode().map_err(|e| e.to_string())?.to_rgb8();
     let mut out = Image::new(img.width(), img.height());
