@@ -3,15 +3,18 @@
 scenes/ and on staircase2 and veach-bidir from ../shared, each at its Mitsuba 3 reference's size.
 
     python3 scripts/vsl_acceptance.py [--vpls 256] [--spp 8] [--scenes a,b,...] [--reports docs/results]
-                                      [--vsl-options "--gather mrcs --columns 128"]
+                                      [--vsl-options "--gather mrcs --columns 128"] [--vsl-spp 32]
 
 For every scene it renders, all with seed 7 and --spp camera samples per pixel per pass (so
 that camera noise does not hide the differences between the light models):
-  * `vsl` with N light paths (one pass, with --vsl-options), timed: T;
+  * `vsl` with N light paths (one pass, with --vsl-options and --vsl-spp camera samples per
+    pixel, default --spp: a VSL's cone integral is averaged over camera samples as well, so
+    fewer cone samples and more camera samples can be the better use of its time), timed: T;
   * at the same N light paths (one pass): `vpl --emission diffuse --clamp geometry` (the classic
     instant radiosity) and `vpl --emission full --clamp none`;
   * at about the same time: both `vpl` variants with as many passes of N paths as fit in T
-    (`--passes 100000 --time-limit T`).
+    plus half of their one-pass time t (`--passes 100000 --time-limit T+t/2`), i.e. the pass
+    count whose time is the closest to T.
 and prints relMSE, the 99.9th percentile of per-pixel relative error and the image-mean bias of
 each against the reference (`manylight compare --json`), with times, and writes a side-by-side
 HTML report per scene (`manylight report`: reference, clamped VPL, full VPL, VSL, error maps).
@@ -62,9 +65,12 @@ def main():
     ap.add_argument("--scenes", default="spot-reflector,brushed-metal,textured-light,staircase2,veach-bidir")
     ap.add_argument("--reports", default=None, help="folder for the HTML reports")
     ap.add_argument("--vsl-options", default="", help="extra render flags of the vsl run")
+    ap.add_argument("--vsl-spp", type=int, default=None,
+                    help="camera samples per pixel of the vsl run (default --spp)")
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="vsl-acceptance-")
-    print(f"{args.vpls} light paths per pass, seed 7, {args.spp} spp per pass, vsl options '{args.vsl_options}'; relMSE / p99.9 rel. error / mean bias vs Mitsuba 3")
+    vsl_spp = args.vsl_spp or args.spp
+    print(f"{args.vpls} light paths per pass, seed 7, {args.spp} spp per pass ({vsl_spp} for vsl), vsl options '{args.vsl_options}'; relMSE / p99.9 rel. error / mean bias vs Mitsuba 3")
     print(f"{'scene':<15} {'method':<34} {'passes':>6} {'s':>7} {'relMSE':>9} {'p99.9':>8} {'bias':>7}")
     for name in args.scenes.split(","):
         found = locate(name)
@@ -76,8 +82,9 @@ def main():
         base = os.path.join(tmp, name)
         runs = []
         vsl_extra = ["--integrator", "vsl"] + shlex.split(args.vsl_options)
-        t_vsl, _ = render(scene, base + "-vsl.exr", w, h, args.vpls, vsl_extra, args.spp)
-        runs.append(("vsl", " ".join(["VSL"] + vsl_extra[2:]), base + "-vsl.exr", t_vsl, 1))
+        t_vsl, _ = render(scene, base + "-vsl.exr", w, h, args.vpls, vsl_extra, vsl_spp)
+        label = " ".join(["VSL"] + vsl_extra[2:] + ([f"--spp {vsl_spp}"] if vsl_spp != args.spp else []))
+        runs.append(("vsl", label, base + "-vsl.exr", t_vsl, 1))
         diffuse = ["--integrator", "vpl", "--emission", "diffuse", "--clamp", "geometry"]
         full = ["--integrator", "vpl", "--emission", "full", "--clamp", "none"]
         for key, label, extra in [("vpl-diffuse", "VPL diffuse + geometry clamp", diffuse),
@@ -85,9 +92,12 @@ def main():
             out = f"{base}-{key}.exr"
             t, p = render(scene, out, w, h, args.vpls, extra, args.spp)
             runs.append((key, label + ", same paths", out, t, p))
+            # Passes that fit in T plus half a pass (the one-pass time t just measured): the
+            # pass count whose total time is the closest to T.
             out_t = f"{base}-{key}-time.exr"
             t, p = render(scene, out_t, w, h, args.vpls,
-                          extra + ["--passes", "100000", "--time-limit", f"{t_vsl:.2f}"], args.spp)
+                          extra + ["--passes", "100000", "--time-limit", f"{t_vsl + t / 2:.2f}"],
+                          args.spp)
             runs.append((key + "-time", label + ", same time", out_t, t, p))
         for key, label, img, t, p in runs:
             rel, p999, bias = metrics(img, ref)

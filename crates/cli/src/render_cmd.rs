@@ -92,7 +92,7 @@ pub struct VplArgs {
     /// vpl: stop after the last pass that fits in this many seconds, and write the image.
     #[arg(long)]
     time_limit: Option<f64>,
-    /// vpl: also write the image every K passes.
+    /// Also write the image every K passes (path: a pass is up to 16 samples per pixel).
     #[arg(long)]
     checkpoint: Option<u32>,
     /// vpl: recover the energy the geometry clamp removes (Kollig–Keller bias compensation).
@@ -265,20 +265,51 @@ pub fn run(args: RenderArgs) -> Result<()> {
     };
     let t2 = Instant::now();
     let mut mrcs_stats: Option<MrcsStats> = None;
+    let checkpoint = args.vpl.checkpoint.unwrap_or(0);
+    let passes_requested = match &vpl_config {
+        None => spp.div_ceil(settings.spp_per_pass),
+        Some(c) => c.passes,
+    };
+    // The image with its provenance: completed passes, samples per pixel, whether cut short.
+    let write_with_metadata = |image: &render::film::Image, passes_done: u32, spp_done: u32| {
+        let metadata = [
+            ("manylight.integrator", kind.clone()),
+            ("manylight.seed", args.seed.to_string()),
+            ("manylight.passes", passes_done.to_string()),
+            ("manylight.passesRequested", passes_requested.to_string()),
+            ("manylight.spp", spp_done.to_string()),
+            (
+                "manylight.interrupted",
+                cancel.load(Ordering::SeqCst).to_string(),
+            ),
+        ];
+        image_io::write_image_with_metadata(&output, image, &metadata)
+    };
     let out = match &vpl_config {
         None => {
             let integrator: &dyn Integrator = &tracer;
-            integrator::render(
+            let per_pass = settings.spp_per_pass;
+            let mut on_pass = |spp_done: u32, image: integrator::PartialImage| {
+                let t = spp_done.div_ceil(per_pass);
+                if checkpoint > 0
+                    && t.is_multiple_of(checkpoint)
+                    && spp_done < spp
+                    && let Err(e) = write_with_metadata(&image(), t, spp_done)
+                {
+                    eprintln!("warning: checkpoint after pass {t}: {e}");
+                }
+            };
+            integrator::render_with_passes(
                 &scene,
                 integrator,
                 &settings,
                 &|done, _| bar.set_position(done),
                 &cancel,
+                &mut on_pass,
             )
         }
         Some(config) => {
             let time_limit = args.vpl.time_limit;
-            let checkpoint = args.vpl.checkpoint.unwrap_or(0);
             let mut keep_going = |t: u32| {
                 // Start pass t only if, at the mean pass time so far, it ends within the limit.
                 let Some(limit) = time_limit else { return true };
@@ -290,7 +321,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
                 if checkpoint > 0
                     && t.is_multiple_of(checkpoint)
                     && t < config.passes
-                    && let Err(e) = image_io::write_image(&output, image)
+                    && let Err(e) = write_with_metadata(image, t, t * spp)
                 {
                     eprintln!("warning: checkpoint after pass {t}: {e}");
                 }
@@ -316,7 +347,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
     if out.spp_done == 0 {
         bail!("interrupted before any sample was completed; nothing written");
     }
-    image_io::write_image(&output, &out.image)?;
+    let passes_done = match &vpl_config {
+        None => out.spp_done.div_ceil(settings.spp_per_pass),
+        Some(_) => out.spp_done / spp,
+    };
+    write_with_metadata(&out.image, passes_done, out.spp_done)?;
     if args.variance {
         let path = variance_path(&output);
         let mut var = render::film::Image::new(width, height);

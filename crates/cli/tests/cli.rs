@@ -372,58 +372,161 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Ctrl-C (SIGINT) during a long render: the process finishes the samples under way, writes a
-/// valid, finite image of what it had, says so, and exits successfully.
+/// Starts a Cornell-box render of 32² pixels writing `out`, path-traced at 10⁷ spp (hours)
+/// unless `extra` names another integrator and sample count.
 #[cfg(unix)]
-#[test]
-fn interrupted_render_writes_what_it_had() {
-    let dir = temp_dir("sigint");
-    let out = dir.join("partial.exr");
-    let stats = dir.join("stats.json");
-    let child = bin()
+fn spawn_endless_render(out: &Path, stats: &Path, extra: &[&str]) -> std::process::Child {
+    let spp: &[&str] = if extra.contains(&"--spp") {
+        &[]
+    } else {
+        &["--spp", "10000000"]
+    };
+    bin()
         .args([
             "render",
             cornell().to_str().unwrap(),
             "-D",
             "integrator=path",
         ])
-        .args([
-            "--width", "32", "--height", "32", "--spp", "10000000", "--quiet",
-        ])
+        .args(["--width", "32", "--height", "32", "--quiet"])
+        .args(spp)
         .args([
             "-o",
             out.to_str().unwrap(),
             "--stats",
             stats.to_str().unwrap(),
         ])
+        .args(extra)
         .stderr(std::process::Stdio::piped())
         .spawn()
-        .unwrap();
-    // Loading and building the Cornell box take milliseconds; 10⁷ spp take hours.
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    // SAFETY: sending a signal to our own child process, by its id.
-    let sent = unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
-    assert_eq!(sent, 0, "could not signal the render");
-    // A render that ignored the signal would run for hours: give it a minute, then fail.
-    let mut child = child;
+        .unwrap()
+}
+
+/// Waits for `child` to exit; a render that ignored its signal would run for hours, so after a
+/// minute it is killed and the test fails.
+#[cfg(unix)]
+fn wait_exit(mut child: std::process::Child, what: &str) -> std::process::Output {
     let start = std::time::Instant::now();
     while child.try_wait().unwrap().is_none() {
         if start.elapsed() > std::time::Duration::from_secs(60) {
             let _ = child.kill();
-            panic!("the render did not stop within 60 s of SIGINT");
+            panic!("the render did not stop within 60 s of {what}");
         }
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
-    let o = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
-    assert!(err.contains("interrupted"), "{err}");
-    let img = render::image_io::read_exr(&out).unwrap();
-    assert_eq!((img.width, img.height), (32, 32));
-    assert!(img.pixels.iter().all(|p| p.is_finite()) && img.mean() > 0.0);
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
-    let spp = json["spp"].as_u64().unwrap();
-    assert!((1..10_000_000).contains(&spp), "spp {spp}");
+    child.wait_with_output().unwrap()
+}
+
+/// The `manylight.*` metadata of an EXR the renderer wrote, as a map.
+fn exr_metadata(path: &Path) -> std::collections::HashMap<String, String> {
+    render::image_io::read_exr_text_attributes(path)
+        .unwrap()
+        .into_iter()
+        .collect()
+}
+
+/// Ctrl-C (SIGINT) or SIGTERM during a long render: the process finishes the samples under way,
+/// writes a valid, finite image of what it had with the completed passes in its metadata, says
+/// so, and exits successfully.
+#[cfg(unix)]
+#[test]
+fn interrupted_render_writes_what_it_had() {
+    let dir = temp_dir("sigint");
+    for (signal, name) in [(libc::SIGINT, "SIGINT"), (libc::SIGTERM, "SIGTERM")] {
+        let out = dir.join(format!("partial-{name}.exr"));
+        let stats = dir.join(format!("stats-{name}.json"));
+        let child = spawn_endless_render(&out, &stats, &[]);
+        // Loading and building the Cornell box take milliseconds; 10⁷ spp take hours.
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        // SAFETY: sending a signal to our own child process, by its id.
+        let sent = unsafe { libc::kill(child.id() as i32, signal) };
+        assert_eq!(sent, 0, "could not signal the render");
+        let o = wait_exit(child, name);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{name}: {err}");
+        assert!(err.contains("interrupted"), "{name}: {err}");
+        let img = render::image_io::read_exr(&out).unwrap();
+        assert_eq!((img.width, img.height), (32, 32));
+        assert!(img.pixels.iter().all(|p| p.is_finite()) && img.mean() > 0.0);
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        let spp = json["spp"].as_u64().unwrap();
+        assert!((1..10_000_000).contains(&spp), "{name}: spp {spp}");
+        // Passes of 16 samples per pixel; the metadata counts the ones the image holds.
+        let meta = exr_metadata(&out);
+        assert_eq!(meta["manylight.spp"], spp.to_string(), "{name}: {meta:?}");
+        assert_eq!(meta["manylight.passes"], (spp / 16).to_string(), "{name}");
+        assert_eq!(meta["manylight.passesRequested"], "625000", "{name}");
+        assert_eq!(meta["manylight.interrupted"], "true", "{name}");
+        assert_eq!(meta["manylight.integrator"], "path", "{name}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--checkpoint K` writes the image every K passes: a render killed outright (SIGKILL, no
+/// chance to write anything more) still leaves a valid image of the passes checkpointed, for
+/// `path` and for `vpl`.
+#[cfg(unix)]
+#[test]
+fn checkpoints_survive_a_kill() {
+    let dir = temp_dir("checkpoint");
+    for (integrator, extra, spp_per_pass) in [
+        ("path", &["--checkpoint", "2"][..], 16),
+        (
+            "vpl",
+            &[
+                "--integrator",
+                "vpl",
+                "--vpls",
+                "64",
+                "--spp",
+                "2",
+                "--passes",
+                "100000000",
+                "--checkpoint",
+                "3",
+            ][..],
+            2,
+        ),
+    ] {
+        let out = dir.join(format!("checkpoint-{integrator}.exr"));
+        let stats = dir.join(format!("stats-{integrator}.json"));
+        let mut child = spawn_endless_render(&out, &stats, extra);
+        let start = std::time::Instant::now();
+        while !out.exists() {
+            if let Some(status) = child.try_wait().unwrap() {
+                let o = child.wait_with_output().unwrap();
+                panic!(
+                    "{integrator}: exited ({status}) before a checkpoint: {}",
+                    String::from_utf8_lossy(&o.stderr)
+                );
+            }
+            if start.elapsed() > std::time::Duration::from_secs(60) {
+                let _ = child.kill();
+                panic!("{integrator}: no checkpoint within 60 s");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        child.kill().unwrap();
+        let o = child.wait_with_output().unwrap();
+        assert!(
+            !o.status.success(),
+            "{integrator}: the render was not killed"
+        );
+        // Written atomically: the file under the target's name is always complete.
+        let img = render::image_io::read_exr(&out).unwrap();
+        assert_eq!((img.width, img.height), (32, 32));
+        assert!(img.pixels.iter().all(|p| p.is_finite()) && img.mean() > 0.0);
+        let meta = exr_metadata(&out);
+        let passes: u32 = meta["manylight.passes"].parse().unwrap();
+        let every: u32 = extra[extra.len() - 1].parse().unwrap();
+        assert!(passes > 0 && passes % every == 0, "{integrator}: {meta:?}");
+        assert_eq!(meta["manylight.spp"], (passes * spp_per_pass).to_string());
+        assert_eq!(meta["manylight.interrupted"], "false", "{integrator}");
+        assert!(
+            !stats.exists(),
+            "{integrator}: stats are written only at the end"
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -4,6 +4,9 @@
 //! Files are written atomically: to a temporary file beside the target, then renamed, so an
 //! interrupted write never leaves a truncated image under the target's name. Non-finite values are
 //! refused rather than written.
+//!
+//! Key–value metadata (the completed passes and samples of a render, say) travels as EXR header
+//! text attributes and as PNG `tEXt` chunks.
 
 use crate::film::Image;
 use crate::math::Rgb;
@@ -80,6 +83,16 @@ fn temp_path_beside(path: &Path) -> PathBuf {
 
 /// Writes `image` to `path` in the format its extension names.
 pub fn write_image(path: &Path, image: &Image) -> Result<(), ImageError> {
+    write_image_with_metadata(path, image, &[])
+}
+
+/// Writes `image` to `path` (atomically, as [`write_image`]) with `metadata` as EXR header text
+/// attributes or PNG `tEXt` chunks.
+pub fn write_image_with_metadata(
+    path: &Path,
+    image: &Image,
+    metadata: &[(&str, String)],
+) -> Result<(), ImageError> {
     let format = ImageFormat::from_path(path).ok_or_else(|| ImageError::UnsupportedFormat {
         path: path.to_path_buf(),
     })?;
@@ -92,8 +105,8 @@ pub fn write_image(path: &Path, image: &Image) -> Result<(), ImageError> {
     }
     let tmp = temp_path_beside(path);
     let result = match format {
-        ImageFormat::Exr => write_exr_rgb(&tmp, image.width, image.height, &image.pixels),
-        ImageFormat::Png => write_png(&tmp, image),
+        ImageFormat::Exr => write_exr(&tmp, image.width, image.height, &image.pixels, metadata),
+        ImageFormat::Png => write_png(&tmp, image, metadata),
     };
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
@@ -116,11 +129,28 @@ pub fn write_exr_rgb(
     height: u32,
     pixels: &[Rgb],
 ) -> Result<(), ImageError> {
+    write_exr(path, width, height, pixels, &[])
+}
+
+fn write_exr(
+    path: &Path,
+    width: u32,
+    height: u32,
+    pixels: &[Rgb],
+    metadata: &[(&str, String)],
+) -> Result<(), ImageError> {
     use exr::prelude::*;
     let w = width as usize;
+    let mut attributes = LayerAttributes::default();
+    for (key, value) in metadata {
+        let (Some(k), Some(v)) = (Text::new_or_none(key), Text::new_or_none(value)) else {
+            return Err(io_err(path, format!("metadata '{key}' is not plain text")));
+        };
+        attributes.other.insert(k, AttributeValue::Text(v));
+    }
     let layer = Layer::new(
         (w, height as usize),
-        LayerAttributes::default(),
+        attributes,
         Encoding {
             compression: Compression::ZIP16,
             blocks: Blocks::ScanLines,
@@ -137,22 +167,54 @@ pub fn write_exr_rgb(
         .map_err(|e| io_err(path, e))
 }
 
-fn write_png(path: &Path, image: &Image) -> Result<(), ImageError> {
+/// The text attributes of an OpenEXR file's first header (the metadata
+/// [`write_image_with_metadata`] writes), sorted by name.
+pub fn read_exr_text_attributes(path: &Path) -> Result<Vec<(String, String)>, ImageError> {
+    let bytes = crate::files::read_regular_file(path).map_err(|e| io_err(path, e))?;
+    let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
+        .map_err(|e| io_err(path, e))?;
+    let mut out: Vec<(String, String)> = meta
+        .headers
+        .first()
+        .map(|h| {
+            h.own_attributes
+                .other
+                .iter()
+                .chain(h.shared_attributes.other.iter())
+                .filter_map(|(k, v)| match v {
+                    exr::meta::attribute::AttributeValue::Text(t) => {
+                        Some((k.to_string(), t.to_string()))
+                    }
+                    _ => None,
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    out.sort();
+    Ok(out)
+}
+
+fn write_png(path: &Path, image: &Image, metadata: &[(&str, String)]) -> Result<(), ImageError> {
     let mut bytes = Vec::with_capacity(image.pixels.len() * 3);
     for p in &image.pixels {
         for c in [p.x, p.y, p.z] {
             bytes.push((linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8);
         }
     }
-    image::save_buffer_with_format(
-        path,
-        &bytes,
-        image.width,
-        image.height,
-        image::ColorType::Rgb8,
-        image::ImageFormat::Png,
-    )
-    .map_err(|e| io_err(path, e))
+    let file = std::fs::File::create(path).map_err(|e| io_err(path, e))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), image.width, image.height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    for (key, value) in metadata {
+        encoder
+            .add_text_chunk(key.to_string(), value.clone())
+            .map_err(|e| io_err(path, e))?;
+    }
+    let mut writer = encoder.write_header().map_err(|e| io_err(path, e))?;
+    writer
+        .write_image_data(&bytes)
+        .map_err(|e| io_err(path, e))?;
+    writer.finish().map_err(|e| io_err(path, e))
 }
 
 /// Largest image read (pixels): far above any texture in use, and a guard against headers that

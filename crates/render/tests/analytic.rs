@@ -121,3 +121,63 @@ fn image_is_identical_for_one_and_two_threads() {
     let c = one.install(|| render_image(furnace(0.7, 1.0, 24), &tracer, 8, 12));
     assert_ne!(a.pixels, c.pixels);
 }
+
+/// Returns 1 for most samples, NaN for about 10% and +∞ for another 5% (by the sample's own
+/// generator), counting the poisoned ones it returns.
+struct Poisoned {
+    poisoned: std::sync::atomic::AtomicU64,
+}
+
+impl integrator::Integrator for Poisoned {
+    fn radiance(
+        &self,
+        _scene: &Scene,
+        _ray: &render::math::Ray,
+        _t_max: f32,
+        rng: &mut render::sampling::Pcg32,
+        _counters: &mut integrator::RayCounters,
+    ) -> Rgb {
+        let u = rng.next_f32();
+        if u < 0.15 {
+            self.poisoned
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            return if u < 0.1 {
+                Rgb::new(1.0, f32::NAN, 1.0)
+            } else {
+                Rgb::splat(f32::INFINITY)
+            };
+        }
+        Rgb::ONE
+    }
+}
+
+/// A non-finite sample is dropped (it counts as zero, as Mitsuba's invalid samples do) and
+/// counted: the image stays finite, the counter equals the samples poisoned, and the image's
+/// total is exactly the number of samples left.
+#[test]
+fn nonfinite_samples_are_dropped_and_counted() {
+    let poisoned = Poisoned { poisoned: 0.into() };
+    let settings = RenderSettings {
+        width: 16,
+        height: 12,
+        spp: 8,
+        seed: 3,
+        spp_per_pass: 4,
+    };
+    let scene = Scene::build(furnace(0.5, 1.0, 16));
+    let out = integrator::render(
+        &scene,
+        &poisoned,
+        &settings,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    );
+    let n = poisoned.poisoned.load(std::sync::atomic::Ordering::Relaxed);
+    let total = 16 * 12 * 8;
+    assert!(n > total / 20, "too few poisoned samples to test: {n}");
+    assert_eq!(out.counters.dropped_nonfinite, n);
+    assert!(out.image.pixels.iter().all(|p| p.is_finite()));
+    assert!(out.image.variance.iter().all(|p| p.is_finite()));
+    let kept: f64 = out.image.pixels.iter().map(|p| p.y as f64 * 8.0).sum();
+    assert_eq!(kept, (total - n) as f64);
+}

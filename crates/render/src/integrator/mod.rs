@@ -172,6 +172,30 @@ pub fn render(
     progress: &(dyn Fn(u64, u64) + Sync),
     cancel: &AtomicBool,
 ) -> RenderOutput {
+    render_with_passes(
+        scene,
+        integrator,
+        settings,
+        progress,
+        cancel,
+        &mut |_, _| {},
+    )
+}
+
+/// The image of the samples completed so far: built only when asked for (a checkpoint).
+pub type PartialImage<'a> = &'a dyn Fn() -> Image;
+
+/// [`render`], calling `on_pass(spp_done, image)` after every pass of
+/// `settings.spp_per_pass` samples per pixel, with the image of the samples done so far built
+/// on demand (for checkpoints).
+pub fn render_with_passes(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    cancel: &AtomicBool,
+    on_pass: &mut dyn FnMut(u32, PartialImage),
+) -> RenderOutput {
     let (w, h) = (settings.width, settings.height);
     let camera = scene.camera.prepare(w, h);
     let n_pixels = (w * h) as usize;
@@ -231,16 +255,27 @@ pub fn render(
             }
         }
         spp_done = s1;
+        on_pass(spp_done, &|| mean_image(w, h, &sum, &sum_sq, spp_done));
     }
 
+    RenderOutput {
+        image: mean_image(w, h, &sum, &sum_sq, spp_done),
+        counters,
+        spp_done,
+    }
+}
+
+/// Per-pixel mean and variance of the mean from sums over `n` samples (all zero when `n` = 0).
+fn mean_image(w: u32, h: u32, sum: &[[f64; 3]], sum_sq: &[[f64; 3]], n: u32) -> Image {
+    let n_pixels = (w * h) as usize;
     let mut image = Image::new(w, h);
     image.variance = vec![Rgb::ZERO; n_pixels];
-    if spp_done > 0 {
-        let n = spp_done as f64;
+    if n > 0 {
+        let n = n as f64;
         for p in 0..n_pixels {
             let mean = [sum[p][0] / n, sum[p][1] / n, sum[p][2] / n];
             image.pixels[p] = Rgb::new(mean[0] as f32, mean[1] as f32, mean[2] as f32);
-            if spp_done > 1 {
+            if n > 1.0 {
                 let var = |k: usize| {
                     (((sum_sq[p][k] / n) - mean[k] * mean[k]).max(0.0) / (n - 1.0)) as f32
                 };
@@ -248,9 +283,5 @@ pub fn render(
             }
         }
     }
-    RenderOutput {
-        image,
-        counters,
-        spp_done,
-    }
+    image
 }

@@ -42,7 +42,8 @@ pub fn is_supported(plugin: &str) -> bool {
 }
 
 /// Builds shape object `i`, the `n`-th shape of the scene; `None` for a shape with nothing to
-/// render (an empty mesh, with a warning).
+/// render (an empty mesh, or one of zero area: with a warning). Degenerate triangles are
+/// dropped with a warning.
 pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
     let o = b.object(i)?;
     let p = &o.props;
@@ -69,7 +70,13 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
     }
 
     let geometry = match o.plugin.as_str() {
-        "sphere" => ShapeGeometry::Sphere(sphere(b, o, to_world, flip_normals)?),
+        "sphere" => match sphere(b, o, to_world, flip_normals)? {
+            Some(s) => ShapeGeometry::Sphere(s),
+            None => {
+                b.finish(i);
+                return Ok(None);
+            }
+        },
         "rectangle" | "cube" | "disk" => {
             let mut mesh = match o.plugin.as_str() {
                 "rectangle" => primitives::rectangle(),
@@ -89,6 +96,10 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
                 for t in &mut mesh.indices {
                     t.swap(1, 2);
                 }
+            }
+            if !drop_degenerate_triangles(b, o, &mut mesh) {
+                b.finish(i);
+                return Ok(None);
             }
             ShapeGeometry::Mesh(mesh)
         }
@@ -119,6 +130,48 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
     }))
 }
 
+/// Whether triangle (a, b, c) has no area worth the name: an edge of zero length, vertices
+/// collinear to within f32 precision (|e₁ × e₂| ≤ 10⁻⁷ |e₁| |e₂|), or a non-finite cross product.
+/// Such a triangle cannot be hit reliably, has no normal, and as part of an emitter cannot be
+/// sampled by area.
+fn is_degenerate(a: glam::Vec3, b: glam::Vec3, c: glam::Vec3) -> bool {
+    let (e1, e2) = (b - a, c - a);
+    let cross = e1.cross(e2).length();
+    !cross.is_finite() || cross <= 1e-7 * e1.length() * e2.length()
+}
+
+/// Removes the mesh's degenerate triangles (in world space) with a warning; `false`, with a
+/// warning that the shape is skipped, when none is left (a zero-area shape or emitter).
+fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMesh) -> bool {
+    let before = mesh.indices.len();
+    let positions = &mesh.positions;
+    mesh.indices.retain(|t| {
+        !is_degenerate(
+            positions[t[0] as usize],
+            positions[t[1] as usize],
+            positions[t[2] as usize],
+        )
+    });
+    let dropped = before - mesh.indices.len();
+    if mesh.indices.is_empty() {
+        b.warn(
+            &o.loc,
+            format!(
+                "the {} has zero area in world space (all {before} triangles degenerate); shape skipped",
+                o.plugin
+            ),
+        );
+        return false;
+    }
+    if dropped > 0 {
+        b.warn(
+            &o.loc,
+            format!("{dropped} of {before} triangles have zero area; skipped"),
+        );
+    }
+    true
+}
+
 /// Transforms a local mesh to world space (skipped for the identity) and sets its flip flag.
 fn place(mesh: &mut TriangleMesh, to_world: DMat4, flip_normals: bool) {
     if to_world != DMat4::IDENTITY {
@@ -127,10 +180,21 @@ fn place(mesh: &mut TriangleMesh, to_world: DMat4, flip_normals: bool) {
     mesh.flip_normals = flip_normals;
 }
 
-fn sphere(b: &mut Builder, o: &Object, to_world: DMat4, flip_normals: bool) -> Result<Sphere> {
+/// The world-space sphere, or `None` (with a warning) for one of zero radius.
+fn sphere(
+    b: &mut Builder,
+    o: &Object,
+    to_world: DMat4,
+    flip_normals: bool,
+) -> Result<Option<Sphere>> {
     let p = &o.props;
     let center = p.vector("center", DVec3::ZERO)?;
     let radius = p.float("radius", 1.0)?;
+    if radius == 0.0 {
+        let loc = p.get("radius").map(|q| &q.loc).unwrap_or(&o.loc);
+        b.warn(loc, "the sphere's radius is zero (no area); shape skipped");
+        return Ok(None);
+    }
     if !(radius > 0.0) {
         let loc = p.get("radius").map(|q| &q.loc).unwrap_or(&o.loc);
         return Err(LoadError::new(loc, "the sphere's radius must be positive"));
@@ -155,17 +219,24 @@ fn sphere(b: &mut Builder, o: &Object, to_world: DMat4, flip_normals: bool) -> R
         );
     }
     let c = m.transform_point3(DVec3::ZERO);
+    if r == 0.0 || (r as f32) == 0.0 {
+        b.warn(
+            &o.loc,
+            "the sphere's to_world scales it to zero radius (no area); shape skipped",
+        );
+        return Ok(None);
+    }
     if !(r > 0.0 && r.is_finite() && c.is_finite()) {
         return Err(LoadError::new(
             &o.loc,
             "the sphere's transform is degenerate",
         ));
     }
-    Ok(Sphere {
+    Ok(Some(Sphere {
         center: c.as_vec3(),
         radius: r as f32,
         flip_normals,
-    })
+    }))
 }
 
 /// Finds a mesh file: relative to the file that names it, else to the main scene file.
@@ -179,7 +250,7 @@ fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
 }
 
 /// Reads the mesh file of an `obj`, `ply` or `serialized` shape and places it in world space;
-/// `None` (with a warning) for a mesh without faces.
+/// `None` (with a warning) for a mesh without faces or without area.
 fn file_mesh(
     b: &mut Builder,
     o: &Object,
@@ -299,6 +370,9 @@ fn file_mesh(
                 path.display()
             ),
         ));
+    }
+    if !drop_degenerate_triangles(b, o, &mut mesh) {
+        return Ok(None);
     }
     if mesh.normals.is_empty() && !face_normals {
         let (n, invalid) = normals::vertex_normals(&mesh.positions, &mesh.indices);
