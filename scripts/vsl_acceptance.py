@@ -65,10 +65,13 @@ def main():
     ap.add_argument("--scenes", default="spot-reflector,brushed-metal,textured-light,staircase2,veach-bidir")
     ap.add_argument("--reports", default=None, help="folder for the HTML reports")
     ap.add_argument("--vsl-options", default="", help="extra render flags of the vsl run")
+    ap.add_argument("--images", default=None,
+                    help="folder to keep the rendered EXRs in (default: a temporary one)")
     ap.add_argument("--vsl-spp", type=int, default=None,
                     help="camera samples per pixel of the vsl run (default --spp)")
     args = ap.parse_args()
-    tmp = tempfile.mkdtemp(prefix="vsl-acceptance-")
+    tmp = args.images or tempfile.mkdtemp(prefix="vsl-acceptance-")
+    os.makedirs(tmp, exist_ok=True)
     vsl_spp = args.vsl_spp or args.spp
     print(f"{args.vpls} light paths per pass, seed 7, {args.spp} spp per pass ({vsl_spp} for vsl), vsl options '{args.vsl_options}'; relMSE / p99.9 rel. error / mean bias vs Mitsuba 3")
     print(f"{'scene':<15} {'method':<34} {'passes':>6} {'s':>7} {'relMSE':>9} {'p99.9':>8} {'bias':>7}")

@@ -1,7 +1,8 @@
 //! Typed properties of a plugin (`<float>`, `<integer>`, `<boolean>`, `<string>`, `<rgb>`,
 //! `<spectrum>`, `<point>`, `<vector>`, `<transform>`), parsed from their elements with
 //! locations, and the accessor plugins read them through. Every read marks the property used;
-//! what is left unread afterwards is reported, as Mitsuba reports unused parameters.
+//! what is left unread afterwards is reported (see `plugins::Builder::finish`), as Mitsuba
+//! reports unreferenced parameters.
 
 use std::cell::Cell;
 
@@ -118,13 +119,9 @@ impl Props {
         }
     }
 
-    /// Warnings for the properties nobody read, formatted with their locations.
-    pub fn unused_warnings(&self, owner: &str) -> Vec<String> {
-        self.entries
-            .iter()
-            .filter(|p| !p.used.get())
-            .map(|p| warning(&p.loc, format!("unused property '{}' in {owner}", p.name)))
-            .collect()
+    /// The properties nobody read, in document order.
+    pub fn unused(&self) -> impl Iterator<Item = &Prop> {
+        self.entries.iter().filter(|p| !p.used.get())
     }
 
     fn mismatch(p: &Prop, expected: &str) -> LoadError {

@@ -192,3 +192,47 @@ fn twosided_with_three_bsdfs_is_an_error() {
     ));
     check(&e, "test.xml", 5, "cannot contain");
 }
+
+/// A property neither manylight nor Mitsuba 3 references is an error (as in Mitsuba, which
+/// reports "unreferenced property"), at the property's line; one Mitsuba 3 knows and manylight
+/// ignores is a warning there.
+#[test]
+fn unknown_parameters() {
+    let e = err(&scene(
+        "<shape type=\"sphere\">\n  <float name=\"radius\" value=\"1\"/>\n  <float name=\"radiu\" value=\"2\"/>\n</shape>",
+    ));
+    check(
+        &e,
+        "test.xml",
+        4,
+        "unreferenced property 'radiu' in <shape type=\"sphere\">",
+    );
+    assert!(
+        e.to_string().contains("center, flip_normals, radius"),
+        "{e}"
+    );
+    let e = err(&scene(
+        "<bsdf type=\"roughconductor\" id=\"m\">\n<float name=\"roughness\" value=\"0.1\"/></bsdf>",
+    ));
+    check(&e, "test.xml", 3, "unreferenced property 'roughness'");
+    let e = err(&scene(
+        "<emitter type=\"point\"><rgb name=\"radiance\" value=\"1\"/></emitter>",
+    ));
+    check(
+        &e,
+        "test.xml",
+        2,
+        "unreferenced property 'radiance' in <emitter type=\"point\">",
+    );
+    let d = load(&scene(
+        "<shape type=\"sphere\">\n<float name=\"silhouette_sampling_weight\" value=\"2\"/></shape>",
+    ))
+    .unwrap_or_else(|e| panic!("{e}"));
+    let w = common::own_warnings(&d);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("test.xml:3:")
+            && w[0].contains("unused property 'silhouette_sampling_weight'"),
+        "{w:?}"
+    );
+}

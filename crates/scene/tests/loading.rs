@@ -204,7 +204,7 @@ fn sensor_film_filter_and_sampler() {
   <sampler type="stratified"><integer name="sample_count" value="9"/></sampler>
   <film type="hdrfilm"><integer name="width" value="32"/>
     <rfilter type="gaussian"><float name="stddev" value="0.25"/></rfilter></film>
-  <float name="bogus" value="1"/>
+  <float name="shutter_close" value="1"/>
 </sensor>"#,
     );
     let d = load(&xml).unwrap_or_else(|e| panic!("{e}"));
@@ -223,7 +223,7 @@ fn sensor_film_filter_and_sampler() {
     );
     let w = d.warnings.join("\n");
     assert!(
-        w.contains("test.xml:8:3: warning: unused property 'bogus'"),
+        w.contains("test.xml:8:3: warning: unused property 'shutter_close'"),
         "{w}"
     );
     assert!(

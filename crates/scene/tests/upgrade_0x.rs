@@ -201,27 +201,23 @@ fn uv_offsets_and_scales_become_to_uv() {
 
 #[test]
 fn version_3_files_are_not_upgraded() {
-    let d = load(
+    // maxRadius is not upgraded in a 3.0 file, and max_radius (its 0.6 upgrade) is no sphere
+    // parameter in Mitsuba 3 either: both are unreferenced-property errors, naming the name read.
+    let e = load(
         "<scene version=\"3.0.0\"><shape type=\"sphere\"><float name=\"maxRadius\" value=\"1\"/></shape></scene>",
     )
-    .unwrap();
+    .expect_err("loaded");
     assert!(
-        d.warnings
-            .join("\n")
-            .contains("unused property 'maxRadius'"),
-        "{:?}",
-        d.warnings
+        e.to_string().contains("unreferenced property 'maxRadius'"),
+        "{e}"
     );
-    let d = load(
+    let e = load(
         "<scene version=\"0.6.0\"><shape type=\"sphere\"><float name=\"maxRadius\" value=\"1\"/></shape></scene>",
     )
-    .unwrap();
+    .expect_err("loaded");
     assert!(
-        d.warnings
-            .join("\n")
-            .contains("unused property 'max_radius'"),
-        "{:?}",
-        d.warnings
+        e.to_string().contains("unreferenced property 'max_radius'"),
+        "{e}"
     );
 }
 

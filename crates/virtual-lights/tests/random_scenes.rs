@@ -174,8 +174,8 @@ impl Gen {
     }
 }
 
-/// Random scene `seed`: a camera looking at the origin from a random side, 2–5 shapes, 1–2
-/// lights besides any area lights.
+/// Random scene `seed`: a camera looking at the origin from a random side, a diffuse floor,
+/// 2–5 random shapes, 1–2 lights besides any area lights.
 fn random_scene(seed: u64) -> String {
     let mut g = Gen(Pcg32::new(seed, 0x5ce4e));
     let phi = g.f(0.0, std::f32::consts::TAU);
@@ -187,6 +187,11 @@ fn random_scene(seed: u64) -> String {
         g.f(-1.0, 3.0),
         r * phi.sin(),
         g.pick(&["box", "tent", "gaussian"])
+    );
+    // A diffuse floor under everything, so that most images show something.
+    xml += &format!(
+        "<shape type=\"rectangle\"><transform name=\"to_world\"><rotate x=\"1\" angle=\"-90\"/><scale value=\"4\"/><translate y=\"-1.6\"/></transform><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"{}\"/></bsdf></shape>\n",
+        g.rgb(0.9)
     );
     for _ in 0..2 + g.0.next_u32() % 4 {
         xml += &g.shape();

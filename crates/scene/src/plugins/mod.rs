@@ -1,12 +1,14 @@
 //! Instantiation: the resolved object graph becomes a [`SceneDescription`]. The XML `type`
 //! name is the plugin registry ([`is_supported`]); one file per plugin kind builds its objects.
-//! Each object's unread properties are reported once it is built, and objects never used are
-//! reported at the end.
+//! Each object's unread properties are reported once it is built — an error when Mitsuba 3
+//! would not reference them either ([`mitsuba_names`]), else a warning — and objects never used
+//! are reported at the end.
 
 pub mod bsdfs;
 pub mod emitters;
 pub mod integrator;
 pub mod materials;
+pub mod mitsuba_names;
 pub mod sensor;
 pub mod shapes;
 pub mod textures;
@@ -78,6 +80,8 @@ pub struct Builder<'g> {
     pub bsdfs: Vec<Bsdf>,
     default_bsdf: Option<usize>,
     finished: HashSet<usize>,
+    /// The first property found that neither manylight nor Mitsuba 3 references.
+    unreferenced: Option<LoadError>,
 }
 
 impl<'g> Builder<'g> {
@@ -90,6 +94,7 @@ impl<'g> Builder<'g> {
             bsdfs: Vec::new(),
             default_bsdf: None,
             finished: HashSet::new(),
+            unreferenced: None,
         }
     }
 
@@ -110,13 +115,37 @@ impl<'g> Builder<'g> {
         })
     }
 
-    /// Marks object `i` built and reports its unread properties (once).
+    /// Marks object `i` built and reports its unread properties (once): a property Mitsuba 3
+    /// would not reference either is an error (kept until the end of instantiation, so that the
+    /// first in build order is reported), one it knows and manylight ignores a warning.
     pub fn finish(&mut self, i: usize) {
-        if self.finished.insert(i)
-            && let Some(o) = self.graph.objects.get(i)
-        {
-            let w = o.props.unused_warnings(&o.describe());
-            self.warnings.extend(w);
+        if !self.finished.insert(i) {
+            return;
+        }
+        let Some(o) = self.graph.objects.get(i) else {
+            return;
+        };
+        let known = mitsuba_names::referenced(o.kind, &o.plugin);
+        for p in o.props.unused() {
+            match known {
+                Some(names) if !names.contains(&p.name.as_str()) => {
+                    if self.unreferenced.is_none() {
+                        self.unreferenced = Some(LoadError::new(
+                            &p.loc,
+                            format!(
+                                "unreferenced property '{}' in {}: neither manylight nor Mitsuba 3 knows it (Mitsuba's names: {})",
+                                p.name,
+                                o.describe(),
+                                names.join(", ")
+                            ),
+                        ));
+                    }
+                }
+                _ => self.warnings.push(warning(
+                    &p.loc,
+                    format!("unused property '{}' in {}", p.name, o.describe()),
+                )),
+            }
         }
     }
 
@@ -248,6 +277,9 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
         if !b.finished.contains(&i) {
             b.warn(&o.loc, format!("{} is never used", o.describe()));
         }
+    }
+    if let Some(e) = b.unreferenced.take() {
+        return Err(e);
     }
     desc.bsdfs = std::mem::take(&mut b.bsdfs);
     Ok((desc, b.warnings))
