@@ -616,7 +616,6 @@ fn vsl_config(a: &VplArgs, props: &[(String, String)]) -> Result<VslConfig> {
     })
 }
 
-/// Fails early, before any rendering, when the output cannot be written.
 /// An upper bound on the bytes of an image file of w × h pixels: uncompressed 32-bit float RGB
 /// for EXR (its compression only ever helps, and incompressible blocks are stored raw), 8-bit
 /// RGB for PNG, plus a margin for headers, line offsets and the temporary copy's name.
@@ -632,10 +631,7 @@ fn largest_image_bytes(output: &Path, w: u32, h: u32) -> u64 {
 /// Refuses to start a render whose image cannot fit in the free space of the output's file
 /// system (a full disk is known before hours of rendering, not after).
 fn check_free_space(output: &Path, needed: u64) -> Result<()> {
-    let dir = match output.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let dir = output_dir(output);
     let Some(free) = free_bytes(&dir) else {
         return Ok(()); // Unknown (not a Unix file system): the write will say.
     };
@@ -655,6 +651,7 @@ fn check_free_space(output: &Path, needed: u64) -> Result<()> {
 fn free_bytes(dir: &Path) -> Option<u64> {
     use std::os::unix::ffi::OsStrExt;
     let c = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+    // SAFETY: statvfs is plain old data, for which all-zero bytes are a valid value.
     let mut st: libc::statvfs = unsafe { std::mem::zeroed() };
     // SAFETY: `c` is a NUL-terminated path and `st` a properly sized out-parameter.
     if unsafe { libc::statvfs(c.as_ptr(), &mut st) } != 0 {
@@ -668,11 +665,17 @@ fn free_bytes(_dir: &Path) -> Option<u64> {
     None
 }
 
-fn check_writable(output: &Path) -> Result<()> {
-    let dir = match output.parent() {
+/// The directory an output file goes to.
+fn output_dir(output: &Path) -> PathBuf {
+    match output.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
-    };
+    }
+}
+
+/// Fails early, before any rendering, when the output cannot be written.
+fn check_writable(output: &Path) -> Result<()> {
+    let dir = output_dir(output);
     if !dir.is_dir() {
         bail!("{}: output directory does not exist", dir.display());
     }

@@ -74,6 +74,13 @@ fn cases() -> Vec<Case> {
             needles: vec!["scene.xml:3:", "'radius' is a string, expected a float"],
         },
         Case {
+            name: "unknown parameter",
+            xml: scene_with(r#"<shape type="sphere"><float name="radious" value="2"/></shape>"#),
+            files: vec![],
+            flags: vec![],
+            needles: vec!["scene.xml:3:", "unreferenced property 'radious'"],
+        },
+        Case {
             name: "cyclic reference",
             xml: scene_with(
                 r#"<bsdf type="twosided" id="a"><ref id="b"/></bsdf><bsdf type="twosided" id="b"><ref id="a"/></bsdf><shape type="sphere"><ref id="a"/></shape>"#,

@@ -12,7 +12,6 @@ use crate::radius::{RadiusRule, progressive_radius_scale, radii};
 use crate::vpl_integrator::{ClampMode, SphereLights, VplEmission, VplIntegrator};
 use render::film::Image;
 use render::integrator::{self, RayCounters, RenderOutput, RenderSettings};
-use render::math::Rgb;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -101,7 +100,7 @@ pub fn render_vpl_passes(
     let total = per_pass * config.passes as u64;
     let mut done = 0u32;
     let mut mrcs = MrcsStats::default();
-    let mut image = Image::new(settings.width, settings.height);
+    let mut image = integrator::mean_image(settings.width, settings.height, &sum, &sum_sq, 0);
     for t in 1..=config.passes {
         if cancel.load(Ordering::Relaxed) || !keep_going(t) {
             break;
@@ -178,26 +177,8 @@ pub fn render_vpl_passes(
             }
         }
         done = t;
-        let n = done as f64;
-        for (p, px) in image.pixels.iter_mut().enumerate() {
-            *px = Rgb::new(
-                (sum[p][0] / n) as f32,
-                (sum[p][1] / n) as f32,
-                (sum[p][2] / n) as f32,
-            );
-        }
+        image = integrator::mean_image(settings.width, settings.height, &sum, &sum_sq, done);
         on_pass(t, &image);
-    }
-    image.variance = vec![Rgb::ZERO; n_pixels];
-    if done > 1 {
-        let n = done as f64;
-        for p in 0..n_pixels {
-            let var = |c: usize| {
-                let m = sum[p][c] / n;
-                ((sum_sq[p][c] / n - m * m).max(0.0) / (n - 1.0)) as f32
-            };
-            image.variance[p] = Rgb::new(var(0), var(1), var(2));
-        }
     }
     PassesOutput {
         output: RenderOutput {

@@ -265,8 +265,9 @@ pub fn render_with_passes(
     }
 }
 
-/// Per-pixel mean and variance of the mean from sums over `n` samples (all zero when `n` = 0).
-fn mean_image(w: u32, h: u32, sum: &[[f64; 3]], sum_sq: &[[f64; 3]], n: u32) -> Image {
+/// Per-pixel mean and variance of the mean from per-pixel sums of `n` samples and of their
+/// squares (all zero when `n` = 0).
+pub fn mean_image(w: u32, h: u32, sum: &[[f64; 3]], sum_sq: &[[f64; 3]], n: u32) -> Image {
     let n_pixels = (w * h) as usize;
     let mut image = Image::new(w, h);
     image.variance = vec![Rgb::ZERO; n_pixels];
