@@ -520,7 +520,10 @@ fn checkpoints_survive_a_kill() {
         let meta = exr_metadata(&out);
         let passes: u32 = meta["manylight.passes"].parse().unwrap();
         let every: u32 = extra[extra.len() - 1].parse().unwrap();
-        assert!(passes > 0 && passes.is_multiple_of(every), "{integrator}: {meta:?}");
+        assert!(
+            passes > 0 && passes.is_multiple_of(every),
+            "{integrator}: {meta:?}"
+        );
         assert_eq!(meta["manylight.spp"], (passes * spp_per_pass).to_string());
         assert_eq!(meta["manylight.interrupted"], "false", "{integrator}");
         assert!(

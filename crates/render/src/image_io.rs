@@ -223,11 +223,23 @@ pub const MAX_READ_PIXELS: u64 = 1 << 28;
 
 /// Most pixels `n_bytes` of a compressed file can honestly hold: deflate expands at most about
 /// 1032:1 and a pixel takes at least one bit (1-bit PNG) or two bytes (one half-float EXR
-/// channel), so 8 256 pixels a byte bounds every format read here, with 2¹⁶ pixels of slack for
-/// tiny files. A header claiming more is refused before anything is allocated.
+/// channel), so 8 256 pixels a byte bounds PNG and EXR, with 2¹⁶ pixels of slack for tiny files.
+/// A header claiming more is refused before anything is allocated.
 fn pixel_budget(n_bytes: usize) -> u64 {
+    budget(n_bytes, 8256)
+}
+
+/// The same for JPEG: every 8 × 8 block of a scan costs at least one bit of DC code, so a byte
+/// holds at most 512 pixels; 1 024 leaves a factor of two (the densest files libjpeg writes, a
+/// uniform grey at quality 75 with optimised Huffman tables, hold 255). Without it a truncated
+/// 718-byte JPEG claiming 6 megapixels decoded to grey for most of a second (found by fuzzing).
+fn jpeg_pixel_budget(n_bytes: usize) -> u64 {
+    budget(n_bytes, 1024)
+}
+
+fn budget(n_bytes: usize, pixels_per_byte: u64) -> u64 {
     (n_bytes as u64)
-        .saturating_mul(8256)
+        .saturating_mul(pixels_per_byte)
         .saturating_add(1 << 16)
         .min(MAX_READ_PIXELS)
 }
@@ -294,8 +306,12 @@ pub fn decode_ldr(bytes: &[u8]) -> Result<Image, String> {
     limits.max_image_width = Some(1 << 16);
     limits.max_image_height = Some(1 << 16);
     reader.limits(limits.clone());
+    let budget = match reader.format() {
+        Some(image::ImageFormat::Jpeg) => jpeg_pixel_budget(bytes.len()),
+        _ => pixel_budget(bytes.len()),
+    };
     let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
-    if w as u64 * h as u64 > pixel_budget(bytes.len()) {
+    if w as u64 * h as u64 > budget {
         return Err(format!(
             "image of {w}×{h} pixels cannot be held by a file of {} bytes (or exceeds the {MAX_READ_PIXELS} accepted)",
             bytes.len()
@@ -306,12 +322,16 @@ pub fn decode_ldr(bytes: &[u8]) -> Result<Image, String> {
         .map_err(|e| e.to_string())?;
     reader.limits(limits);
     let img = reader.decode().map_err(|e| e.to_string())?.to_rgb8();
+    // 8-bit sRGB has 256 values: decode each once.
+    let linear: Vec<f32> = (0..=255u8)
+        .map(|v| srgb_to_linear(v as f32 / 255.0))
+        .collect();
     let mut out = Image::new(img.width(), img.height());
     for (dst, px) in out.pixels.iter_mut().zip(img.pixels()) {
         *dst = Rgb::new(
-            srgb_to_linear(px[0] as f32 / 255.0),
-            srgb_to_linear(px[1] as f32 / 255.0),
-            srgb_to_linear(px[2] as f32 / 255.0),
+            linear[px[0] as usize],
+            linear[px[1] as usize],
+            linear[px[2] as usize],
         );
     }
     Ok(out)
@@ -357,5 +377,40 @@ mod tests {
         ));
         assert!(!path.exists());
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// Headers claiming more pixels than the file's bytes can encode are refused before
+    /// decoding: the two inputs fuzzing found (an EXR of 33 554 440 × 4 in 758 bytes, a
+    /// truncated JPEG of 14 856 × 255 in 717), while a real, maximally compressible JPEG (a
+    /// uniform 2048² written by the `image` crate) still decodes.
+    #[test]
+    fn headers_claiming_more_pixels_than_the_bytes_hold_are_refused() {
+        let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/texture");
+        // The fuzz target's first byte picks the reader; the file follows it.
+        let exr = std::fs::read(corpus.join("regression-exr-data-window-33554440x4-in-758-bytes"))
+            .unwrap();
+        let e = decode_exr(&exr[1..]).unwrap_err();
+        assert!(e.contains("cannot be held"), "{e}");
+        let jpeg = std::fs::read(corpus.join("regression-jpeg-14856x255-in-717-bytes")).unwrap();
+        let e = decode_ldr(&jpeg[1..]).unwrap_err();
+        assert!(
+            e.contains("14856×255") && e.contains("cannot be held"),
+            "{e}"
+        );
+
+        let flat = image::RgbImage::from_pixel(2048, 2048, image::Rgb([200, 200, 200]));
+        let mut bytes = Vec::new();
+        flat.write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Jpeg,
+        )
+        .unwrap();
+        assert!(
+            (2048 * 2048) as f64 / bytes.len() as f64 > 30.0,
+            "not a dense JPEG: {} bytes",
+            bytes.len()
+        );
+        let img = decode_ldr(&bytes).unwrap();
+        assert_eq!((img.width, img.height), (2048, 2048));
     }
 }
