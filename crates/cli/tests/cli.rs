@@ -533,3 +533,33 @@ fn checkpoints_survive_a_kill() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A second signal exits at once, without writing: status 130 and no image, while the first
+/// alone would have waited for a pass that takes minutes (300 000 light paths gathered at every
+/// pixel).
+#[cfg(unix)]
+#[test]
+fn second_signal_exits_at_once_without_writing() {
+    let dir = temp_dir("second-signal");
+    let out = dir.join("never.exr");
+    let stats = dir.join("stats.json");
+    let child = spawn_endless_render(
+        &out,
+        &stats,
+        &["--integrator", "vpl", "--vpls", "300000", "--spp", "1"],
+    );
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    for _ in 0..2 {
+        // SAFETY: sending a signal to our own child process, by its id.
+        assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+        std::thread::sleep(std::time::Duration::from_millis(300));
+    }
+    let start = std::time::Instant::now();
+    let o = wait_exit(child, "two SIGINTs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("second interrupt"), "{err}");
+    assert!(start.elapsed() < std::time::Duration::from_secs(10));
+    assert!(!out.exists() && !stats.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -374,3 +374,75 @@ fn random_scenes_render_finite_and_deterministic() {
         "only {lit} of {total} images are not black"
     );
 }
+
+/// Scenes built to provoke NaN and Inf: a camera and a light grazing a perfectly smooth rough
+/// conductor (alpha 0) and a smooth plastic; a spot of 0.05° whose light paths all start their
+/// VPLs at one point (coincident VPLs: zero k-nearest distances, receivers at distance ~0 from
+/// the lights); an area emitter of zero area next to a real one. Every integrator must give a
+/// finite image, not black, and drop no sample.
+#[test]
+fn provoking_scenes_render_finite() {
+    let sensor = |origin: &str, target: &str| {
+        format!(
+            "<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><transform name=\"to_world\"><lookat origin=\"{origin}\" target=\"{target}\" up=\"0, 1, 0\"/></transform><film type=\"hdrfilm\"><integer name=\"width\" value=\"10\"/><integer name=\"height\" value=\"8\"/></film></sensor>"
+        )
+    };
+    let floor = |bsdf: &str| {
+        format!(
+            "<shape type=\"rectangle\"><transform name=\"to_world\"><rotate x=\"1\" angle=\"-90\"/><scale value=\"3\"/></transform>{bsdf}</shape>"
+        )
+    };
+    let scenes = [
+        (
+            "grazing, alpha 0",
+            true,
+            sensor("0, 0.002, 3", "0, 0, -3")
+                + &floor(
+                    "<bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0\"/></bsdf>",
+                )
+                + "<shape type=\"sphere\"><point name=\"center\" value=\"0, 0.3, -1\"/><float name=\"radius\" value=\"0.3\"/><bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"0\"/></bsdf></shape>"
+                + "<emitter type=\"point\"><point name=\"position\" value=\"0.5, 0.001, 2.5\"/><rgb name=\"intensity\" value=\"10\"/></emitter>",
+        ),
+        (
+            // The path tracer's camera samples miss the 2 mm spot: its image may be black.
+            "coincident VPLs",
+            false,
+            sensor("0, 1, 2", "0, 0, 0")
+                + &floor("<bsdf type=\"diffuse\"/>")
+                + "<shape type=\"sphere\"><point name=\"center\" value=\"0.5, 0.3, 0\"/><float name=\"radius\" value=\"0.3\"/><bsdf type=\"plastic\"/></shape>"
+                + "<emitter type=\"spot\"><transform name=\"to_world\"><lookat origin=\"0, 2, 0\" target=\"0, 0, 0\" up=\"0, 0, 1\"/></transform><float name=\"cutoff_angle\" value=\"0.05\"/><rgb name=\"intensity\" value=\"1000\"/></emitter>",
+        ),
+        (
+            "zero-area emitter",
+            true,
+            sensor("0, 1, 3", "0, 0, 0")
+                + &floor(
+                    "<bsdf type=\"roughplastic\"><float name=\"alpha\" value=\"0.001\"/></bsdf>",
+                )
+                + "<shape type=\"sphere\"><float name=\"radius\" value=\"0\"/><emitter type=\"area\"><rgb name=\"radiance\" value=\"5\"/></emitter></shape>"
+                + "<shape type=\"disk\"><transform name=\"to_world\"><scale x=\"0.3\" y=\"0.3\" z=\"0\"/><rotate x=\"1\" angle=\"90\"/><translate y=\"1\"/></transform><emitter type=\"area\"><rgb name=\"radiance\" value=\"5\"/></emitter></shape>",
+        ),
+    ];
+    for (what, path_sees_it, body) in scenes {
+        let xml = format!("<scene version=\"3.0.0\">\n{body}\n</scene>\n");
+        let desc = scene::load_str(
+            &xml,
+            std::path::Path::new("provoke.xml"),
+            &scene::LoadOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{what}: {e}"));
+        let scene = Scene::build(desc);
+        for (name, config) in configs() {
+            let (image, dropped) = render_with(&scene, &config, 2);
+            let bad = image.pixels.iter().filter(|p| !p.is_finite()).count();
+            assert_eq!(bad, 0, "{what}, {name}: {bad} non-finite pixels");
+            assert_eq!(dropped, 0, "{what}, {name}: {dropped} non-finite samples");
+            // MRCS leaves out lights no row sees (here: all but a few pixels are floor, which
+            // the floor's coincident VPLs cannot light), so its image may be black too.
+            let may_be_black = (name == "path" && !path_sees_it) || name.contains("mrcs");
+            if !may_be_black {
+                assert!(image.mean() > 0.0, "{what}, {name}: black");
+            }
+        }
+    }
+}
