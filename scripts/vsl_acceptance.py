@@ -62,7 +62,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--vpls", type=int, default=256)
     ap.add_argument("--spp", type=int, default=8, help="camera samples per pixel per pass")
-    ap.add_argument("--scenes", default="spot-reflector,brushed-metal,textured-light,staircase2,veach-bidir")
+    ap.add_argument("--scenes", default="spot-reflector,brushed-metal,textured-light,veach-mis,staircase2,veach-bidir")
     ap.add_argument("--reports", default=None, help="folder for the HTML reports")
     ap.add_argument("--vsl-options", default="", help="extra render flags of the vsl run")
     ap.add_argument("--images", default=None,
