@@ -327,18 +327,23 @@ fn render_with(scene: &Scene, config: &Option<VplRenderConfig>, threads: usize) 
     (out.image, out.counters.dropped_nonfinite)
 }
 
+/// Loads and builds scene text (`what` names it in a failure).
+fn build(xml: &str, what: &str) -> Scene {
+    let desc = scene::load_str(
+        xml,
+        std::path::Path::new("generated.xml"),
+        &scene::LoadOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{what} does not load: {e}\n{xml}"));
+    Scene::build(desc)
+}
+
 #[test]
 fn random_scenes_render_finite_and_deterministic() {
     let mut lit = 0;
     for seed in 0..scene_count() {
         let xml = random_scene(seed);
-        let desc = scene::load_str(
-            &xml,
-            std::path::Path::new("random.xml"),
-            &scene::LoadOptions::default(),
-        )
-        .unwrap_or_else(|e| panic!("scene {seed} does not load: {e}\n{xml}"));
-        let scene = Scene::build(desc);
+        let scene = build(&xml, &format!("scene {seed}"));
         for (name, config) in configs() {
             let (a, dropped) = render_with(&scene, &config, 1);
             let (b, _) = render_with(&scene, &config, 3);
@@ -424,14 +429,10 @@ fn provoking_scenes_render_finite() {
         ),
     ];
     for (what, path_sees_it, body) in scenes {
-        let xml = format!("<scene version=\"3.0.0\">\n{body}\n</scene>\n");
-        let desc = scene::load_str(
-            &xml,
-            std::path::Path::new("provoke.xml"),
-            &scene::LoadOptions::default(),
-        )
-        .unwrap_or_else(|e| panic!("{what}: {e}"));
-        let scene = Scene::build(desc);
+        let scene = build(
+            &format!("<scene version=\"3.0.0\">\n{body}\n</scene>\n"),
+            what,
+        );
         for (name, config) in configs() {
             let (image, dropped) = render_with(&scene, &config, 2);
             let bad = image.pixels.iter().filter(|p| !p.is_finite()).count();
