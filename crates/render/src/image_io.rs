@@ -232,7 +232,8 @@ fn pixel_budget(n_bytes: usize) -> u64 {
 /// The same for JPEG: every 8 × 8 block of a scan costs at least one bit of DC code, so a byte
 /// holds at most 512 pixels; 1 024 leaves a factor of two (the densest files libjpeg writes, a
 /// uniform grey at quality 75 with optimised Huffman tables, hold 255). Without it a truncated
-/// 718-byte JPEG claiming 6 megapixels decoded to grey for most of a second (found by fuzzing).
+/// 717-byte JPEG claiming 14 856 × 255 pixels decoded to grey for most of a second (found by
+/// fuzzing).
 fn jpeg_pixel_budget(n_bytes: usize) -> u64 {
     budget(n_bytes, 1024)
 }
