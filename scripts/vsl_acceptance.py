@@ -4,20 +4,22 @@ scenes/ and on staircase2 and veach-bidir from ../shared, each at its Mitsuba 3 
 
     python3 scripts/vsl_acceptance.py [--vpls 256] [--spp 8] [--scenes a,b,...] [--reports docs/results]
                                       [--vsl-options "--gather mrcs --columns 128"] [--vsl-spp 32]
+                                      [--vpl-options "..."] [--images DIR]
 
-For every scene it renders, all with seed 7 and --spp camera samples per pixel per pass (so
-that camera noise does not hide the differences between the light models):
+For every scene it renders, all with the same seed (--seed, default 7):
   * `vsl` with N light paths (one pass, with --vsl-options and --vsl-spp camera samples per
-    pixel, default --spp: a VSL's cone integral is averaged over camera samples as well, so
-    fewer cone samples and more camera samples can be the better use of its time), timed: T;
-  * at the same N light paths (one pass): `vpl --emission diffuse --clamp geometry` (the classic
-    instant radiosity) and `vpl --emission full --clamp none`;
-  * at about the same time: both `vpl` variants with as many passes of N paths as fit in T
-    plus half of their one-pass time t (`--passes 100000 --time-limit T+t/2`), i.e. the pass
-    count whose time is the closest to T.
+    pixel, default --spp), timed: T (render time, loading excluded);
+  * for each of `vpl --emission diffuse --clamp geometry` (the classic instant radiosity) and
+    `vpl --emission full --clamp none`, with --vpl-options:
+      - the same N light paths, one pass of --spp camera samples: render time t;
+      - the same N light paths and the same time: one pass of --spp · T / t camera samples
+        (the acceptance's comparison: only camera noise differs from the line above);
+      - the same time with more light paths: passes of N paths and --spp samples, as many as
+        the pass count whose time is the closest to T (`--passes 100000 --time-limit T + t/2`);
 and prints relMSE, the 99.9th percentile of per-pixel relative error and the image-mean bias of
-each against the reference (`manylight compare --json`), with times, and writes a side-by-side
-HTML report per scene (`manylight report`: reference, clamped VPL, full VPL, VSL, error maps).
+each against the reference (`manylight compare --json`), with render times, and writes a
+side-by-side HTML report per scene (`manylight report`: reference, clamped VPL, full VPL, VSL,
+error maps; the VPL images at the same paths and time).
 Builds nothing: run `cargo build --release -p manylight` first.
 """
 import argparse, json, os, re, shlex, subprocess, sys, tempfile, time
@@ -25,6 +27,7 @@ import argparse, json, os, re, shlex, subprocess, sys, tempfile, time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "target", "release", "manylight")
 SHARED = os.path.join(os.path.dirname(ROOT), "shared")
+SEED = 7
 
 
 def locate(name):
@@ -42,13 +45,12 @@ def locate(name):
 
 
 def render(scene, out, w, h, n_paths, extra, spp):
+    """Renders; returns (render seconds from --stats, loading excluded; passes done)."""
     cmd = [BIN, "render", scene, "-o", out, "--width", str(w), "--height", str(h), "--spp", str(spp),
-           "--seed", "7", "--quiet", "--vpls", str(n_paths), "--stats", out + ".json"] + extra
-    t0 = time.time()
+           "--seed", str(SEED), "--quiet", "--vpls", str(n_paths), "--stats", out + ".json"] + extra
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    secs = time.time() - t0
-    passes = json.load(open(out + ".json")).get("spp", spp) // spp
-    return secs, passes
+    stats = json.load(open(out + ".json"))
+    return stats["render_s"], stats.get("spp", spp) // spp
 
 
 def metrics(img, ref):
@@ -69,12 +71,17 @@ def main():
                     help="folder to keep the rendered EXRs in (default: a temporary one)")
     ap.add_argument("--vsl-spp", type=int, default=None,
                     help="camera samples per pixel of the vsl run (default --spp)")
+    ap.add_argument("--vpl-options", default="", help="extra render flags of every vpl run")
+    ap.add_argument("--seed", type=int, default=7)
     args = ap.parse_args()
+    global SEED
+    SEED = args.seed
     tmp = args.images or tempfile.mkdtemp(prefix="vsl-acceptance-")
     os.makedirs(tmp, exist_ok=True)
     vsl_spp = args.vsl_spp or args.spp
-    print(f"{args.vpls} light paths per pass, seed 7, {args.spp} spp per pass ({vsl_spp} for vsl), vsl options '{args.vsl_options}'; relMSE / p99.9 rel. error / mean bias vs Mitsuba 3")
-    print(f"{'scene':<15} {'method':<34} {'passes':>6} {'s':>7} {'relMSE':>9} {'p99.9':>8} {'bias':>7}")
+    print(f"{args.vpls} light paths per pass, seed {SEED}, vsl options '{args.vsl_options}', vpl options '{args.vpl_options}'; "
+          "render seconds (loading excluded); relMSE / p99.9 rel. error / mean bias vs Mitsuba 3")
+    print(f"{'scene':<15} {'method':<44} {'passes':>6} {'spp':>5} {'s':>7} {'relMSE':>9} {'p99.9':>8} {'bias':>7}")
     for name in args.scenes.split(","):
         found = locate(name)
         if not found:
@@ -82,35 +89,39 @@ def main():
             continue
         scene, ref = found
         w, h = map(int, re.search(r"ref-(\d+)x(\d+)", ref).groups())
-        base = os.path.join(tmp, name)
+        base = os.path.join(tmp, name if SEED == 7 else f"{name}-seed{SEED}")
         runs = []
         vsl_extra = ["--integrator", "vsl"] + shlex.split(args.vsl_options)
         t_vsl, _ = render(scene, base + "-vsl.exr", w, h, args.vpls, vsl_extra, vsl_spp)
-        label = " ".join(["VSL"] + vsl_extra[2:] + ([f"--spp {vsl_spp}"] if vsl_spp != args.spp else []))
-        runs.append(("vsl", label, base + "-vsl.exr", t_vsl, 1))
-        diffuse = ["--integrator", "vpl", "--emission", "diffuse", "--clamp", "geometry"]
-        full = ["--integrator", "vpl", "--emission", "full", "--clamp", "none"]
+        runs.append(("vsl", "VSL", base + "-vsl.exr", t_vsl, 1, vsl_spp))
+        vpl_extra = shlex.split(args.vpl_options)
+        diffuse = ["--integrator", "vpl", "--emission", "diffuse", "--clamp", "geometry"] + vpl_extra
+        full = ["--integrator", "vpl", "--emission", "full", "--clamp", "none"] + vpl_extra
         for key, label, extra in [("vpl-diffuse", "VPL diffuse + geometry clamp", diffuse),
                                   ("vpl-full", "VPL full BSDF, unclamped", full)]:
             out = f"{base}-{key}.exr"
             t, p = render(scene, out, w, h, args.vpls, extra, args.spp)
-            runs.append((key, label + ", same paths", out, t, p))
-            # Passes that fit in T plus half a pass (the one-pass time t just measured): the
-            # pass count whose total time is the closest to T.
+            runs.append((key, label + ", same paths", out, t, p, args.spp))
+            # The same light paths and the same time: camera samples scaled by T / t.
+            spp_t = max(args.spp, round(args.spp * t_vsl / t))
+            out_s = f"{base}-{key}-spp.exr"
+            ts, _ = render(scene, out_s, w, h, args.vpls, extra, spp_t)
+            runs.append((key + "-spp", label + ", same paths+time", out_s, ts, 1, spp_t))
+            # More light paths in the same time: the pass count whose time is the closest to T.
             out_t = f"{base}-{key}-time.exr"
-            t, p = render(scene, out_t, w, h, args.vpls,
-                          extra + ["--passes", "100000", "--time-limit", f"{t_vsl + t / 2:.2f}"],
-                          args.spp)
-            runs.append((key + "-time", label + ", same time", out_t, t, p))
-        for key, label, img, t, p in runs:
+            tt, p = render(scene, out_t, w, h, args.vpls,
+                           extra + ["--passes", "100000", "--time-limit", f"{t_vsl + t / 2:.2f}"],
+                           args.spp)
+            runs.append((key + "-time", label + ", same time, more paths", out_t, tt, p, args.spp))
+        for key, label, img, t, p, spp in runs:
             rel, p999, bias = metrics(img, ref)
-            print(f"{name:<15} {label:<34} {p:>6} {t:>7.1f} {rel:>9.4f} {p999:>8.3f} {100*bias:>+6.1f}%")
+            print(f"{name:<15} {label:<44} {p:>6} {spp:>5} {t:>7.1f} {rel:>9.4f} {p999:>8.3f} {100*bias:>+6.1f}%")
         sys.stdout.flush()
         if args.reports:
             os.makedirs(args.reports, exist_ok=True)
-            pick = {k: (img, t) for k, _, img, t, _ in runs}
-            labelled = [(pick["vpl-diffuse-time"], "VPL diffuse+clamp (same time)"),
-                        (pick["vpl-full-time"], "VPL full (same time)"),
+            pick = {k: (img, t) for k, _, img, t, _, _ in runs}
+            labelled = [(pick["vpl-diffuse-spp"], "VPL diffuse+clamp (same paths and time)"),
+                        (pick["vpl-full-spp"], "VPL full (same paths and time)"),
                         (pick["vsl"], "VSL")]
             subprocess.run([BIN, "report", "--reference", ref, "-o",
                             os.path.join(args.reports, f"{name}.html"),

@@ -75,6 +75,7 @@ const METHOD_OPTIONS: &[&str] = &[
     "gather",
     "rows",
     "columns",
+    "gather_fraction",
 ];
 
 /// One method: integrator, options, and the label it is reported under.

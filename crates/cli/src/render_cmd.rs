@@ -124,6 +124,11 @@ pub struct VplArgs {
     /// mrcs: clusters, i.e. representative lights gathered at every pixel (default 1024).
     #[arg(long)]
     columns: Option<u32>,
+    /// vpl, vsl: fraction of the camera samples that gather the virtual lights, chosen at
+    /// random and weighted by its inverse (unbiased); direct light is computed at every sample,
+    /// so more --spp at a lower fraction buys anti-aliasing and direct light cheaply (default 1).
+    #[arg(long)]
+    gather_fraction: Option<f32>,
 }
 
 /// Largest film accepted (pixels), far above any real use; guards against absurd input.
@@ -561,6 +566,10 @@ pub(crate) fn vpl_config(
     if gather == Gather::Brute && (a.rows.is_some() || a.columns.is_some()) {
         bail!("--rows and --columns are options of --gather mrcs");
     }
+    let gather_fraction = option(a.gather_fraction, props, "gather_fraction")?.unwrap_or(1.0);
+    if !(gather_fraction > 0.0 && gather_fraction <= 1.0) {
+        bail!("--gather-fraction must be in (0, 1], got {gather_fraction}");
+    }
     Ok(VplRenderConfig {
         gather,
         tracer: LightTracer {
@@ -575,6 +584,7 @@ pub(crate) fn vpl_config(
         hide_emitters,
         compensate,
         spheres,
+        gather_fraction,
     })
 }
 

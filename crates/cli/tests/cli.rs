@@ -349,6 +349,14 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
             "--gather mrcs",
         ),
         (
+            &["--integrator", "vsl", "--gather-fraction", "0"][..],
+            "--gather-fraction",
+        ),
+        (
+            &["--integrator", "vpl", "--gather-fraction", "1.5"][..],
+            "--gather-fraction",
+        ),
+        (
             &[
                 "--integrator",
                 "vpl",

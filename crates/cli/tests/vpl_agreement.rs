@@ -63,6 +63,7 @@ fn vpl_passes(
         compensate: false,
         spheres: None,
         gather: Gather::Brute,
+        gather_fraction: 1.0,
     };
     let scene = Scene::build(desc);
     let settings = RenderSettings {

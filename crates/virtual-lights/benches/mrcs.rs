@@ -199,6 +199,7 @@ fn main() {
                 hide_emitters: false,
                 compensate: false,
                 light_scale: None,
+                gather_fraction: 1.0,
             };
             let t0 = Instant::now();
             let (brute_subset, _) = render_pixels(&scene, &brute, &settings, &subset);

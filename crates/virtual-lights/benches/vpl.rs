@@ -81,6 +81,7 @@ fn vsl_row(scene: &Scene, vpls: &VplSet, max_depth: i32, side: u32) {
         hide_emitters: false,
         compensate: false,
         light_scale: None,
+        gather_fraction: 1.0,
     };
     let (t, shadow) = time_one_pass(scene, &integrator, side);
     // Samples per evaluation at the first hits of a 16 × 16 grid of camera rays.
@@ -185,6 +186,7 @@ fn main() {
                 hide_emitters: false,
                 compensate: false,
                 light_scale: None,
+                gather_fraction: 1.0,
             };
             let (t, shadow) = time_one_pass(&scene, &integrator, side);
             let pixels = (side * side) as f64;

@@ -34,6 +34,9 @@ pub struct VplRenderConfig {
     pub spheres: Option<VslConfig>,
     /// How the lights are summed at each pixel.
     pub gather: Gather,
+    /// Fraction of each pixel's camera samples that gather the virtual lights
+    /// ([`VplIntegrator::gather_fraction`]; 1: every sample).
+    pub gather_fraction: f32,
 }
 
 /// How the many-light sum is evaluated.
@@ -134,6 +137,7 @@ pub fn render_vpl_passes(
             hide_emitters: config.hide_emitters,
             compensate: config.compensate,
             light_scale: None,
+            gather_fraction: config.gather_fraction,
         };
         let pass_settings = RenderSettings {
             seed: pass_seed,

@@ -83,6 +83,12 @@ pub struct VplIntegrator<'a> {
     /// Factor on each light's contribution, applied after clamping: the scale of a cluster's
     /// representative in matrix row-column sampling ([`crate::mrcs`]); `None` is 1 for all.
     pub light_scale: Option<&'a [f32]>,
+    /// Fraction in (0, 1] of each pixel's camera samples that evaluate the virtual-light terms
+    /// (the gather and the compensation): G = round(fraction · spp) of them (at least one),
+    /// evenly spread over the pixel's sample indices and weighted spp / G, so the pixel's
+    /// estimate stays unbiased while direct light and anti-aliasing are averaged over all spp
+    /// samples. 1: every sample gathers.
+    pub gather_fraction: f32,
 }
 
 /// The first non-delta vertex of a camera path: where the many-light sum is gathered.
@@ -112,8 +118,8 @@ impl VplIntegrator<'_> {
     }
 
     /// Radiance reflected at the non-delta point `sp` (reached after `segments` segments)
-    /// towards `wo`, without its emission: direct light, the VPL sum (with `pair_seed`, see
-    /// [`Self::pair_seed`]) and the compensation.
+    /// towards `wo`, without its emission: direct light, and `gather_weight` times the VPL sum
+    /// (with `pair_seed`, see [`Self::pair_seed`]) and the compensation (none when 0).
     #[allow(clippy::too_many_arguments)]
     fn reflected(
         &self,
@@ -123,6 +129,7 @@ impl VplIntegrator<'_> {
         wo: render::math::Vec3,
         segments: i32,
         pair_seed: u64,
+        gather_weight: f32,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
         level: u32,
@@ -153,8 +160,34 @@ impl VplIntegrator<'_> {
                 radiance += bs.weight * escaped(scene, r.dir, prev.map(|p| p.1));
             }
         }
-        // Indirect light from the VPLs.
-        radiance += self.gather(scene, sp, bsdf, wo, segments, pair_seed, counters);
+        if gather_weight == 0.0 {
+            return radiance;
+        }
+        radiance
+            + gather_weight
+                * self.indirect(
+                    scene, sp, bsdf, wo, segments, pair_seed, rng, counters, level,
+                )
+    }
+
+    /// The virtual-light part of [`Self::reflected`]: the VPL (or VSL) sum and, with a geometry
+    /// clamp and `compensate`, the energy the clamp removed.
+    #[allow(clippy::too_many_arguments)]
+    fn indirect(
+        &self,
+        scene: &Scene,
+        sp: &render::geometry::SurfacePoint,
+        bsdf: &render::bsdf::Bsdf,
+        wo: render::math::Vec3,
+        segments: i32,
+        pair_seed: u64,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+        level: u32,
+    ) -> Rgb {
+        let max_depth = self.depth_cap();
+        let ctx = ShadingContext::from(sp);
+        let mut radiance = self.gather(scene, sp, bsdf, wo, segments, pair_seed, counters);
         // The energy the geometry clamp removed.
         if let (true, ClampMode::Geometry(b)) = (self.compensate, self.clamp)
             && segments + 2 <= max_depth
@@ -184,6 +217,7 @@ impl VplIntegrator<'_> {
                             wo_y,
                             segments + 1,
                             seed_y,
+                            1.0,
                             rng,
                             counters,
                             level + 1,
@@ -429,12 +463,31 @@ fn sphere_contribution(
     .radiance
 }
 
-impl Integrator for VplIntegrator<'_> {
-    fn radiance(
+impl VplIntegrator<'_> {
+    /// Weight of the virtual-light terms at camera sample `sample` of a pixel's `spp`: spp / G
+    /// at the G = round(gather_fraction · spp) samples whose index starts one of G equal
+    /// strata of 0..spp (⌊i·G/spp⌋ changes at i), else 0.
+    fn gather_weight(&self, sample: u32, spp: u32) -> f32 {
+        if self.gather_fraction >= 1.0 || spp <= 1 {
+            return 1.0;
+        }
+        let g = ((self.gather_fraction * spp as f32).round() as u64).clamp(1, spp as u64);
+        let (i, n) = (sample as u64, spp as u64);
+        let starts_stratum = i == 0 || (i * g) / n != ((i - 1) * g) / n;
+        if starts_stratum {
+            n as f32 / g as f32
+        } else {
+            0.0
+        }
+    }
+
+    /// One camera sample's estimate, with the virtual-light terms weighted by `gather_weight`.
+    fn estimate(
         &self,
         scene: &Scene,
         camera_ray: &Ray,
         t_max: f32,
+        gather_weight: f32,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
@@ -445,9 +498,95 @@ impl Integrator for VplIntegrator<'_> {
             let pair_seed = self.pair_seed(rng);
             radiance += x.throughput
                 * self.reflected(
-                    scene, &x.sp, x.bsdf, x.wo, x.segments, pair_seed, rng, counters, 0,
+                    scene,
+                    &x.sp,
+                    x.bsdf,
+                    x.wo,
+                    x.segments,
+                    pair_seed,
+                    gather_weight,
+                    rng,
+                    counters,
+                    0,
                 );
         }
         radiance
+    }
+}
+
+impl Integrator for VplIntegrator<'_> {
+    /// A sample on its own gathers (as every sample does with `gather_fraction` 1).
+    fn radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        self.estimate(scene, camera_ray, t_max, 1.0, rng, counters)
+    }
+
+    fn sample_radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        sample: u32,
+        spp: u32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let w = self.gather_weight(sample, spp);
+        self.estimate(scene, camera_ray, t_max, w, rng, counters)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Exactly G = round(f · spp) samples of a pixel gather, each weighted spp / G: the weights
+    /// sum to spp (the pixel's mean stays unbiased), and the gathering samples are spread out.
+    #[test]
+    fn gather_weights_pick_g_samples_weighted_spp_over_g() {
+        let vpls = VplSet::default();
+        let integrator = |gather_fraction| VplIntegrator {
+            vpls: &vpls,
+            spheres: None,
+            emission: VplEmission::Full,
+            clamp: ClampMode::None,
+            max_depth: -1,
+            hide_emitters: false,
+            compensate: false,
+            light_scale: None,
+            gather_fraction,
+        };
+        for (f, spp, g) in [
+            (0.25, 128, 32),
+            (0.3, 10, 3),
+            (0.5, 7, 4),
+            (0.01, 16, 1),
+            (1.0, 9, 9),
+        ] {
+            let it = integrator(f);
+            let w: Vec<f32> = (0..spp).map(|i| it.gather_weight(i, spp)).collect();
+            let picked: Vec<u32> = (0..spp).filter(|&i| w[i as usize] > 0.0).collect();
+            assert_eq!(picked.len(), g, "f {f}, spp {spp}: {picked:?}");
+            let total: f32 = w.iter().sum();
+            assert!(
+                (total - spp as f32).abs() < 1e-4 * spp as f32,
+                "f {f}, spp {spp}: weights sum to {total}"
+            );
+            assert_eq!(picked[0], 0, "sample 0 (the MRCS rows' sample) gathers");
+            // Spread: consecutive picks are ⌊spp/G⌋ or ⌈spp/G⌉ apart.
+            for p in picked.windows(2) {
+                let gap = p[1] - p[0];
+                assert!(
+                    gap == spp / g as u32 || gap == spp.div_ceil(g as u32),
+                    "gap {gap} in {picked:?}"
+                );
+            }
+        }
     }
 }

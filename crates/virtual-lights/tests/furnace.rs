@@ -91,16 +91,20 @@ fn render_mean(
     passes: u32,
     progressive: Option<f32>,
 ) -> (f64, f64) {
-    render_mean_with(scene, clamp, passes, progressive, false)
+    render_mean_with(scene, clamp, passes, progressive, false, 1.0).0
 }
 
+/// Image mean, its standard error and the shadow rays traced. The standard error is that of
+/// the per-pass image means (each pass's pixels share one VPL set, so their errors are
+/// correlated and the per-pixel spread would understate it).
 fn render_mean_with(
     scene: &Scene,
     clamp: ClampMode,
     passes: u32,
     progressive: Option<f32>,
     compensate: bool,
-) -> (f64, f64) {
+    gather_fraction: f32,
+) -> ((f64, f64), u64) {
     let config = VplRenderConfig {
         tracer: LightTracer {
             n_paths: 256,
@@ -115,14 +119,20 @@ fn render_mean_with(
         compensate,
         spheres: None,
         gather: Gather::Brute,
+        gather_fraction,
     };
+    // Gathering at a fraction of the samples needs several samples per pixel.
+    let spp = if gather_fraction < 1.0 { 10 } else { 1 };
     let settings = RenderSettings {
         width: 8,
         height: 8,
-        spp: 1,
+        spp,
         seed: 17,
-        spp_per_pass: 1,
+        spp_per_pass: spp,
     };
+    // The running mean after pass t is m_t, so pass t's own image mean is t·m_t − (t−1)·m_{t−1}.
+    let mut pass_means = Vec::new();
+    let mut previous = 0.0f64;
     let out = render_vpl_passes(
         scene,
         &config,
@@ -130,16 +140,19 @@ fn render_mean_with(
         &|_, _| {},
         &AtomicBool::new(false),
         &mut |_| true,
-        &mut |_, _| {},
+        &mut |t, image| {
+            let m = image.mean();
+            pass_means.push(t as f64 * m - (t as f64 - 1.0) * previous);
+            previous = m;
+        },
     );
-    let img = out.output.image;
-    let var: f64 = img
-        .variance
-        .iter()
-        .map(|v| (v.x + v.y + v.z) as f64 / 3.0)
-        .sum::<f64>()
-        / (img.pixels.len() as f64).powi(2);
-    (img.mean(), var.sqrt())
+    let n = pass_means.len() as f64;
+    let mean = pass_means.iter().sum::<f64>() / n;
+    let var = pass_means.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (
+        (out.output.image.mean(), (var / n).sqrt()),
+        out.output.counters.shadow,
+    )
 }
 
 /// Unclamped VPLs plus direct light converge to L_e/(1 − a) (5 standard errors between passes).
@@ -195,13 +208,14 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
         compensate: true,
         spheres: None,
         gather: Gather::Brute,
+        gather_fraction: 0.5,
     };
     let settings = RenderSettings {
         width: 8,
         height: 8,
-        spp: 1,
+        spp: 4,
         seed: 99,
-        spp_per_pass: 1,
+        spp_per_pass: 4,
     };
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -237,7 +251,7 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
 #[test]
 fn compensated_geometry_clamp_converges_to_furnace_radiance() {
     let scene = furnace(0.5, 1.0);
-    let (mean, se) = render_mean_with(&scene, ClampMode::Geometry(0.1), 24, None, true);
+    let ((mean, se), _) = render_mean_with(&scene, ClampMode::Geometry(0.1), 24, None, true, 1.0);
     assert!(
         (mean - 2.0).abs() < 5.0 * se + 1e-4,
         "mean {mean} expected 2 (se {se})"
@@ -246,5 +260,34 @@ fn compensated_geometry_clamp_converges_to_furnace_radiance() {
     assert!(
         clamped < 1.9,
         "the clamp alone must lose energy here: {clamped}"
+    );
+}
+
+/// Gathering at 3 of each pixel's 10 camera samples, weighted 10/3, keeps the furnace at
+/// L_e/(1 − a) = 2 — unclamped, and with the clamp compensated, whose gather rays are skipped
+/// with the gather — within 5 standard errors of the 8 passes' spread (an unweighted skip would
+/// give 1.5 + 0.3 · 0.5 = 1.65, some 170 standard errors away), while tracing 30% of the VPL
+/// shadow rays (up to the spread of the VPL count between samples: 2% allowed).
+#[test]
+fn gathering_at_a_fraction_of_the_samples_is_unbiased_and_skips_the_rest() {
+    let scene = furnace(0.5, 1.0);
+    let f = 0.3;
+    for (clamp, compensate) in [(ClampMode::None, false), (ClampMode::Geometry(0.1), true)] {
+        let ((mean, se), _) = render_mean_with(&scene, clamp, 8, None, compensate, f);
+        assert!(
+            (mean - 2.0).abs() < 5.0 * se + 1e-4,
+            "{clamp:?}: mean {mean} expected 2 (se {se})"
+        );
+    }
+    // Shadow rays: one next-event ray per sample (8 passes × 64 pixels × 10 samples), plus one
+    // per VPL at the gathering samples; at fraction 1 (1 sample per pixel) every sample gathers.
+    let ((_, _), all) = render_mean_with(&scene, ClampMode::None, 8, None, false, 1.0);
+    let ((_, _), some) = render_mean_with(&scene, ClampMode::None, 8, None, false, f);
+    let vpl_rays_per_sample =
+        |rays: u64, spp: f64| (rays as f64 - 8.0 * 64.0 * spp) / (8.0 * 64.0 * spp);
+    let ratio = vpl_rays_per_sample(some, 10.0) / vpl_rays_per_sample(all, 1.0);
+    assert!(
+        (ratio - f as f64).abs() < 0.02,
+        "VPL shadow rays per sample: {ratio} of all, expected {f}"
     );
 }

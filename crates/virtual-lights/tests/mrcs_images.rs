@@ -47,6 +47,7 @@ fn one_pass(scene: &Scene, n_paths: u32, vsl: bool, gather: Gather, size: u32) -
             max_samples: 16,
         }),
         gather,
+        gather_fraction: 1.0,
     };
     render_vpl_passes(
         scene,
@@ -146,6 +147,7 @@ fn one_light_and_coincident_copies_are_exact_with_one_column() {
                 hide_emitters: true,
                 compensate: false,
                 light_scale: None,
+                gather_fraction: 1.0,
             };
             let reduced = reduce_lights(&scene, &full, &radius, &config, (16, 16), s.seed);
             assert_eq!(reduced.vpls.len(), 1, "{label}");

@@ -237,6 +237,7 @@ fn many_light(
             max_samples: 8,
         }),
         gather,
+        gather_fraction: 1.0,
     }
 }
 
@@ -291,6 +292,13 @@ fn configs() -> Vec<(&'static str, Option<VplRenderConfig>)> {
         (
             "vsl mrcs",
             Some(many_light(full, unclamped, false, knn, mrcs, 1)),
+        ),
+        (
+            "vsl mrcs, gathering at half the samples",
+            Some(VplRenderConfig {
+                gather_fraction: 0.5,
+                ..many_light(full, unclamped, false, knn, mrcs, 1)
+            }),
         ),
     ]
 }

@@ -57,6 +57,7 @@ fn t6_small_spheres_give_the_vpl_image() {
         hide_emitters: false,
         compensate: false,
         light_scale: None,
+        gather_fraction: 1.0,
     };
     let s = settings(24, 1);
     let vpl_image = render(&scene, &base, &s);
@@ -135,6 +136,7 @@ fn t7_progressive_radii_move_towards_the_reference() {
         hide_emitters: false,
         compensate: false,
         gather: Gather::Brute,
+        gather_fraction: 1.0,
         spheres: Some(VslConfig {
             radius: RadiusRule::Knn { k: 10, scale: 3.0 },
             max_samples: 16,

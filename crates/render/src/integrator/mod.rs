@@ -54,6 +54,23 @@ pub trait Integrator: Sync {
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb;
+
+    /// The estimate for camera sample `sample` of the `spp` that its pixel gets in this render.
+    /// Integrators that spend their work unevenly over a pixel's samples (the many-light gather
+    /// at a stratified subset of them) override it; by default every sample is alike.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_radiance(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f32,
+        _sample: u32,
+        _spp: u32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        self.radiance(scene, ray, t_max, rng, counters)
+    }
 }
 
 /// Film-level settings of one render.
@@ -92,8 +109,9 @@ pub fn pixel_sample(seed: u64, pixel: usize, sample: u32) -> (glam::Vec2, Pcg32)
 /// Per-pixel sums of one tile for one pass: (pixel index, Σ L, Σ L²).
 type TileSums = Vec<(usize, [f64; 3], [f64; 3])>;
 
-/// Sums of the radiance and of its square over samples `samples` of pixel (x, y) of a w × h
-/// film; a non-finite sample is dropped and counted.
+/// Sums of the radiance and of its square over samples `samples` (of the `spp` the render
+/// gives each pixel) of pixel (x, y) of a w × h film; a non-finite sample is dropped and counted.
+#[allow(clippy::too_many_arguments)]
 fn pixel_sums(
     scene: &Scene,
     integrator: &dyn Integrator,
@@ -101,6 +119,7 @@ fn pixel_sums(
     (x, y, w, h): (u32, u32, u32, u32),
     seed: u64,
     samples: std::ops::Range<u32>,
+    spp: u32,
     counters: &mut RayCounters,
 ) -> ([f64; 3], [f64; 3]) {
     let pixel = (y * w + x) as usize;
@@ -110,7 +129,7 @@ fn pixel_sums(
         let (u_film, mut rng) = pixel_sample(seed, pixel, sample);
         let film = scene.film.filter.sample_film_position(x, y, w, h, u_film);
         let (ray, t_max) = camera.ray(film);
-        let l = integrator.radiance(scene, &ray, t_max, &mut rng, counters);
+        let l = integrator.sample_radiance(scene, &ray, t_max, sample, spp, &mut rng, counters);
         if !l.is_finite() {
             counters.dropped_nonfinite += 1;
             continue;
@@ -146,6 +165,7 @@ pub fn render_pixels(
                 (x, y, dims.0, dims.1),
                 settings.seed,
                 0..settings.spp,
+                settings.spp,
                 &mut local,
             );
             let n = settings.spp.max(1) as f64;
@@ -234,6 +254,7 @@ pub fn render_with_passes(
                             (x, y, w, h),
                             settings.seed,
                             s0..s1,
+                            settings.spp,
                             &mut local,
                         );
                         out.push((pixel, s, s2));
