@@ -124,8 +124,8 @@ pub struct VplArgs {
     /// mrcs: clusters, i.e. representative lights gathered at every pixel (default 1024).
     #[arg(long)]
     columns: Option<u32>,
-    /// vpl, vsl: fraction of the camera samples that gather the virtual lights, chosen at
-    /// random and weighted by its inverse (unbiased); direct light is computed at every sample,
+    /// vpl, vsl: fraction of each pixel's camera samples that gather the virtual lights, evenly
+    /// spread and weighted by its inverse (unbiased); direct light is computed at every sample,
     /// so more --spp at a lower fraction buys anti-aliasing and direct light cheaply (default 1).
     #[arg(long)]
     gather_fraction: Option<f32>,

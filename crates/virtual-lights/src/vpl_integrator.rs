@@ -7,7 +7,9 @@
 //! clamped — design (A) of ALGORITHMS.md §2.2), and indirect light is the sum over all VPLs,
 //! with one shadow ray each (§2.3), optionally clamped (§2.4) and with diffuse-only emission
 //! (§2.5). Path lengths respect `max_depth` as the path tracer counts them: a VPL at bounce k
-//! seen from x completes a path of (segments to x) + 1 + k segments.
+//! seen from x completes a path of (segments to x) + 1 + k segments. With `gather_fraction`
+//! below 1, only an evenly spread subset of each pixel's camera samples gathers, weighted by the
+//! inverse fraction (stratified splitting of the pixel estimate: direct light keeps every sample).
 //!
 //! Bias compensation (Kollig & Keller 2004, "Illumination in the Presence of Weak
 //! Singularities"; ALGORITHMS.md §5): a geometry clamp G' = min(G, b) removes the fraction
