@@ -1,6 +1,10 @@
 //! PLY (ASCII and binary): parsing never panics nor allocates beyond what the bytes hold.
 #![no_main]
+use fuzzing::alloc_cap::CappedAllocator;
 use libfuzzer_sys::fuzz_target;
+
+#[global_allocator]
+static ALLOC: CappedAllocator = CappedAllocator::new(fuzzing::FUZZ_HEAP_LIMIT);
 
 fuzz_target!(|data: &[u8]| {
     fuzzing::ply(data);

@@ -1,6 +1,10 @@
 //! Mitsuba `.serialized` meshes (zlib-compressed): never panics, allocation bounded.
 #![no_main]
+use fuzzing::alloc_cap::CappedAllocator;
 use libfuzzer_sys::fuzz_target;
+
+#[global_allocator]
+static ALLOC: CappedAllocator = CappedAllocator::new(fuzzing::FUZZ_HEAP_LIMIT);
 
 fuzz_target!(|data: &[u8]| {
     fuzzing::serialized(data);

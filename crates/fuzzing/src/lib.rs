@@ -2,6 +2,10 @@
 //! the loader would, and must return (with an error or not) without panicking, hanging or
 //! allocating beyond what the bytes hold. `fuzz/` runs them under libFuzzer (nightly,
 //! `cargo fuzz run TARGET`); `tests/corpus.rs` replays every saved input in the ordinary suite.
+//! Both run under [`alloc_cap::CappedAllocator`], so that a brief allocation far beyond the
+//! input's size is caught too.
+
+pub mod alloc_cap;
 
 use render::scene::Scene;
 use scene::meshfile::{self, FilePos, MeshData};
@@ -72,3 +76,7 @@ pub fn texture(data: &[u8]) {
         render::image_io::decode_ldr(bytes)
     };
 }
+
+/// Live heap bytes the fuzz targets allow (inputs are at most a few kilobytes; the largest
+/// image any of them may describe under the readers' size guards decodes to well under this).
+pub const FUZZ_HEAP_LIMIT: usize = 512 << 20;
