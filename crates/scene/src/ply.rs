@@ -315,6 +315,9 @@ trait Source {
     fn here(&mut self) -> FilePos;
     /// Bytes left (for the absurd-count check of binary files; `None` for text).
     fn remaining_bytes(&self) -> Option<u64>;
+    /// Bytes of the file not read yet, binary or text: every value takes at least one, which
+    /// bounds what may be reserved up front.
+    fn bytes_left(&self) -> u64;
     /// Fails if anything but whitespace follows the last element.
     fn finish(&mut self) -> Result<(), MeshFileError>;
 }
@@ -365,7 +368,11 @@ impl Source for Binary<'_> {
     }
 
     fn remaining_bytes(&self) -> Option<u64> {
-        Some(self.data.len().saturating_sub(self.pos) as u64)
+        Some(self.bytes_left())
+    }
+
+    fn bytes_left(&self) -> u64 {
+        self.data.len().saturating_sub(self.pos) as u64
     }
 
     fn finish(&mut self) -> Result<(), MeshFileError> {
@@ -464,6 +471,10 @@ impl Source for Ascii<'_> {
 
     fn remaining_bytes(&self) -> Option<u64> {
         None
+    }
+
+    fn bytes_left(&self) -> u64 {
+        self.data.len().saturating_sub(self.pos) as u64
     }
 
     fn finish(&mut self) -> Result<(), MeshFileError> {
@@ -597,11 +608,7 @@ fn read_body<S: Source>(src: &mut S, header: &Header) -> Result<MeshFile, MeshFi
                 let has_uvs = set(&["u", "v"], U)
                     || set(&["texture_u", "texture_v"], U)
                     || set(&["s", "t"], U);
-                let cap = bounded_capacity(
-                    el.count,
-                    el.min_size(),
-                    src.remaining_bytes().unwrap_or(el.count.saturating_mul(2)),
-                );
+                let cap = bounded_capacity(el.count, el.min_size(), src.bytes_left());
                 mesh.positions.reserve(cap);
                 if has_normals {
                     mesh.normals.reserve(cap);
@@ -665,11 +672,7 @@ fn read_body<S: Source>(src: &mut S, header: &Header) -> Result<MeshFile, MeshFi
                         "the 'face' element has no 'vertex_index' or 'vertex_indices' list",
                     ));
                 };
-                let cap = bounded_capacity(
-                    el.count,
-                    el.min_size(),
-                    src.remaining_bytes().unwrap_or(el.count.saturating_mul(2)),
-                );
+                let cap = bounded_capacity(el.count, el.min_size(), src.bytes_left());
                 mesh.indices.reserve(cap);
                 let mut poly: Vec<u32> = Vec::new();
                 for i in 0..el.count {
