@@ -54,6 +54,19 @@ impl CappedAllocator {
         true
     }
 
+    /// Reserves `size` bytes and allocates them with `allocate`, or returns null (releasing the
+    /// reservation) when either refuses.
+    fn counted(&self, size: usize, allocate: impl FnOnce() -> *mut u8) -> *mut u8 {
+        if !self.reserve(size) {
+            return std::ptr::null_mut();
+        }
+        let p = allocate();
+        if p.is_null() {
+            self.release(size);
+        }
+        p
+    }
+
     fn release(&self, size: usize) {
         self.live.fetch_sub(size, Ordering::Relaxed);
     }
@@ -63,27 +76,13 @@ impl CappedAllocator {
 // refusing an allocation returns null, which `GlobalAlloc` permits.
 unsafe impl GlobalAlloc for CappedAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if !self.reserve(layout.size()) {
-            return std::ptr::null_mut();
-        }
         // SAFETY: forwarded with the caller's layout (non-zero size, as `alloc` requires).
-        let p = unsafe { System.alloc(layout) };
-        if p.is_null() {
-            self.release(layout.size());
-        }
-        p
+        self.counted(layout.size(), || unsafe { System.alloc(layout) })
     }
 
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        if !self.reserve(layout.size()) {
-            return std::ptr::null_mut();
-        }
         // SAFETY: as in `alloc`.
-        let p = unsafe { System.alloc_zeroed(layout) };
-        if p.is_null() {
-            self.release(layout.size());
-        }
-        p
+        self.counted(layout.size(), || unsafe { System.alloc_zeroed(layout) })
     }
 
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
