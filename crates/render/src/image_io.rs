@@ -261,8 +261,9 @@ pub fn read_image(path: &Path) -> Result<Image, ImageError> {
     decoded.map_err(|e| io_err(path, e))
 }
 
-/// Decodes OpenEXR bytes (first RGB(A) layer, alpha dropped). The header is read first, so that
-/// a layer larger than the file can hold (or than [`MAX_READ_PIXELS`]) is refused before
+/// Decodes OpenEXR bytes (first RGB(A) layer, alpha dropped). The header and the chunk layout
+/// are read first, so that a layer larger than the file can hold (or than [`MAX_READ_PIXELS`])
+/// or a chunk claiming more bytes than follow it ([`crate::exr_layout`]) is refused before
 /// anything is allocated.
 pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
@@ -279,6 +280,7 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
             ));
         }
     }
+    crate::exr_layout::check_chunks_fit(bytes, &meta)?;
     use exr::prelude::{ReadChannels as _, ReadLayers as _};
     let img = exr::prelude::read()
         .no_deep_data()

@@ -10,6 +10,7 @@ pub mod accel;
 pub mod bsdf;
 pub mod camera;
 pub mod emitter;
+pub mod exr_layout;
 pub mod files;
 pub mod film;
 pub mod geometry;

@@ -1,0 +1,284 @@
+//! The byte layout of an OpenEXR file, checked against the file's length before the `exr` crate
+//! decodes it: every chunk the offset tables point at must hold the bytes it claims.
+//!
+//! Layout (OpenEXR file layout document, "Structure"): 4 bytes magic, 4 bytes version and flags;
+//! one header (or, for a multi-part file, headers ended by a null byte), each a list of
+//! attributes `name\0 type\0 size:i32 value[size]` ended by a null byte; then one offset table
+//! per header (`chunk_count` u64 byte offsets); then the chunks. A chunk is `[part:i32]`
+//! (multi-part files only), then `y:i32` for scan lines or four i32 tile coordinates for tiles,
+//! then `data_size:i32` and the data.
+//!
+//! Why: `exr` allocates a chunk's declared `data_size` before reading it, bounded only by the
+//! largest block the header's layer could need (a block of 16 scan lines of a very wide layer),
+//! so a 3 822-byte file whose chunk claimed 1 869 442 915 bytes made it allocate 1.9 GB (found
+//! by fuzzing). No chunk of a valid file extends past its end, so the check refuses nothing
+//! `exr` could have read. Deep-data parts are not checked: `exr` reads their data a
+//! 393 KB piece at a time, and this renderer does not read them.
+
+use exr::meta::{BlockDescription, MetaData};
+
+/// Checks that the offset tables fit in `bytes` and that every chunk they point at lies inside
+/// it with all the data it declares. `meta` is what `exr` read from the same bytes.
+pub fn check_chunks_fit(bytes: &[u8], meta: &MetaData) -> Result<(), String> {
+    let multi_part = meta.requirements.is_multilayer();
+    let tables_at = headers_end(bytes, meta.headers.len(), multi_part)?;
+    let n_chunks: usize = meta.headers.iter().map(|h| h.chunk_count).sum();
+    let tables_end = n_chunks
+        .checked_mul(8)
+        .and_then(|n| n.checked_add(tables_at))
+        .filter(|&end| end <= bytes.len())
+        .ok_or_else(|| {
+            format!(
+                "EXR offset tables of {n_chunks} chunks at byte offset {tables_at} run past the end of the {}-byte file",
+                bytes.len()
+            )
+        })?;
+    for entry in bytes[tables_at..tables_end].chunks_exact(8) {
+        let offset = u64::from_le_bytes(entry.try_into().expect("8-byte entry"));
+        check_chunk(bytes, offset, meta, multi_part)?;
+    }
+    Ok(())
+}
+
+/// The byte offset just past the headers (where the offset tables start).
+fn headers_end(bytes: &[u8], n_headers: usize, multi_part: bool) -> Result<usize, String> {
+    let past_end = |what: &str, at: usize| {
+        format!(
+            "EXR {what} at byte offset {at} runs past the end of the {}-byte file",
+            bytes.len()
+        )
+    };
+    let mut pos = 8; // magic number and version field
+    for _ in 0..n_headers {
+        loop {
+            match bytes.get(pos) {
+                None => return Err(past_end("header", pos)),
+                Some(0) => {
+                    pos += 1; // the null byte that ends a header's attributes
+                    break;
+                }
+                Some(_) => {}
+            }
+            let attribute_at = pos;
+            let name_end = null_after(bytes, pos).ok_or_else(|| past_end("attribute name", pos))?;
+            let type_end =
+                null_after(bytes, name_end + 1).ok_or_else(|| past_end("attribute type", pos))?;
+            let size = read_i32(bytes, type_end + 1)
+                .ok_or_else(|| past_end("attribute size", attribute_at))?;
+            let size = usize::try_from(size).map_err(|_| {
+                format!("EXR attribute at byte offset {attribute_at} has a negative size ({size})")
+            })?;
+            pos = (type_end + 5)
+                .checked_add(size)
+                .filter(|&end| end <= bytes.len())
+                .ok_or_else(|| past_end("attribute value", attribute_at))?;
+        }
+    }
+    if multi_part {
+        // The empty header that ends a multi-part file's list of headers.
+        if bytes.get(pos) != Some(&0) {
+            return Err(past_end("header list", pos));
+        }
+        pos += 1;
+    }
+    Ok(pos)
+}
+
+fn check_chunk(bytes: &[u8], offset: u64, meta: &MetaData, multi_part: bool) -> Result<(), String> {
+    let outside = || {
+        format!(
+            "EXR chunk at byte offset {offset} lies outside the {}-byte file",
+            bytes.len()
+        )
+    };
+    let mut pos = usize::try_from(offset).map_err(|_| outside())?;
+    let part = if multi_part {
+        let part = read_i32(bytes, pos).ok_or_else(outside)?;
+        pos += 4;
+        part
+    } else {
+        0
+    };
+    // A part number out of range is refused by `exr` itself, before any allocation.
+    let Some(header) = usize::try_from(part).ok().and_then(|p| meta.headers.get(p)) else {
+        return Ok(());
+    };
+    if header.deep {
+        return Ok(());
+    }
+    pos += match header.blocks {
+        BlockDescription::ScanLines => 4, // y
+        BlockDescription::Tiles(_) => 16, // tile x, tile y, level x, level y
+    };
+    let size = read_i32(bytes, pos).ok_or_else(outside)?;
+    let data_at = pos + 4;
+    let left = bytes.len() - data_at;
+    if usize::try_from(size).map_or(true, |size| size > left) {
+        return Err(format!(
+            "EXR chunk at byte offset {offset} claims {size} bytes of pixel data; the file has {left} bytes after it"
+        ));
+    }
+    Ok(())
+}
+
+/// The index of the first null byte at or after `from`.
+fn null_after(bytes: &[u8], from: usize) -> Option<usize> {
+    bytes
+        .get(from..)?
+        .iter()
+        .position(|&b| b == 0)
+        .map(|i| from + i)
+}
+
+fn read_i32(bytes: &[u8], at: usize) -> Option<i32> {
+    let field = bytes.get(at..at.checked_add(4)?)?;
+    Some(i32::from_le_bytes(field.try_into().ok()?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use exr::prelude::*;
+
+    /// A layer whose pixel (x, y) is (x, y, 0.5), ZIP-compressed, in the given blocks.
+    fn layer(size: Vec2<usize>, name: &str, blocks: Blocks) -> Layer<AnyChannels<FlatSamples>> {
+        let channel = |name: &str, value: &dyn Fn(usize, usize) -> f32| {
+            let samples = (0..size.area()).map(|i| value(i % size.x(), i / size.x()));
+            AnyChannel::new(name, FlatSamples::F32(samples.collect()))
+        };
+        let encoding = Encoding {
+            compression: Compression::ZIP16,
+            blocks,
+            line_order: LineOrder::Increasing,
+        };
+        let channels = AnyChannels::sort(SmallVec::from_vec(vec![
+            channel("R", &|x, _| x as f32),
+            channel("G", &|_, y| y as f32),
+            channel("B", &|_, _| 0.5),
+        ]));
+        Layer::new(size, LayerAttributes::named(name), encoding, channels)
+    }
+
+    fn encode(layers: Vec<Layer<AnyChannels<FlatSamples>>>) -> Vec<u8> {
+        let bounds = IntegerBounds::from_dimensions(layers[0].size);
+        let image = Image::from_layers(ImageAttributes::new(bounds), layers);
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        image.write().to_buffered(&mut bytes).expect("encode");
+        bytes.into_inner()
+    }
+
+    fn meta(bytes: &[u8]) -> MetaData {
+        MetaData::read_from_buffered(std::io::Cursor::new(bytes), false).expect("header")
+    }
+
+    #[test]
+    fn files_exr_writes_pass_scan_lines_tiles_and_multi_part() {
+        let size = Vec2(40, 37);
+        let scan_lines = encode(vec![layer(size, "a", Blocks::ScanLines)]);
+        let tiles = encode(vec![layer(size, "a", Blocks::Tiles(Vec2(16, 8)))]);
+        let two_parts = encode(vec![
+            layer(size, "a", Blocks::Tiles(Vec2(16, 16))),
+            layer(size, "b", Blocks::ScanLines),
+        ]);
+        for bytes in [&scan_lines, &tiles, &two_parts] {
+            let meta = meta(bytes);
+            assert!(meta.headers.iter().map(|h| h.chunk_count).sum::<usize>() > 1);
+            check_chunks_fit(bytes, &meta).expect("a valid file fits");
+            let image = crate::image_io::decode_exr(bytes).expect("decodes");
+            assert_eq!((image.width, image.height), (40, 37));
+            // Pixel (x, y) was written as (x, y, 0.5).
+            assert_eq!(image.pixels[3 * 40 + 7].x, 7.0);
+            assert_eq!(image.pixels[3 * 40 + 7].y, 3.0);
+        }
+        assert!(meta(&two_parts).requirements.is_multilayer());
+    }
+
+    /// Where the offset table of a single-part file of `n_chunks` chunks starts: the table is
+    /// the last thing before the chunks, so its first entry holds its own position plus the
+    /// table's length. Found by search, not by the parser under test.
+    fn offset_table(bytes: &[u8], n_chunks: usize) -> usize {
+        (8..bytes.len() - 8)
+            .find(|&q| {
+                u64::from_le_bytes(bytes[q..q + 8].try_into().unwrap()) == (q + 8 * n_chunks) as u64
+            })
+            .expect("offset table")
+    }
+
+    #[test]
+    fn a_chunk_claiming_more_bytes_than_follow_it_is_refused_with_its_offset() {
+        // The first chunk of each layout is one block `exr` would let claim up to 16 lines ×
+        // 65 536 pixels or 1 024² pixels, × 12 bytes (12.6 MB), allocated before reading.
+        // `prefix`: the bytes before a chunk's size field (part number, y or tile coordinates).
+        let wide = Vec2(1 << 16, 2);
+        let small = Vec2(40, 37);
+        let big_tiles = Blocks::Tiles(Vec2(1024, 1024));
+        let layouts = [
+            ("scan lines", vec![layer(wide, "a", Blocks::ScanLines)], 4),
+            ("tiles", vec![layer(small, "a", big_tiles)], 16),
+            (
+                "two parts, tiles first",
+                vec![
+                    layer(small, "a", big_tiles),
+                    layer(small, "b", Blocks::ScanLines),
+                ],
+                4 + 16,
+            ),
+        ];
+        for (name, layers, prefix) in layouts {
+            let mut bytes = encode(layers);
+            let n_chunks: usize = meta(&bytes).headers.iter().map(|h| h.chunk_count).sum();
+            let table = offset_table(&bytes, n_chunks);
+            let chunk = table + 8 * n_chunks;
+            // The chunk ends where the next one starts.
+            let chunk_end = (0..n_chunks)
+                .map(|k| u64::from_le_bytes(bytes[table + 8 * k..][..8].try_into().unwrap()))
+                .filter(|&start| start as usize > chunk)
+                .min()
+                .map_or(bytes.len(), |next| next as usize);
+            let size_at = chunk + prefix;
+            let declared = i32::from_le_bytes(bytes[size_at..size_at + 4].try_into().unwrap());
+            assert_eq!(
+                declared as usize,
+                chunk_end - size_at - 4,
+                "{name}: size field"
+            );
+            check_chunks_fit(&bytes, &meta(&bytes)).expect("as written");
+
+            bytes[size_at..size_at + 4].copy_from_slice(&10_000_000i32.to_le_bytes());
+            let err = crate::image_io::decode_exr(&bytes).expect_err("refused");
+            let expected = format!("chunk at byte offset {chunk} claims 10000000 bytes");
+            assert!(err.contains(&expected), "{name}: {err}");
+            // The bound is exact: up to the end of the file is accepted, a byte more is not.
+            let left = (bytes.len() - size_at - 4) as i32;
+            bytes[size_at..size_at + 4].copy_from_slice(&left.to_le_bytes());
+            check_chunks_fit(&bytes, &meta(&bytes)).expect("up to the end of the file");
+            bytes[size_at..size_at + 4].copy_from_slice(&(left + 1).to_le_bytes());
+            assert!(check_chunks_fit(&bytes, &meta(&bytes)).is_err(), "{name}");
+            bytes[size_at..size_at + 4].copy_from_slice(&(-1i32).to_le_bytes());
+            assert!(check_chunks_fit(&bytes, &meta(&bytes)).is_err(), "{name}");
+        }
+    }
+
+    #[test]
+    fn offsets_outside_the_file_and_truncated_tables_are_refused() {
+        let size = Vec2(40, 37);
+        let bytes = encode(vec![layer(size, "a", Blocks::ScanLines)]);
+        let meta = meta(&bytes);
+        let n = meta.headers[0].chunk_count;
+        let table = offset_table(&bytes, n);
+
+        let mut far = bytes.clone();
+        far[table..table + 8].copy_from_slice(&(bytes.len() as u64 + 3).to_le_bytes());
+        let err = check_chunks_fit(&far, &meta).expect_err("outside");
+        assert!(err.contains("lies outside"), "{err}");
+
+        let cut = &bytes[..table + 8 * n - 1];
+        let err = check_chunks_fit(cut, &meta).expect_err("truncated table");
+        assert!(
+            err.contains(&format!(
+                "offset tables of {n} chunks at byte offset {table}"
+            )),
+            "{err}"
+        );
+    }
+}
