@@ -91,7 +91,11 @@ fn check_chunk(bytes: &[u8], offset: u64, meta: &MetaData, multi_part: bool) -> 
             bytes.len()
         )
     };
-    let mut pos = usize::try_from(offset).map_err(|_| outside())?;
+    // Within the file (or just past it), so that the field offsets below cannot overflow.
+    let mut pos = usize::try_from(offset)
+        .ok()
+        .filter(|&pos| pos <= bytes.len())
+        .ok_or_else(outside)?;
     let part = if multi_part {
         let part = read_i32(bytes, pos).ok_or_else(outside)?;
         pos += 4;
@@ -267,10 +271,15 @@ mod tests {
         let n = meta.headers[0].chunk_count;
         let table = offset_table(&bytes, n);
 
-        let mut far = bytes.clone();
-        far[table..table + 8].copy_from_slice(&(bytes.len() as u64 + 3).to_le_bytes());
-        let err = check_chunks_fit(&far, &meta).expect_err("outside");
-        assert!(err.contains("lies outside"), "{err}");
+        for offset in [bytes.len() as u64 - 3, bytes.len() as u64 + 3, u64::MAX - 1] {
+            let mut far = bytes.clone();
+            far[table..table + 8].copy_from_slice(&offset.to_le_bytes());
+            let err = check_chunks_fit(&far, &meta).expect_err("outside");
+            assert!(
+                err.contains(&format!("chunk at byte offset {offset} lies outside")),
+                "{err}"
+            );
+        }
 
         let cut = &bytes[..table + 8 * n - 1];
         let err = check_chunks_fit(cut, &meta).expect_err("truncated table");
