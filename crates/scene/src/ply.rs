@@ -313,11 +313,16 @@ trait Source {
     fn num(&mut self, t: Scalar) -> Result<Num, MeshFileError>;
     /// The position of the next value.
     fn here(&mut self) -> FilePos;
-    /// Bytes left (for the absurd-count check of binary files; `None` for text).
-    fn remaining_bytes(&self) -> Option<u64>;
+    /// Whether values have fixed sizes (binary), so that counts can be checked against the
+    /// bytes left exactly.
+    const BINARY: bool;
     /// Bytes of the file not read yet, binary or text: every value takes at least one, which
     /// bounds what may be reserved up front.
     fn bytes_left(&self) -> u64;
+    /// Bytes left for the absurd-count check of binary files; `None` for text.
+    fn remaining_bytes(&self) -> Option<u64> {
+        Self::BINARY.then(|| self.bytes_left())
+    }
     /// Fails if anything but whitespace follows the last element.
     fn finish(&mut self) -> Result<(), MeshFileError>;
 }
@@ -345,6 +350,8 @@ impl Binary<'_> {
 }
 
 impl Source for Binary<'_> {
+    const BINARY: bool = true;
+
     fn num(&mut self, t: Scalar) -> Result<Num, MeshFileError> {
         Ok(match t {
             Scalar::I8 => Num::Int(i8::from_le_bytes(self.take()?) as i128),
@@ -365,10 +372,6 @@ impl Source for Binary<'_> {
 
     fn here(&mut self) -> FilePos {
         FilePos::Byte(self.pos as u64)
-    }
-
-    fn remaining_bytes(&self) -> Option<u64> {
-        Some(self.bytes_left())
     }
 
     fn bytes_left(&self) -> u64 {
@@ -428,6 +431,8 @@ impl Ascii<'_> {
 }
 
 impl Source for Ascii<'_> {
+    const BINARY: bool = false;
+
     fn num(&mut self, t: Scalar) -> Result<Num, MeshFileError> {
         let Some((tok, at)) = self.token() else {
             return Err(MeshFileError::new(self.here(), "unexpected end of file"));
@@ -467,10 +472,6 @@ impl Source for Ascii<'_> {
             line: self.line,
             col: u32::try_from(col).unwrap_or(u32::MAX),
         }
-    }
-
-    fn remaining_bytes(&self) -> Option<u64> {
-        None
     }
 
     fn bytes_left(&self) -> u64 {
