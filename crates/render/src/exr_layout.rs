@@ -15,7 +15,62 @@
 //! `exr` could have read. Deep-data parts are not checked: `exr` reads their data a
 //! 393 KB piece at a time, and this renderer does not read them.
 
+use exr::compression::Compression;
+use exr::meta::header::Header;
 use exr::meta::{BlockDescription, MetaData};
+
+/// Most pixels a layer described by `header` can hold in a file of `n_bytes`: its compression
+/// method expands a byte to at most [`max_expansion`] bytes, and each pixel takes the bytes of
+/// all its channels (a deep layer at least its 4-byte sample count). `exr` allocates the whole
+/// layer before it reads the first chunk, so a header claiming more is refused by the caller.
+/// Errs for the compression methods `exr` cannot decode.
+pub fn max_layer_pixels(header: &Header, n_bytes: usize) -> Result<u64, String> {
+    let expansion = max_expansion(header.compression).ok_or_else(|| {
+        format!(
+            "EXR {} is not supported (supported: none, RLE, ZIP, ZIPS, PIZ, PXR24, B44, B44A, DWAA, DWAB)",
+            header.compression
+        )
+    })?;
+    let bytes_per_pixel: u64 = if header.deep {
+        4
+    } else {
+        header
+            .channels
+            .list
+            .iter()
+            .map(|c| c.sample_type.bytes_per_sample() as u64)
+            .sum()
+    };
+    Ok((n_bytes as u64).saturating_mul(expansion) / bytes_per_pixel.max(1))
+}
+
+/// The largest factor by which `compression` can expand stored bytes into pixel bytes, or
+/// `None` where `exr` has no decoder. From each method's coding (OpenEXR "Technical
+/// Introduction", compression section), a bound no encoder can beat:
+/// - RLE: a run of at most 128 equal bytes costs a count byte and a value byte (64);
+/// - ZIP, ZIPS: deflate codes a 258-byte match in no fewer than 2 bits (1 032);
+/// - PIZ: its Huffman coder spends at least 10 bits (symbol code, run code, 8-bit count) on a
+///   run of at most 256 equal 16-bit symbols, about 410; deflate's 1 032 is kept as the looser
+///   bound;
+/// - PXR24: deflate after 32-bit floats are cut to 24 bits (1 032 · 4/3 = 1 376);
+/// - B44, B44A: a 4 × 4 block of halves (32 bytes) takes at least 3 bytes (under 11);
+/// - DWAA, DWAB: a uniform 8 × 8 block of halves (128 bytes) leaves one DC value and one
+///   end-of-block symbol, 4 bytes before deflate (128 · 1 032 / 4 = 33 024); 32-bit channels are
+///   coded as halves or run-length coded before deflate (64 · 1 032), which gives 66 048.
+///
+/// `exr_compression_bounds_hold_for_the_most_compressible_files` checks each against files of a
+/// uniform colour written by OpenEXR and by `exr`.
+fn max_expansion(compression: Compression) -> Option<u64> {
+    Some(match compression {
+        Compression::Uncompressed => 1,
+        Compression::RLE => 64,
+        Compression::ZIP1 | Compression::ZIP16 | Compression::PIZ => 1_032,
+        Compression::PXR24 => 1_376,
+        Compression::B44 | Compression::B44A => 11,
+        Compression::DWAA(_) | Compression::DWAB(_) => 66_048,
+        Compression::HTJ2K32 | Compression::HTJ2K256 => return None,
+    })
+}
 
 /// Checks that the offset tables fit in `bytes` and that every chunk they point at lies inside
 /// it with all the data it declares. `meta` is what `exr` read from the same bytes.
@@ -288,6 +343,128 @@ mod tests {
                 "offset tables of {n} chunks at byte offset {table}"
             )),
             "{err}"
+        );
+    }
+
+    /// The uncompressed pixel bytes of the first layer of `bytes` over the file's length.
+    fn expansion(bytes: &[u8]) -> (f64, Compression) {
+        let header = &meta(bytes).headers[0];
+        let per_pixel: usize = header
+            .channels
+            .list
+            .iter()
+            .map(|c| c.sample_type.bytes_per_sample())
+            .sum();
+        let raw = header.layer_size.area() * per_pixel;
+        (raw as f64 / bytes.len() as f64, header.compression)
+    }
+
+    fn uniform_grey(size: Vec2<usize>, compression: Compression, half: bool) -> Vec<u8> {
+        let samples = |_: &str| {
+            if half {
+                FlatSamples::F16(vec![f16::from_f32(0.5); size.area()])
+            } else {
+                FlatSamples::F32(vec![0.5; size.area()])
+            }
+        };
+        let channels = AnyChannels::sort(SmallVec::from_vec(
+            ["R", "G", "B"]
+                .map(|name| AnyChannel::new(name, samples(name)))
+                .to_vec(),
+        ));
+        let encoding = Encoding {
+            compression,
+            blocks: Blocks::ScanLines,
+            line_order: LineOrder::Increasing,
+        };
+        encode(vec![Layer::new(
+            size,
+            LayerAttributes::default(),
+            encoding,
+            channels,
+        )])
+    }
+
+    fn fixture(name: &str) -> Vec<u8> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/exr_uniform");
+        std::fs::read(dir.join(name)).expect("fixture")
+    }
+
+    /// Each method's expansion bound holds for the most compressible content there is, a uniform
+    /// colour, written by the reference OpenEXR 3.5.3 (`tests/data/exr_uniform`, DWAA and DWAB
+    /// included, which `exr` cannot write) and by `exr` for every method it writes, in half and
+    /// float; and every such file decodes, so the layer bound refuses none of them.
+    #[test]
+    fn exr_compression_bounds_hold_for_the_most_compressible_files() {
+        let check = |name: &str, bytes: &[u8]| {
+            let (expansion, compression) = expansion(bytes);
+            let bound = max_expansion(compression).expect("a method exr decodes");
+            assert!(
+                expansion <= bound as f64,
+                "{name}: {compression} expanded {expansion:.0}:1, past its bound {bound}"
+            );
+            let image =
+                crate::image_io::decode_exr(bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let grey = |v: f32| (v - 0.5).abs() < 1e-3;
+            assert!(
+                image
+                    .pixels
+                    .iter()
+                    .all(|p| grey(p.x) && grey(p.y) && grey(p.z)),
+                "{name}"
+            );
+        };
+        for name in [
+            "zip-half-4096x256.exr",
+            "piz-half-4096x256.exr",
+            "pxr24-float-4096x256.exr",
+            "dwaa-half-16384x64.exr",
+            "dwaa-float-16384x64.exr",
+            "dwab-half-4096x256.exr",
+            "dwab-float-4096x256.exr",
+        ] {
+            check(name, &fixture(name));
+        }
+        for compression in [
+            Compression::Uncompressed,
+            Compression::RLE,
+            Compression::ZIP1,
+            Compression::ZIP16,
+            Compression::PIZ,
+            Compression::PXR24,
+            Compression::B44,
+            Compression::B44A,
+        ] {
+            for half in [true, false] {
+                let bytes = uniform_grey(Vec2(2048, 64), compression, half);
+                check(&format!("exr {compression}, half {half}"), &bytes);
+            }
+        }
+        let e = crate::image_io::decode_exr(&fixture("htj2k256-half-256x256.exr")).unwrap_err();
+        assert!(e.contains("not supported"), "{e}");
+    }
+
+    /// A header claiming more pixels than its compression can expand the file into is refused
+    /// before anything is allocated: OpenEXR's uniform 4096 × 256 ZIP file (7 366 bytes, 1.05 M
+    /// pixels of 6 bytes; at most 1.27 M fit) with its data window raised to 4096 × 512. The
+    /// one-size bound of 8 256 pixels a byte this replaced let it allocate the 2.1 M pixels.
+    #[test]
+    fn a_layer_larger_than_its_compression_allows_is_refused() {
+        let mut bytes = fixture("zip-half-4096x256.exr");
+        let tag = b"dataWindow\0box2i\0";
+        let at = bytes
+            .windows(tag.len())
+            .position(|w| w == tag)
+            .expect("dataWindow attribute")
+            + tag.len()
+            + 4; // attribute size
+        let y_max_at = at + 12; // x_min, y_min, x_max, y_max
+        assert_eq!(read_i32(&bytes, y_max_at), Some(255));
+        bytes[y_max_at..y_max_at + 4].copy_from_slice(&511i32.to_le_bytes());
+        let e = crate::image_io::decode_exr(&bytes).unwrap_err();
+        assert!(
+            e.contains("4096×512") && e.contains("cannot be held"),
+            "{e}"
         );
     }
 }

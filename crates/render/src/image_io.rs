@@ -221,11 +221,11 @@ fn write_png(path: &Path, image: &Image, metadata: &[(&str, String)]) -> Result<
 /// claim absurd sizes.
 pub const MAX_READ_PIXELS: u64 = 1 << 28;
 
-/// Most pixels `n_bytes` of a compressed file can honestly hold: deflate expands at most about
-/// 1032:1 and a pixel takes at least one bit (1-bit PNG) or two bytes (one half-float EXR
-/// channel), so 8 256 pixels a byte bounds PNG and EXR, with 2¹⁶ pixels of slack for tiny files.
-/// A header claiming more is refused before anything is allocated.
-fn pixel_budget(n_bytes: usize) -> u64 {
+/// Most pixels `n_bytes` of a PNG can honestly hold: deflate expands at most about 1032:1 and a
+/// pixel takes at least one bit (1-bit PNG), so 8 256 pixels a byte, with 2¹⁶ pixels of slack
+/// for tiny files. A header claiming more is refused before anything is allocated. (EXR layers
+/// are bounded by their own compression and channels: [`crate::exr_layout::max_layer_pixels`].)
+fn png_pixel_budget(n_bytes: usize) -> u64 {
     budget(n_bytes, 8256)
 }
 
@@ -239,10 +239,13 @@ fn jpeg_pixel_budget(n_bytes: usize) -> u64 {
 }
 
 fn budget(n_bytes: usize, pixels_per_byte: u64) -> u64 {
-    (n_bytes as u64)
-        .saturating_mul(pixels_per_byte)
-        .saturating_add(1 << 16)
-        .min(MAX_READ_PIXELS)
+    with_slack((n_bytes as u64).saturating_mul(pixels_per_byte))
+}
+
+/// A pixel bound with 2¹⁶ pixels of slack for tiny files (headers and tables cost bytes the
+/// bounds do not count), capped at [`MAX_READ_PIXELS`].
+fn with_slack(max_pixels: u64) -> u64 {
+    max_pixels.saturating_add(1 << 16).min(MAX_READ_PIXELS)
 }
 
 /// Reads the first RGB(A) layer of an OpenEXR file as linear RGB (alpha dropped).
@@ -271,7 +274,7 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     for header in &meta.headers {
         let size = header.layer_size;
         let pixels = size.width() as u64 * size.height() as u64;
-        if pixels > pixel_budget(bytes.len()) {
+        if pixels > with_slack(crate::exr_layout::max_layer_pixels(header, bytes.len())?) {
             return Err(format!(
                 "EXR layer of {}×{} pixels cannot be held by a file of {} bytes (or exceeds the {MAX_READ_PIXELS} accepted)",
                 size.width(),
@@ -311,7 +314,7 @@ pub fn decode_ldr(bytes: &[u8]) -> Result<Image, String> {
     reader.limits(limits.clone());
     let budget = match reader.format() {
         Some(image::ImageFormat::Jpeg) => jpeg_pixel_budget(bytes.len()),
-        _ => pixel_budget(bytes.len()),
+        _ => png_pixel_budget(bytes.len()),
     };
     let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
     if w as u64 * h as u64 > budget {
