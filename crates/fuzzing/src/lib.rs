@@ -65,16 +65,24 @@ pub fn serialized(data: &[u8]) {
     }
 }
 
-/// A texture file: the first byte picks the reader (even: EXR, odd: PNG/JPEG by content).
+/// A texture file: the first byte picks the format (even: EXR, odd: PNG/JPEG/HDR by content)
+/// and, by its second bit, the reader: the RGB images `compare` and environment maps read, or
+/// the bitmap textures of scenes (grey, 16-bit and float kept, sRGB decoded or raw).
 pub fn texture(data: &[u8]) {
     let Some((&pick, bytes)) = data.split_first() else {
         return;
     };
-    let _ = if pick % 2 == 0 {
-        render::image_io::decode_exr(bytes)
+    let exr = pick % 2 == 0;
+    if pick & 2 == 0 {
+        let _ = if exr {
+            render::image_io::decode_exr(bytes)
+        } else {
+            render::image_io::decode_png_jpeg_hdr(bytes)
+        };
     } else {
-        render::image_io::decode_ldr(bytes)
-    };
+        let raw = pick & 4 != 0;
+        let _ = render::texture::BitmapImage::decode(bytes, exr, raw);
+    }
 }
 
 /// Live heap bytes the fuzz targets allow (inputs are at most a few kilobytes; the largest

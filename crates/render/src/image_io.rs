@@ -221,11 +221,13 @@ fn write_png(path: &Path, image: &Image, metadata: &[(&str, String)]) -> Result<
 /// claim absurd sizes.
 pub const MAX_READ_PIXELS: u64 = 1 << 28;
 
-/// Most pixels `n_bytes` of a PNG can honestly hold: deflate expands at most about 1032:1 and a
-/// pixel takes at least one bit (1-bit PNG), so 8 256 pixels a byte, with 2¹⁶ pixels of slack
-/// for tiny files. A header claiming more is refused before anything is allocated. (EXR layers
-/// are bounded by their own compression and channels: [`crate::exr_layout::max_layer_pixels`].)
-fn png_pixel_budget(n_bytes: usize) -> u64 {
+/// Most pixels `n_bytes` of a PNG or Radiance HDR file can honestly hold: deflate expands at
+/// most about 1032:1 and a PNG pixel takes at least one bit (1-bit PNG), so 8 256 pixels a byte;
+/// HDR's densest coding, chained run markers, fills a scan line of at most 2¹⁶ pixels from 16
+/// bytes (4 096 a byte). With 2¹⁶ pixels of slack for tiny files. A header claiming more is
+/// refused before anything is allocated. (EXR layers are bounded by their own compression and
+/// channels: [`crate::exr_layout::max_layer_pixels`].)
+fn png_or_hdr_pixel_budget(n_bytes: usize) -> u64 {
     budget(n_bytes, 8256)
 }
 
@@ -254,12 +256,13 @@ pub fn read_exr(path: &Path) -> Result<Image, ImageError> {
     decode_exr(&bytes).map_err(|e| io_err(path, e))
 }
 
-/// Reads an image by extension: EXR as linear, PNG/JPEG decoded from sRGB to linear.
+/// Reads an image: EXR (by extension) and Radiance HDR as linear, PNG/JPEG decoded from sRGB
+/// to linear.
 pub fn read_image(path: &Path) -> Result<Image, ImageError> {
     let bytes = crate::files::read_regular_file(path).map_err(|e| io_err(path, e))?;
     let decoded = match ImageFormat::from_path(path) {
         Some(ImageFormat::Exr) => decode_exr(&bytes),
-        _ => decode_ldr(&bytes),
+        _ => decode_png_jpeg_hdr(&bytes),
     };
     decoded.map_err(|e| io_err(path, e))
 }
@@ -302,32 +305,53 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     Ok(img.layer_data.channel_data.pixels)
 }
 
-/// Decodes PNG or JPEG bytes from sRGB to linear RGB, within the image crate's allocation limit
-/// (512 MB), at most 65 536 pixels a side and no more pixels than the bytes can hold.
-pub fn decode_ldr(bytes: &[u8]) -> Result<Image, String> {
-    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| e.to_string())?;
+/// Decodes PNG, JPEG or Radiance HDR bytes (the format read from the bytes) as the `image`
+/// crate stores them, within its allocation limit (512 MB), at most 65 536 pixels a side and no
+/// more pixels than the bytes can hold, so that a header claiming more is refused before
+/// anything is allocated. Every non-EXR image a scene or a command reads goes through here.
+pub fn decode_dynamic(bytes: &[u8]) -> Result<image::DynamicImage, String> {
+    let reader = || {
+        image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| e.to_string())
+    };
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(1 << 16);
     limits.max_image_height = Some(1 << 16);
-    reader.limits(limits.clone());
-    let budget = match reader.format() {
+    let mut header = reader()?;
+    header.limits(limits.clone());
+    let budget = match header.format() {
         Some(image::ImageFormat::Jpeg) => jpeg_pixel_budget(bytes.len()),
-        _ => png_pixel_budget(bytes.len()),
+        _ => png_or_hdr_pixel_budget(bytes.len()),
     };
-    let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
+    let (w, h) = header.into_dimensions().map_err(|e| e.to_string())?;
     if w as u64 * h as u64 > budget {
         return Err(format!(
             "image of {w}×{h} pixels cannot be held by a file of {} bytes (or exceeds the {MAX_READ_PIXELS} accepted)",
             bytes.len()
         ));
     }
-    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| e.to_string())?;
-    reader.limits(limits);
-    let img = reader.decode().map_err(|e| e.to_string())?.to_rgb8();
+    let mut pixels = reader()?;
+    pixels.limits(limits);
+    pixels.decode().map_err(|e| e.to_string())
+}
+
+/// Decodes PNG, JPEG or Radiance HDR bytes ([`decode_dynamic`]) to linear RGB: HDR values as
+/// stored, the rest decoded from 8-bit sRGB (alpha dropped).
+pub fn decode_png_jpeg_hdr(bytes: &[u8]) -> Result<Image, String> {
+    let img = decode_dynamic(bytes)?;
+    if matches!(
+        img.color(),
+        image::ColorType::Rgb32F | image::ColorType::Rgba32F
+    ) {
+        let img = img.to_rgb32f();
+        let mut out = Image::new(img.width(), img.height());
+        for (dst, px) in out.pixels.iter_mut().zip(img.pixels()) {
+            *dst = Rgb::new(px[0], px[1], px[2]);
+        }
+        return Ok(out);
+    }
+    let img = img.to_rgb8();
     // 8-bit sRGB has 256 values: decode each once.
     let linear: Vec<f32> = (0..=255u8)
         .map(|v| srgb_to_linear(v as f32 / 255.0))
@@ -398,7 +422,7 @@ mod tests {
         let e = decode_exr(&exr[1..]).unwrap_err();
         assert!(e.contains("cannot be held"), "{e}");
         let jpeg = std::fs::read(corpus.join("regression-jpeg-14856x255-in-717-bytes")).unwrap();
-        let e = decode_ldr(&jpeg[1..]).unwrap_err();
+        let e = decode_png_jpeg_hdr(&jpeg[1..]).unwrap_err();
         assert!(
             e.contains("14856×255") && e.contains("cannot be held"),
             "{e}"
@@ -416,7 +440,7 @@ mod tests {
             "not a dense JPEG: {} bytes",
             bytes.len()
         );
-        let img = decode_ldr(&bytes).unwrap();
+        let img = decode_png_jpeg_hdr(&bytes).unwrap();
         assert_eq!((img.width, img.height), (2048, 2048));
     }
 }

@@ -202,6 +202,43 @@ fn png_is_decoded_from_srgb_unless_raw() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Scene bitmaps go through the readers' guards: a header claiming more pixels than the bytes
+/// hold is refused before decoding (the 717-byte JPEG claiming 14 856 × 255 that fuzzing found
+/// against the `compare` reader), a directory named like an image is refused as not a regular
+/// file (a FIFO would otherwise block the loader), and Radiance HDR keeps values above 1 both as
+/// a bitmap and as an RGB image (2.5 is exact in RGBE).
+#[test]
+fn bitmaps_are_read_within_the_size_guards_and_hdr_stays_linear() {
+    let corpus = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/texture");
+    // The fuzz target's first byte picks the reader; the file follows it.
+    let jpeg = std::fs::read(corpus.join("regression-jpeg-14856x255-in-717-bytes")).unwrap();
+    let e = BitmapImage::decode(&jpeg[1..], false, false).unwrap_err();
+    assert!(
+        e.contains("14856×255") && e.contains("cannot be held"),
+        "{e}"
+    );
+
+    let dir = std::env::temp_dir().join(format!("manylight-tex-guard-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("dir.png")).unwrap();
+    let e = BitmapImage::load(&dir.join("dir.png"), false).unwrap_err();
+    assert!(
+        e.contains("dir.png") && e.contains("not a regular file"),
+        "{e}"
+    );
+
+    let hdr = dir.join("bright.hdr");
+    let pixels = [2.5f32, 0.5, 1.0, 2.5, 0.5, 1.0];
+    image::Rgb32FImage::from_raw(2, 1, pixels.to_vec())
+        .unwrap()
+        .save(&hdr)
+        .unwrap();
+    let bitmap = BitmapImage::load(&hdr, false).unwrap();
+    assert_eq!(bitmap.texel(1, 0), Rgb::new(2.5, 0.5, 1.0));
+    let rgb = render::image_io::read_image(&hdr).unwrap();
+    assert_eq!(rgb.pixels[1], Rgb::new(2.5, 0.5, 1.0));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn checkerboard_and_constants() {
     let c = Texture::Checkerboard(Checkerboard {

@@ -88,20 +88,30 @@ impl BitmapImage {
         })
     }
 
-    /// Reads PNG, JPEG, HDR (RGBE) or OpenEXR. 8- and 16-bit data are decoded from sRGB unless
-    /// `raw`; alpha is dropped; grey images keep one channel. The error is a one-line message.
+    /// Reads PNG, JPEG, HDR (RGBE) or OpenEXR (by extension) from a regular file; see
+    /// [`Self::decode`]. The error is a one-line message naming the file.
     pub fn load(path: &Path, raw: bool) -> Result<Self, String> {
         let is_exr = path
             .extension()
             .and_then(|e| e.to_str())
             .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-        if is_exr {
-            let img = crate::image_io::read_exr(path).map_err(|e| e.to_string())?;
+        let bytes = crate::files::read_regular_file(path)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        Self::decode(&bytes, is_exr, raw).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Decodes OpenEXR bytes (`exr`) or PNG, JPEG or HDR bytes, within the readers' size
+    /// guards ([`crate::image_io::decode_exr`], [`crate::image_io::decode_dynamic`]). 8- and
+    /// 16-bit data are decoded from sRGB unless `raw`; alpha is dropped; grey images keep one
+    /// channel.
+    pub fn decode(bytes: &[u8], exr: bool, raw: bool) -> Result<Self, String> {
+        if exr {
+            let img = crate::image_io::decode_exr(bytes)?;
             let data = img.pixels.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
             return Self::from_linear(img.width, img.height, 3, data)
-                .ok_or_else(|| format!("{}: empty image or non-finite pixels", path.display()));
+                .ok_or_else(|| "empty image or non-finite pixels".to_string());
         }
-        let img = image::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let img = crate::image_io::decode_dynamic(bytes)?;
         let (w, h) = (img.width(), img.height());
         let grey = !img.color().has_color();
         let float = matches!(
@@ -142,7 +152,7 @@ impl BitmapImage {
             }
         };
         Self::from_linear(w, h, channels, data)
-            .ok_or_else(|| format!("{}: empty image or non-finite pixels", path.display()))
+            .ok_or_else(|| "empty image or non-finite pixels".to_string())
     }
 
     /// Width in pixels.

@@ -194,35 +194,13 @@ fn envmap(b: &Builder, o: &Object) -> Result<Emitter> {
     let name_loc = prop_loc(o, "filename").clone();
     let scene_loc = b.object(0)?.loc.clone();
     let path = resolve(name, &name_loc, &scene_loc);
-    let (w, h, pixels) = read_envmap_image(&path)
+    // EXR and Radiance HDR as stored, 8-bit formats decoded from sRGB.
+    let image = render::image_io::read_image(&path)
         .map_err(|e| LoadError::new(&name_loc, format!("cannot read environment map: {e}")))?;
+    let (w, h) = (image.width as usize, image.height as usize);
     let scale = p.float("scale", 1.0)?;
     let m = to_world(o)?;
-    let e = EnvmapEmitter::new(w, h, pixels, scale as f32, m)
+    let e = EnvmapEmitter::new(w, h, image.pixels, scale as f32, m)
         .map_err(|e| LoadError::new(&name_loc, e))?;
     Ok(Emitter::Envmap(e))
-}
-
-/// Reads a lat-long image as linear RGB: EXR and Radiance HDR as stored, 8-bit formats decoded
-/// from sRGB.
-fn read_envmap_image(path: &Path) -> std::result::Result<(usize, usize, Vec<Rgb>), String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        .unwrap_or_default();
-    match ext.as_str() {
-        "hdr" | "pic" => {
-            let img = image::open(path)
-                .map_err(|e| format!("{}: {e}", path.display()))?
-                .to_rgb32f();
-            let (w, h) = (img.width() as usize, img.height() as usize);
-            let px = img.pixels().map(|p| Rgb::new(p[0], p[1], p[2])).collect();
-            Ok((w, h, px))
-        }
-        _ => {
-            let img = render::image_io::read_image(path).map_err(|e| e.to_string())?;
-            Ok((img.width as usize, img.height as usize, img.pixels))
-        }
-    }
 }
