@@ -1,5 +1,7 @@
 //! The byte layout of an OpenEXR file, checked against the file's length before the `exr` crate
-//! decodes it: every chunk the offset tables point at must hold the bytes it claims.
+//! decodes it: every chunk the offset tables point at must hold the bytes it claims, and no
+//! layer may have more pixels than its compression method can expand the file into
+//! ([`max_layer_pixels`]).
 //!
 //! Layout (OpenEXR file layout document, "Structure"): 4 bytes magic, 4 bytes version and flags;
 //! one header (or, for a multi-part file, headers ended by a null byte), each a list of
@@ -20,7 +22,7 @@ use exr::meta::header::Header;
 use exr::meta::{BlockDescription, MetaData};
 
 /// Most pixels a layer described by `header` can hold in a file of `n_bytes`: its compression
-/// method expands a byte to at most [`max_expansion`] bytes, and each pixel takes the bytes of
+/// method expands a byte to at most `max_expansion` bytes, and each pixel takes the bytes of
 /// all its channels (a deep layer at least its 4-byte sample count). `exr` allocates the whole
 /// layer before it reads the first chunk, so a header claiming more is refused by the caller.
 /// Errs for the compression methods `exr` cannot decode.
