@@ -288,20 +288,23 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     }
     crate::exr_layout::check_chunks_fit(bytes, &meta)?;
     use exr::prelude::{ReadChannels as _, ReadLayers as _};
-    let img = exr::prelude::read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .rgba_channels(
-            |res, _| Image::new(res.width() as u32, res.height() as u32),
-            |img: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-                let w = img.width as usize;
-                img.pixels[pos.y() * w + pos.x()] = Rgb::new(r, g, b);
-            },
-        )
-        .first_valid_layer()
-        .all_attributes()
-        .from_buffered(std::io::Cursor::new(bytes))
-        .map_err(|e| e.to_string())?;
+    let read = || {
+        exr::prelude::read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .rgba_channels(
+                |res, _| Image::new(res.width() as u32, res.height() as u32),
+                |img: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+                    let w = img.width as usize;
+                    img.pixels[pos.y() * w + pos.x()] = Rgb::new(r, g, b);
+                },
+            )
+            .first_valid_layer()
+            .all_attributes()
+            .from_buffered(std::io::Cursor::new(bytes))
+            .map_err(|e| e.to_string())
+    };
+    let img = crate::decoder_guard::guarded("EXR decoder (exr)", read)?;
     Ok(img.layer_data.channel_data.pixels)
 }
 
@@ -333,7 +336,12 @@ pub fn decode_dynamic(bytes: &[u8]) -> Result<image::DynamicImage, String> {
     }
     let mut pixels = reader()?;
     pixels.limits(limits);
-    pixels.decode().map_err(|e| e.to_string())
+    let decoder = match pixels.format() {
+        Some(image::ImageFormat::Jpeg) => "JPEG decoder (zune-jpeg)",
+        Some(image::ImageFormat::Png) => "PNG decoder (png)",
+        _ => "Radiance HDR decoder (image)",
+    };
+    crate::decoder_guard::guarded(decoder, || pixels.decode().map_err(|e| e.to_string()))
 }
 
 /// Decodes PNG, JPEG or Radiance HDR bytes ([`decode_dynamic`]) to linear RGB: HDR values as
@@ -442,5 +450,26 @@ mod tests {
         );
         let img = decode_png_jpeg_hdr(&bytes).unwrap();
         assert_eq!((img.width, img.height), (2048, 2048));
+    }
+
+    /// A decoder's panic is an error naming the decoder: the 805-byte progressive JPEG on which
+    /// zune-jpeg 0.5.15 fails an assertion in its AVX2 upsampler (found by fuzzing). Without the
+    /// guard this test panics (on CPUs with AVX2; others take zune-jpeg's scalar path).
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn a_panicking_decoder_is_an_error() {
+        let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/texture");
+        let jpeg = std::fs::read(
+            corpus.join("regression-jpeg-zune-avx2-upsampler-assertion-in-805-bytes"),
+        )
+        .unwrap();
+        match decode_png_jpeg_hdr(&jpeg[1..]) {
+            Err(e) => assert!(
+                e.starts_with("internal error in the JPEG decoder (zune-jpeg)")
+                    || !std::arch::is_x86_feature_detected!("avx2"),
+                "{e}"
+            ),
+            Ok(_) => assert!(!std::arch::is_x86_feature_detected!("avx2")),
+        }
     }
 }
