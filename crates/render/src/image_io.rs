@@ -288,6 +288,8 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     }
     crate::exr_layout::check_chunks_fit(bytes, &meta)?;
     use exr::prelude::{ReadChannels as _, ReadLayers as _};
+    // Sequential on purpose: exr's parallel reader decompresses blocks on a rayon pool it
+    // spawns, and a panic there is outside this thread's guard (rayon aborts the process).
     let read = || {
         exr::prelude::read()
             .no_deep_data()
@@ -301,6 +303,7 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
             )
             .first_valid_layer()
             .all_attributes()
+            .non_parallel()
             .from_buffered(std::io::Cursor::new(bytes))
             .map_err(|e| e.to_string())
     };
