@@ -85,6 +85,32 @@ pub fn texture(data: &[u8]) {
     }
 }
 
+/// Most pixels a header may claim for `texture_ldr` to decode the image. Under coverage
+/// instrumentation a JPEG costs about 200 ns a pixel; mutants of the 8 × 11 784 progressive
+/// JPEGs in the corpus took 20 ms each and held the target to 650 executions a second. The
+/// decoders' branches (scan kinds, sampling factors, restart intervals, PNG filters and chunk
+/// kinds) are reached by small images as well; the size guards stay fuzzed by `texture`.
+pub const LDR_TARGET_MAX_PIXELS: u64 = 1 << 14;
+
+/// [`texture`] for PNG, JPEG and HDR inputs (first byte odd) whose header does not claim more
+/// than [`LDR_TARGET_MAX_PIXELS`]; inputs with an unreadable header are decoded too, so that
+/// their errors stay covered.
+pub fn texture_ldr(data: &[u8]) {
+    let Some((&pick, bytes)) = data.split_first() else {
+        return;
+    };
+    if pick % 2 == 0 {
+        return;
+    }
+    let claimed = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .ok()
+        .and_then(|reader| reader.into_dimensions().ok());
+    if claimed.is_none_or(|(w, h)| w as u64 * h as u64 <= LDR_TARGET_MAX_PIXELS) {
+        texture(data);
+    }
+}
+
 /// Live heap bytes the fuzz targets allow (inputs are at most a few kilobytes; the largest
 /// image any of them may describe under the readers' size guards decodes to well under this).
 pub const FUZZ_HEAP_LIMIT: usize = 512 << 20;
