@@ -1,21 +1,24 @@
 //! The byte layout of an OpenEXR file, checked against the file's length before the `exr` crate
-//! decodes it: every chunk the offset tables point at must hold the bytes it claims, and no
-//! layer may have more pixels than its compression method can expand the file into
-//! ([`max_layer_pixels`]).
+//! decodes it: every chunk the offset tables point at, and every chunk at the positions `exr`
+//! actually reads ([`check_read_order`]), must hold the bytes it claims, and no layer may have
+//! more pixels than its compression method can expand the file into ([`max_layer_pixels`]).
 //!
 //! Layout (OpenEXR file layout document, "Structure"): 4 bytes magic, 4 bytes version and flags;
 //! one header (or, for a multi-part file, headers ended by a null byte), each a list of
 //! attributes `name\0 type\0 size:i32 value[size]` ended by a null byte; then one offset table
 //! per header (`chunk_count` u64 byte offsets); then the chunks. A chunk is `[part:i32]`
 //! (multi-part files only), then `y:i32` for scan lines or four i32 tile coordinates for tiles,
-//! then `data_size:i32` and the data.
+//! then `data_size:i32` and the data. Where the headers end is taken from `exr`'s own parse
+//! ([`read_headers`]), which differs from the document's on some malformed headers.
 //!
 //! Why: `exr` allocates a chunk's declared `data_size` before reading it, bounded only by the
 //! largest block the header's layer could need (a block of 16 scan lines of a very wide layer),
 //! so a 3 822-byte file whose chunk claimed 1 869 442 915 bytes made it allocate 1.9 GB (found
-//! by fuzzing). No chunk of a valid file extends past its end, so the check refuses nothing
-//! `exr` could have read. Deep-data parts are not checked: `exr` reads their data a
-//! 393 KB piece at a time, and this renderer does not read them.
+//! by fuzzing); `exr` also sizes a scan-line block by its full line count even when the layer
+//! has fewer lines (4 GB for a 2-line DWAB layer 1 310 728 pixels wide). No chunk of a valid
+//! file extends past its end, so the check refuses nothing `exr` could have read. Deep-data
+//! parts are not checked: `exr` reads their data a 393 KB piece at a time, and this renderer
+//! does not read them.
 
 use exr::compression::Compression;
 use exr::meta::header::Header;
@@ -74,11 +77,35 @@ fn max_expansion(compression: Compression) -> Option<u64> {
     })
 }
 
-/// Checks that the offset tables fit in `bytes` and that every chunk they point at lies inside
-/// it with all the data it declares. `meta` is what `exr` read from the same bytes.
-pub fn check_chunks_fit(bytes: &[u8], meta: &MetaData) -> Result<(), String> {
+/// The headers of an OpenEXR file parsed exactly as `exr`'s image reader parses them, and the
+/// byte offset where that parse ends, which is where `exr` reads the offset tables from.
+///
+/// Both matter. `exr::image::read::ReadImage::from_buffered` parses headers with its `pedantic`
+/// flag inverted (`MetaData::read_validated_from_buffered_peekable` passes `!pedantic`), so the
+/// non-pedantic image read parses them pedantically, and this does the same. And `exr` reads
+/// every attribute name and type name as at least one byte, even an empty one (a leading null
+/// byte is taken as text), so a parse of the format as documented can end elsewhere and find
+/// another offset table: a 710-byte file whose empty type name made the two disagree by 280
+/// bytes had `exr` read a chunk claiming 1 751 318 528 bytes and allocate them (found by
+/// fuzzing, `regression-exr-header-end-read-as-exr-reads-it-in-710-bytes`).
+pub fn read_headers(bytes: &[u8]) -> Result<(MetaData, usize), String> {
+    let mut cursor = std::io::Cursor::new(bytes);
+    let meta = MetaData::read_from_buffered(&mut cursor, true).map_err(|e| e.to_string())?;
+    // Validated as the reader then validates them (non-pedantically), before anything here
+    // lists their blocks.
+    MetaData::validate(&meta.headers, false).map_err(|e| e.to_string())?;
+    // Nothing is left peeked: a header ends with the null byte `exr` consumes to end it (and a
+    // multi-part list with one more).
+    let tables_at = usize::try_from(cursor.position()).expect("within the bytes");
+    Ok((meta, tables_at))
+}
+
+/// Checks that the offset tables, which start at `tables_at` ([`read_headers`]), fit in
+/// `bytes`, that every chunk they point at lies inside the file with all the data it declares,
+/// and that so does every chunk at the positions `exr` will actually read ([`check_read_order`]).
+/// `meta` is what [`read_headers`] read from the same bytes.
+pub fn check_chunks_fit(bytes: &[u8], meta: &MetaData, tables_at: usize) -> Result<(), String> {
     let multi_part = meta.requirements.is_multilayer();
-    let tables_at = headers_end(bytes, meta.headers.len(), multi_part)?;
     let n_chunks: usize = meta.headers.iter().map(|h| h.chunk_count).sum();
     let tables_end = n_chunks
         .checked_mul(8)
@@ -90,69 +117,106 @@ pub fn check_chunks_fit(bytes: &[u8], meta: &MetaData) -> Result<(), String> {
                 bytes.len()
             )
         })?;
-    for entry in bytes[tables_at..tables_end].chunks_exact(8) {
-        let offset = u64::from_le_bytes(entry.try_into().expect("8-byte entry"));
-        check_chunk(bytes, offset, meta, multi_part)?;
+    let offsets: Vec<u64> = bytes[tables_at..tables_end]
+        .chunks_exact(8)
+        .map(|entry| u64::from_le_bytes(entry.try_into().expect("8-byte entry")))
+        .collect();
+    for &offset in &offsets {
+        let outside = || {
+            format!(
+                "EXR chunk at byte offset {offset} lies outside the {}-byte file",
+                bytes.len()
+            )
+        };
+        let at = usize::try_from(offset)
+            .ok()
+            .filter(|&at| at <= bytes.len())
+            .ok_or_else(outside)?;
+        chunk_data_end(bytes, at, meta, multi_part)?;
+    }
+    check_read_order(bytes, meta, &offsets, tables_end)
+}
+
+/// Checks each chunk where `exr` 1.74 reads it: for the layer it decodes (any layer, here),
+/// `FilteredChunksReader` takes the table offsets of the full-resolution blocks, sorts them,
+/// moves to each in turn (`Tracking::seek_read_to`) and reads a chunk there. A move forward by
+/// fewer than 16 bytes is made by reading those bytes, which already count, and then counted a
+/// second time, so the position `exr` believes it is at runs ahead of the real one by the
+/// skipped bytes; at the next short move it lands that many bytes before the chunk it wants, and
+/// reads a chunk header from whatever lies there. A longer move or a move back seeks to the
+/// offset itself and puts both positions right again. `offsets` holds every header's table in
+/// turn; the chunks follow the tables, at `tables_end`.
+fn check_read_order(
+    bytes: &[u8],
+    meta: &MetaData,
+    offsets: &[u64],
+    tables_end: usize,
+) -> Result<(), String> {
+    let multi_part = meta.requirements.is_multilayer();
+    let mut first = 0;
+    for header in &meta.headers {
+        let table = &offsets[first..first + header.chunk_count];
+        first += header.chunk_count;
+        // `exr`'s own block listing, so under the guard its decoding runs under.
+        let mut wanted: Vec<u64> = crate::decoder_guard::guarded("EXR decoder (exr)", || {
+            Ok(header
+                .blocks_increasing_y_order()
+                .zip(table)
+                .filter(|(block, _)| block.location.is_largest_resolution_level())
+                .map(|(_, &offset)| offset)
+                .collect())
+        })?;
+        wanted.sort_unstable();
+        // (real, believed) positions: `exr` has just read the offset tables.
+        let (mut real, mut believed) = (tables_end, tables_end);
+        for offset in wanted {
+            // Offsets were checked to lie within the file.
+            let target = offset as usize;
+            match target as i128 - believed as i128 {
+                0 => {}
+                skip @ 1..=15 => {
+                    let skip = skip as usize;
+                    real += skip;
+                    believed += 2 * skip;
+                }
+                _ => (real, believed) = (target, target),
+            }
+            if real > bytes.len() {
+                break; // `exr` fails to skip past the end, before reading a chunk
+            }
+            let end = chunk_data_end(bytes, real, meta, multi_part).map_err(|e| {
+                format!(
+                    "{e} (the exr crate reads the chunk the offset table puts at byte offset {target} from byte offset {real})"
+                )
+            })?;
+            let Some(end) = end else {
+                break; // `exr` stops there without allocating more than a piece
+            };
+            believed += end - real;
+            real = end;
+        }
     }
     Ok(())
 }
 
-/// The byte offset just past the headers (where the offset tables start).
-fn headers_end(bytes: &[u8], n_headers: usize, multi_part: bool) -> Result<usize, String> {
-    let past_end = |what: &str, at: usize| {
-        format!(
-            "EXR {what} at byte offset {at} runs past the end of the {}-byte file",
-            bytes.len()
-        )
-    };
-    let mut pos = 8; // magic number and version field
-    for _ in 0..n_headers {
-        loop {
-            match bytes.get(pos) {
-                None => return Err(past_end("header", pos)),
-                Some(0) => {
-                    pos += 1; // the null byte that ends a header's attributes
-                    break;
-                }
-                Some(_) => {}
-            }
-            let attribute_at = pos;
-            let name_end = null_after(bytes, pos).ok_or_else(|| past_end("attribute name", pos))?;
-            let type_end =
-                null_after(bytes, name_end + 1).ok_or_else(|| past_end("attribute type", pos))?;
-            let size = read_i32(bytes, type_end + 1)
-                .ok_or_else(|| past_end("attribute size", attribute_at))?;
-            let size = usize::try_from(size).map_err(|_| {
-                format!("EXR attribute at byte offset {attribute_at} has a negative size ({size})")
-            })?;
-            pos = (type_end + 5)
-                .checked_add(size)
-                .filter(|&end| end <= bytes.len())
-                .ok_or_else(|| past_end("attribute value", attribute_at))?;
-        }
-    }
-    if multi_part {
-        // The empty header that ends a multi-part file's list of headers.
-        if bytes.get(pos) != Some(&0) {
-            return Err(past_end("header list", pos));
-        }
-        pos += 1;
-    }
-    Ok(pos)
-}
-
-fn check_chunk(bytes: &[u8], offset: u64, meta: &MetaData, multi_part: bool) -> Result<(), String> {
+/// Where the data of the chunk `exr` reads at byte offset `at` (at most the file's length) ends,
+/// or `None` where `exr` stops at that chunk without allocating its declared size: a part
+/// number out of range (refused) or a deep-data part (read a 393 KB piece at a time, and
+/// refused by this renderer's reader when decompressed). Errs when the chunk claims more bytes
+/// of data than follow it, which `exr` would allocate before reading.
+fn chunk_data_end(
+    bytes: &[u8],
+    at: usize,
+    meta: &MetaData,
+    multi_part: bool,
+) -> Result<Option<usize>, String> {
     let outside = || {
         format!(
-            "EXR chunk at byte offset {offset} lies outside the {}-byte file",
+            "EXR chunk at byte offset {at} lies outside the {}-byte file",
             bytes.len()
         )
     };
-    // Within the file (or just past it), so that the field offsets below cannot overflow.
-    let mut pos = usize::try_from(offset)
-        .ok()
-        .filter(|&pos| pos <= bytes.len())
-        .ok_or_else(outside)?;
+    let mut pos = at;
     let part = if multi_part {
         let part = read_i32(bytes, pos).ok_or_else(outside)?;
         pos += 4;
@@ -160,12 +224,11 @@ fn check_chunk(bytes: &[u8], offset: u64, meta: &MetaData, multi_part: bool) -> 
     } else {
         0
     };
-    // A part number out of range is refused by `exr` itself, before any allocation.
     let Some(header) = usize::try_from(part).ok().and_then(|p| meta.headers.get(p)) else {
-        return Ok(());
+        return Ok(None);
     };
     if header.deep {
-        return Ok(());
+        return Ok(None);
     }
     pos += match header.blocks {
         BlockDescription::ScanLines => 4, // y
@@ -174,21 +237,12 @@ fn check_chunk(bytes: &[u8], offset: u64, meta: &MetaData, multi_part: bool) -> 
     let size = read_i32(bytes, pos).ok_or_else(outside)?;
     let data_at = pos + 4;
     let left = bytes.len() - data_at;
-    if usize::try_from(size).map_or(true, |size| size > left) {
-        return Err(format!(
-            "EXR chunk at byte offset {offset} claims {size} bytes of pixel data; the file has {left} bytes after it"
-        ));
+    match usize::try_from(size) {
+        Ok(size) if size <= left => Ok(Some(data_at + size)),
+        _ => Err(format!(
+            "EXR chunk at byte offset {at} claims {size} bytes of pixel data; the file has {left} bytes after it"
+        )),
     }
-    Ok(())
-}
-
-/// The index of the first null byte at or after `from`.
-fn null_after(bytes: &[u8], from: usize) -> Option<usize> {
-    bytes
-        .get(from..)?
-        .iter()
-        .position(|&b| b == 0)
-        .map(|i| from + i)
 }
 
 fn read_i32(bytes: &[u8], at: usize) -> Option<i32> {
@@ -229,7 +283,12 @@ mod tests {
     }
 
     fn meta(bytes: &[u8]) -> MetaData {
-        MetaData::read_from_buffered(std::io::Cursor::new(bytes), false).expect("header")
+        read_headers(bytes).expect("header").0
+    }
+
+    fn check(bytes: &[u8]) -> std::result::Result<(), String> {
+        let (meta, tables_at) = read_headers(bytes)?;
+        check_chunks_fit(bytes, &meta, tables_at)
     }
 
     #[test]
@@ -244,7 +303,7 @@ mod tests {
         for bytes in [&scan_lines, &tiles, &two_parts] {
             let meta = meta(bytes);
             assert!(meta.headers.iter().map(|h| h.chunk_count).sum::<usize>() > 1);
-            check_chunks_fit(bytes, &meta).expect("a valid file fits");
+            check(bytes).expect("a valid file fits");
             let image = crate::image_io::decode_exr(bytes).expect("decodes");
             assert_eq!((image.width, image.height), (40, 37));
             // Pixel (x, y) was written as (x, y, 0.5).
@@ -303,7 +362,7 @@ mod tests {
                 chunk_end - size_at - 4,
                 "{name}: size field"
             );
-            check_chunks_fit(&bytes, &meta(&bytes)).expect("as written");
+            check(&bytes).expect("as written");
 
             bytes[size_at..size_at + 4].copy_from_slice(&10_000_000i32.to_le_bytes());
             let err = crate::image_io::decode_exr(&bytes).expect_err("refused");
@@ -312,11 +371,11 @@ mod tests {
             // The bound is exact: up to the end of the file is accepted, a byte more is not.
             let left = (bytes.len() - size_at - 4) as i32;
             bytes[size_at..size_at + 4].copy_from_slice(&left.to_le_bytes());
-            check_chunks_fit(&bytes, &meta(&bytes)).expect("up to the end of the file");
+            check(&bytes).expect("up to the end of the file");
             bytes[size_at..size_at + 4].copy_from_slice(&(left + 1).to_le_bytes());
-            assert!(check_chunks_fit(&bytes, &meta(&bytes)).is_err(), "{name}");
+            assert!(check(&bytes).is_err(), "{name}");
             bytes[size_at..size_at + 4].copy_from_slice(&(-1i32).to_le_bytes());
-            assert!(check_chunks_fit(&bytes, &meta(&bytes)).is_err(), "{name}");
+            assert!(check(&bytes).is_err(), "{name}");
         }
     }
 
@@ -331,7 +390,7 @@ mod tests {
         for offset in [bytes.len() as u64 - 3, bytes.len() as u64 + 3, u64::MAX - 1] {
             let mut far = bytes.clone();
             far[table..table + 8].copy_from_slice(&offset.to_le_bytes());
-            let err = check_chunks_fit(&far, &meta).expect_err("outside");
+            let err = check(&far).expect_err("outside");
             assert!(
                 err.contains(&format!("chunk at byte offset {offset} lies outside")),
                 "{err}"
@@ -339,7 +398,7 @@ mod tests {
         }
 
         let cut = &bytes[..table + 8 * n - 1];
-        let err = check_chunks_fit(cut, &meta).expect_err("truncated table");
+        let err = check(cut).expect_err("truncated table");
         assert!(
             err.contains(&format!(
                 "offset tables of {n} chunks at byte offset {table}"
@@ -468,5 +527,107 @@ mod tests {
             e.contains("4096×512") && e.contains("cannot be held"),
             "{e}"
         );
+    }
+
+    /// A single-part scan-line file of `n_chunks` chunks rewritten with `pads[k]` inserted after
+    /// chunk k (the offset table adjusted); returns the bytes and the new chunk offsets.
+    fn with_gaps_after_chunks(
+        bytes: &[u8],
+        n_chunks: usize,
+        pads: &[Vec<u8>],
+    ) -> (Vec<u8>, Vec<usize>) {
+        let table = offset_table(bytes, n_chunks);
+        let read_u64 = |at: usize| u64::from_le_bytes(bytes[at..at + 8].try_into().unwrap());
+        let starts: Vec<usize> = (0..n_chunks)
+            .map(|k| read_u64(table + 8 * k) as usize)
+            .collect();
+        assert!(
+            starts.windows(2).all(|w| w[0] < w[1]),
+            "chunks in file order"
+        );
+        let mut out = bytes[..starts[0]].to_vec();
+        let mut new_starts = Vec::new();
+        for k in 0..n_chunks {
+            new_starts.push(out.len());
+            let end = starts.get(k + 1).copied().unwrap_or(bytes.len());
+            out.extend_from_slice(&bytes[starts[k]..end]);
+            out.extend_from_slice(pads.get(k).map_or(&[][..], |p| p.as_slice()));
+        }
+        for (k, &start) in new_starts.iter().enumerate() {
+            out[table + 8 * k..table + 8 * k + 8].copy_from_slice(&(start as u64).to_le_bytes());
+        }
+        (out, new_starts)
+    }
+
+    /// `exr` moves forward by fewer than 16 bytes by reading them and counts them twice, so after
+    /// one such gap between chunks the next one makes it read a chunk early. With gaps of 8 and
+    /// 15 bytes after the first two of three chunks it reads the third from 8 bytes before its
+    /// offset, the last 8 bytes of the second gap; there they claim 150 000 bytes (under the
+    /// 196 608-byte block `exr` would allocate, past the file's end), which is refused; with
+    /// zeros there `exr` misreads the file (the check passes: 0 bytes fit), which is what makes
+    /// the check needed.
+    #[test]
+    fn a_chunk_exr_reads_early_after_a_short_skip_is_checked_where_exr_reads_it() {
+        let bytes = encode(vec![layer(Vec2(1024, 40), "a", Blocks::ScanLines)]);
+        assert_eq!(meta(&bytes).headers[0].chunk_count, 3);
+        let claim = 150_000i32;
+        let mut second_gap = vec![0u8; 15];
+        second_gap[11..15].copy_from_slice(&claim.to_le_bytes());
+
+        let (zeros, _) = with_gaps_after_chunks(&bytes, 3, &[vec![0; 8], vec![0; 15]]);
+        check(&zeros).expect("a zero chunk header fits");
+        assert!(
+            crate::image_io::decode_exr(&zeros).is_err(),
+            "exr reads the third chunk early"
+        );
+
+        let (claiming, starts) = with_gaps_after_chunks(&bytes, 3, &[vec![0; 8], second_gap]);
+        assert!(claiming.len() - starts[2] < claim as usize);
+        let err = crate::image_io::decode_exr(&claiming).expect_err("refused");
+        let expected = format!(
+            "chunk at byte offset {} claims {claim} bytes of pixel data",
+            starts[2] - 8
+        );
+        assert!(err.contains(&expected), "{err}");
+        assert!(
+            err.contains(&format!("puts at byte offset {}", starts[2])),
+            "{err}"
+        );
+
+        // Gaps of 16 bytes or more are crossed by seeking, and the file decodes.
+        let (far, _) = with_gaps_after_chunks(&bytes, 3, &[vec![0; 16], vec![0; 16]]);
+        let image = crate::image_io::decode_exr(&far).expect("decodes");
+        assert_eq!(image.pixels[33 * 1024 + 700].x, 700.0);
+    }
+
+    /// `exr` reads an attribute's empty type name as one null byte of text followed by the next
+    /// null-terminated run, so its header ends later than the format document's: an attribute
+    /// `zz\0 \0abc\0 size 0` inserted at the end of a valid header is, to `exr`, of type
+    /// "\0abc" with no value; by the document its type is empty and its size field reads
+    /// "abc\0" (6 513 249 bytes, past the end). The offset table is looked for where `exr`'s
+    /// parse ends, so the file decodes.
+    #[test]
+    fn the_offset_table_is_read_where_exr_ends_the_headers() {
+        let bytes = encode(vec![layer(Vec2(40, 37), "a", Blocks::ScanLines)]);
+        let n = meta(&bytes).headers[0].chunk_count;
+        let table = offset_table(&bytes, n);
+        assert_eq!(bytes[table - 1], 0, "the null byte ending the header");
+        let attribute = b"zz\0\0abc\0\0\0\0\0";
+        let mut edited = bytes[..table - 1].to_vec();
+        edited.extend_from_slice(attribute);
+        edited.extend_from_slice(&bytes[table - 1..]);
+        for k in 0..n {
+            let at = table + attribute.len() + 8 * k;
+            let offset = u64::from_le_bytes(edited[at..at + 8].try_into().unwrap());
+            let moved = offset + attribute.len() as u64;
+            edited[at..at + 8].copy_from_slice(&moved.to_le_bytes());
+        }
+        assert_eq!(
+            read_headers(&edited).expect("exr parses it").1,
+            table + attribute.len()
+        );
+        let image = crate::image_io::decode_exr(&edited).expect("decodes");
+        assert_eq!(image.pixels[3 * 40 + 7].x, 7.0);
+        assert_eq!(image.pixels[3 * 40 + 7].y, 3.0);
     }
 }

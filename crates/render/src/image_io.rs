@@ -272,8 +272,7 @@ pub fn read_image(path: &Path) -> Result<Image, ImageError> {
 /// or a chunk claiming more bytes than follow it ([`crate::exr_layout`]) is refused before
 /// anything is allocated.
 pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
-    let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
-        .map_err(|e| e.to_string())?;
+    let (meta, tables_at) = crate::exr_layout::read_headers(bytes)?;
     for header in &meta.headers {
         let size = header.layer_size;
         let pixels = size.width() as u64 * size.height() as u64;
@@ -286,7 +285,7 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
             ));
         }
     }
-    crate::exr_layout::check_chunks_fit(bytes, &meta)?;
+    crate::exr_layout::check_chunks_fit(bytes, &meta, tables_at)?;
     use exr::prelude::{ReadChannels as _, ReadLayers as _};
     // Sequential on purpose: exr's parallel reader decompresses blocks on a rayon pool it
     // spawns, and a panic there is outside this thread's guard (rayon aborts the process).
