@@ -1,7 +1,8 @@
 //! The byte layout of an OpenEXR file, checked against the file's length before the `exr` crate
-//! decodes it: every chunk the offset tables point at, and every chunk at the positions `exr`
-//! actually reads ([`check_read_order`]), must hold the bytes it claims, and no layer may have
-//! more pixels than its compression method can expand the file into ([`max_layer_pixels`]).
+//! decodes it: every offset in the offset tables must lie in the file, every chunk at the
+//! positions `exr` actually reads ([`check_read_order`]) must hold the bytes it claims, and no
+//! layer may have more pixels than its compression method can expand the file into
+//! ([`max_layer_pixels`]).
 //!
 //! Layout (OpenEXR file layout document, "Structure"): 4 bytes magic, 4 bytes version and flags;
 //! one header (or, for a multi-part file, headers ended by a null byte), each a list of
@@ -16,7 +17,10 @@
 //! so a 3 822-byte file whose chunk claimed 1 869 442 915 bytes made it allocate 1.9 GB (found
 //! by fuzzing); `exr` also sizes a scan-line block by its full line count even when the layer
 //! has fewer lines (4 GB for a 2-line DWAB layer 1 310 728 pixels wide). No chunk of a valid
-//! file extends past its end, so the check refuses nothing `exr` could have read. Deep-data
+//! file extends past its end, so the check refuses nothing `exr` could have read. The chunks of
+//! the smaller mip and rip levels, which `exr` skips, are not checked: OpenEXR leaves the table
+//! entries of levels it was never given 0 (its Python bindings write level 0 alone), and
+//! Mitsuba 3 and `exr` read the full-resolution level of such a file. Deep-data
 //! parts are not checked: `exr` reads their data a 393 KB piece at a time, and this renderer
 //! does not read them.
 
@@ -101,11 +105,10 @@ pub fn read_headers(bytes: &[u8]) -> Result<(MetaData, usize), String> {
 }
 
 /// Checks that the offset tables, which start at `tables_at` ([`read_headers`]), fit in
-/// `bytes`, that every chunk they point at lies inside the file with all the data it declares,
-/// and that so does every chunk at the positions `exr` will actually read ([`check_read_order`]).
+/// `bytes`, that every offset in them lies inside the file, and that every chunk at the
+/// positions `exr` will actually read ([`check_read_order`]) holds all the data it declares.
 /// `meta` is what [`read_headers`] read from the same bytes.
 pub fn check_chunks_fit(bytes: &[u8], meta: &MetaData, tables_at: usize) -> Result<(), String> {
-    let multi_part = meta.requirements.is_multilayer();
     let n_chunks: usize = meta.headers.iter().map(|h| h.chunk_count).sum();
     let tables_end = n_chunks
         .checked_mul(8)
@@ -121,18 +124,11 @@ pub fn check_chunks_fit(bytes: &[u8], meta: &MetaData, tables_at: usize) -> Resu
         .chunks_exact(8)
         .map(|entry| u64::from_le_bytes(entry.try_into().expect("8-byte entry")))
         .collect();
-    for &offset in &offsets {
-        let outside = || {
-            format!(
-                "EXR chunk at byte offset {offset} lies outside the {}-byte file",
-                bytes.len()
-            )
-        };
-        let at = usize::try_from(offset)
-            .ok()
-            .filter(|&at| at <= bytes.len())
-            .ok_or_else(outside)?;
-        chunk_data_end(bytes, at, meta, multi_part)?;
+    if let Some(&offset) = offsets.iter().find(|&&at| at > bytes.len() as u64) {
+        return Err(format!(
+            "EXR chunk at byte offset {offset} lies outside the {}-byte file",
+            bytes.len()
+        ));
     }
     check_read_order(bytes, meta, &offsets, tables_end)
 }
@@ -172,6 +168,12 @@ fn check_read_order(
         for offset in wanted {
             // Offsets were checked to lie within the file.
             let target = offset as usize;
+            if target < tables_end {
+                // No chunk precedes the tables; OpenEXR leaves unwritten chunks' entries 0.
+                return Err(format!(
+                    "EXR offset table puts a chunk at byte offset {target}, before the chunks start (byte offset {tables_end}): the file is incomplete or corrupt"
+                ));
+            }
             match target as i128 - believed as i128 {
                 0 => {}
                 skip @ 1..=15 => {
@@ -403,6 +405,25 @@ mod tests {
             err.contains(&format!(
                 "offset tables of {n} chunks at byte offset {table}"
             )),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_chunk_left_unwritten_is_refused_as_an_incomplete_file() {
+        // OpenEXR leaves the table entry of a chunk it was never given 0; the second block of
+        // 16 lines is the one cleared, so the first still reads.
+        let mut bytes = encode(vec![layer(Vec2(40, 37), "a", Blocks::ScanLines)]);
+        let n = meta(&bytes).headers[0].chunk_count;
+        let table = offset_table(&bytes, n);
+        bytes[table + 8..table + 16].copy_from_slice(&0u64.to_le_bytes());
+        let err = crate::image_io::decode_exr(&bytes).expect_err("refused");
+        let expected = format!(
+            "chunk at byte offset 0, before the chunks start (byte offset {})",
+            table + 8 * n
+        );
+        assert!(
+            err.contains(&expected) && err.contains("incomplete"),
             "{err}"
         );
     }
