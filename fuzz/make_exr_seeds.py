@@ -27,8 +27,9 @@ VARIANT (all pixel values follow `pattern` or `noise`, which the test recomputes
     mipmap-down, mipmap-up, ripmap  float / half RGB, mipmaps rounded down / up, ripmaps; the
                                     bindings write level 0 alone and leave the smaller levels'
                                     offset-table entries 0, as OpenEXR does for unwritten levels
-    luminance, layer, special       seeds only (Y only; "diffuse.R"-style names; NaN and
-                                    infinities)
+    luminance                       half Y alone, which the reader takes as grey
+    layer                           "diffuse.R"-style names and Z, which it refuses
+    special                         NaN and infinities (seed only)
 and two multi-part files, seed-exr-multipart-*. For the lossy seeds (see `lossy`) the script
 also writes OpenEXR's own decoding to crates/fuzzing/tests/data/openexr_lossy_decoded.txt.
 """
@@ -45,7 +46,7 @@ LOSSY_DECODED = os.path.join(ROOT, "crates", "fuzzing", "tests", "data", "openex
 
 # The variants crates/fuzzing/tests/openexr_seeds.rs decodes and compares.
 CHECKED = ("half-rgb", "float-rgb", "uint-rgb", "mixed-rgba", "tall-decreasing", "window",
-           "tiled", "mipmap-down", "mipmap-up", "ripmap", "noise")
+           "tiled", "mipmap-down", "mipmap-up", "ripmap", "noise", "luminance")
 LEVELS = ("mipmap-down", "mipmap-up", "ripmap")
 
 COMPRESSIONS = {
@@ -162,7 +163,9 @@ def main():
             f.write(data)
         if lossy(name):
             channels = OpenEXR.File(scratch, separate_channels=True).channels()
-            rgb = np.stack([channels[c].pixels.astype("float32") for c in "RGB"], axis=-1)
+            grey = "R" not in channels  # Y alone, which the reader replicates to R, G, B
+            rgb = np.stack([channels["Y" if grey else c].pixels.astype("float32")
+                            for c in "RGB"], axis=-1)
             values = " ".join(str(v) for v in rgb.reshape(-1))
             decoded.append(f"{name} {rgb.shape[1]} {rgb.shape[0]} {values}")
     os.remove(scratch)

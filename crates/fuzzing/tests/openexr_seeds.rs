@@ -27,6 +27,11 @@ fn pattern(i: usize, j: usize, c: usize) -> f32 {
     ((3 * (i / 4) + 5 * (j / 4) + 7 * c) % 11) as f32 / 4.0 - 0.75
 }
 
+/// A Y-only image of `pattern`'s first channel, which the reader replicates to R, G and B.
+fn grey(i: usize, j: usize, _: usize) -> f32 {
+    pattern(i, j, 0)
+}
+
 /// `noise` of make_exr_seeds.py.
 fn noise(i: usize, j: usize, c: usize) -> f32 {
     let key = ((i * 73 + j * 151 + c * 37) as u64 * 2_654_435_761) % (1 << 32);
@@ -46,8 +51,7 @@ fn stored(value: f32, kind: char) -> f32 {
 /// variant was written with.
 type Written = (usize, usize, fn(usize, usize, usize) -> f32, [char; 3]);
 
-/// `None` for the seeds this test does not decode (Y-only and layer-named channels, NaN and
-/// infinities).
+/// `None` for the seeds this test does not decode (layer-named channels, NaN and infinities).
 fn written(variant: &str) -> Option<Written> {
     let half = ['h'; 3];
     Some(match variant {
@@ -58,6 +62,7 @@ fn written(variant: &str) -> Option<Written> {
         "mixed-rgba" => (13, 7, pattern, ['h', 'f', 'u']),
         "tall-decreasing" => (9, 37, pattern, half),
         "noise" => (13, 7, noise, half),
+        "luminance" => (13, 7, grey, half),
         // The reader takes the first part with R, G and B: the second part of `z-then-rgb`
         // (half, PIZ), the first of `two-rgb` (float, PXR24).
         "z-then-rgb" => (13, 7, pattern, half),
@@ -96,6 +101,14 @@ fn openexr_written_seeds_decode_to_what_openexr_wrote() {
     let (mut exact, mut against_openexr, mut refused, mut wrong) = (0, 0, 0, Vec::new());
     for name in &names {
         let (compression, variant) = name["seed-exr-".len()..].split_once('-').unwrap();
+        if variant == "layer" && SUPPORTED.contains(&compression) {
+            let bytes = std::fs::read(dir.join(name)).unwrap();
+            match decode_exr(&bytes[1..]) {
+                Err(e) if e.contains("no layer with R, G and B channels or a Y channel") => {}
+                other => wrong.push(format!("{name}: {:?}", other.map(|_| ()))),
+            }
+            continue;
+        }
         let Some((w, h, values, kinds)) = written(variant) else {
             continue;
         };
@@ -161,11 +174,11 @@ fn openexr_written_seeds_decode_to_what_openexr_wrote() {
         "{exact} seeds equal the values written, {against_openexr} OpenEXR's decoding, {refused} refused"
     );
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
-    // 11 variants of each of the 10 compressions read, less DWAA's and DWAB's 3 mipmaps, 2
-    // multi-part files; 11 of each of the 2 compressions not read.
+    // 12 variants of each of the 10 compressions read, less DWAA's and DWAB's 3 mipmaps, 2
+    // multi-part files; 12 of each of the 2 compressions not read.
     assert_eq!(
         (exact + against_openexr, refused),
-        (106, 22),
+        (116, 24),
         "seeds missing"
     );
 }

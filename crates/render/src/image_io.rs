@@ -267,7 +267,9 @@ pub fn read_image(path: &Path) -> Result<Image, ImageError> {
     decoded.map_err(|e| io_err(path, e))
 }
 
-/// Decodes OpenEXR bytes (first RGB(A) layer, alpha dropped). The header and the chunk layout
+/// Decodes OpenEXR bytes: the first layer with R, G and B channels (alpha dropped) or, in a file
+/// without one, the first with a Y channel, read as grey (R = G = B = Y) as Mitsuba 3 reads a
+/// luminance image (roughness and bump maps are often stored so). The header and the chunk layout
 /// are read first, so that a layer larger than the file can hold (or than [`MAX_READ_PIXELS`])
 /// or a chunk claiming more bytes than follow it ([`crate::exr_layout`]) is refused before
 /// anything is allocated.
@@ -286,28 +288,68 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
         }
     }
     crate::exr_layout::check_chunks_fit(bytes, &meta, tables_at)?;
-    use exr::prelude::{ReadChannels as _, ReadLayers as _};
+    let has = |names: &[&str]| {
+        meta.headers.iter().any(|h| {
+            names
+                .iter()
+                .all(|&n| h.channels.list.iter().any(|c| c.name.eq(n)))
+        })
+    };
+    use exr::prelude::{ReadChannels as _, ReadLayers as _, ReadSpecificChannel as _};
     // Sequential on purpose: exr's parallel reader decompresses blocks on a rayon pool it
     // spawns, and a panic there is outside this thread's guard (rayon aborts the process).
     let read = || {
-        exr::prelude::read()
+        let levels = exr::prelude::read()
             .no_deep_data()
-            .largest_resolution_level()
-            .rgba_channels(
-                |res, _| Image::new(res.width() as u32, res.height() as u32),
-                |img: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-                    let w = img.width as usize;
-                    img.pixels[pos.y() * w + pos.x()] = Rgb::new(r, g, b);
-                },
-            )
-            .first_valid_layer()
-            .all_attributes()
-            .non_parallel()
-            .from_buffered(std::io::Cursor::new(bytes))
-            .map_err(|e| e.to_string())
+            .largest_resolution_level();
+        fn new_image(res: exr::prelude::Vec2<usize>) -> Image {
+            Image::new(res.width() as u32, res.height() as u32)
+        }
+        fn set(img: &mut Image, pos: exr::prelude::Vec2<usize>, rgb: Rgb) {
+            let w = img.width as usize;
+            img.pixels[pos.y() * w + pos.x()] = rgb;
+        }
+        let source = std::io::Cursor::new(bytes);
+        if has(&["R", "G", "B"]) {
+            levels
+                .rgba_channels(
+                    |res, _| new_image(res),
+                    |img: &mut Image, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+                        set(img, pos, Rgb::new(r, g, b))
+                    },
+                )
+                .first_valid_layer()
+                .all_attributes()
+                .non_parallel()
+                .from_buffered(source)
+                .map(|img| img.layer_data.channel_data.pixels)
+        } else if has(&["Y"]) {
+            levels
+                .specific_channels()
+                .required("Y")
+                .collect_pixels(
+                    |res, _| new_image(res),
+                    |img: &mut Image, pos, (y,): (f32,)| set(img, pos, Rgb::splat(y)),
+                )
+                .first_valid_layer()
+                .all_attributes()
+                .non_parallel()
+                .from_buffered(source)
+                .map(|img| img.layer_data.channel_data.pixels)
+        } else {
+            let names: Vec<String> = meta
+                .headers
+                .iter()
+                .flat_map(|h| h.channels.list.iter().map(|c| c.name.to_string()))
+                .collect();
+            return Err(format!(
+                "EXR has no layer with R, G and B channels or a Y channel (it has {})",
+                names.join(", ")
+            ));
+        }
+        .map_err(|e| e.to_string())
     };
-    let img = crate::decoder_guard::guarded("EXR decoder (exr)", read)?;
-    Ok(img.layer_data.channel_data.pixels)
+    crate::decoder_guard::guarded("EXR decoder (exr)", read)
 }
 
 /// Decodes PNG, JPEG or Radiance HDR bytes (the format read from the bytes) as the `image`
