@@ -240,11 +240,107 @@ fn chunk_data_end(
     let data_at = pos + 4;
     let left = bytes.len() - data_at;
     match usize::try_from(size) {
-        Ok(size) if size <= left => Ok(Some(data_at + size)),
+        Ok(size) if size <= left => {
+            if matches!(
+                header.compression,
+                Compression::DWAA(_) | Compression::DWAB(_)
+            ) {
+                check_dwa_sections(bytes, at, meta)?;
+            }
+            Ok(Some(data_at + size))
+        }
         _ => Err(format!(
             "EXR chunk at byte offset {at} claims {size} bytes of pixel data; the file has {left} bytes after it"
         )),
     }
+}
+
+/// Most bytes a section of `compressed` bytes can decode to. Zlib: deflate codes a 258-byte
+/// match in no fewer than 2 bits (1 032 bytes a byte); the static Huffman coder `exr` shares
+/// with PIZ spends at least 10 bits on a run of at most 256 16-bit symbols (about 410). 64 bytes
+/// of slack cover the streams' own headers.
+fn max_inflated(compressed: u64) -> u64 {
+    compressed.saturating_mul(1_032).saturating_add(64)
+}
+
+/// Checks the section sizes a DWAA or DWAB chunk at byte offset `at` (its data within the file,
+/// see [`chunk_data_end`]) declares, which `exr` 1.74 allocates before decoding them. The data
+/// opens with 11 little-endian u64 counters (OpenEXR's DWA compressor: version, the unknown
+/// section's uncompressed and compressed sizes, the AC, DC and RLE sections' compressed sizes,
+/// the RLE section's inflated and raw sizes, the AC and DC value counts, the AC coding), and
+/// `exr` sizes the zlib output of each section by its counter: a chunk whose unknown section
+/// declared 376 750 236 238 188 bytes made it allocate them and abort (found by fuzzing). No
+/// section of a valid chunk decodes to more than its compressed bytes can hold
+/// ([`max_inflated`]; RLE expands a two-byte run to at most 128 bytes), and the unknown and RLE
+/// sections hold some of the block's pixel bytes, so these bounds refuse nothing `exr` could
+/// read. A chunk stored raw (its data exactly the block's pixel bytes, which
+/// `exr` then copies) and anything `exr` itself refuses before allocating are let through.
+fn check_dwa_sections(bytes: &[u8], at: usize, meta: &MetaData) -> Result<(), String> {
+    use exr::block::chunk::{Chunk, CompressedBlock};
+    // The chunk and its block as `exr` reads them; its data fits in the file (checked).
+    let read = || {
+        let chunk = Chunk::read(&mut std::io::Cursor::new(&bytes[at..]), meta);
+        Ok(chunk.ok().and_then(|chunk| {
+            let header = meta.headers.get(chunk.layer_index)?;
+            let block = header
+                .get_block_data_indices(&chunk.compressed_block)
+                .ok()?;
+            let pixels = header.get_absolute_block_pixel_coordinates(block).ok()?;
+            let raw_size = pixels.size.area() * header.channels.bytes_per_pixel;
+            match chunk.compressed_block {
+                CompressedBlock::ScanLine(b) => Some((b.compressed_pixels_le, raw_size)),
+                CompressedBlock::Tile(b) => Some((b.compressed_pixels_le, raw_size)),
+                _ => None,
+            }
+        }))
+    };
+    let Some((data, raw_size)) = crate::decoder_guard::guarded("EXR decoder (exr)", read)? else {
+        return Ok(());
+    };
+    if data.is_empty() || data.len() == raw_size || data.len() < 88 {
+        return Ok(()); // zeros, a raw copy, or a header `exr` refuses as truncated
+    }
+    let counter = |k: usize| u64::from_le_bytes(data[8 * k..8 * k + 8].try_into().expect("8"));
+    let (unknown, unknown_compressed) = (counter(1), counter(2));
+    let (ac_compressed, dc_compressed, rle_compressed) = (counter(3), counter(4), counter(5));
+    let (rle_inflated, rle_raw, ac_count, dc_count) =
+        (counter(6), counter(7), counter(8), counter(9));
+    // The unknown and RLE sections hold some channels' pixel bytes, so no more than the block's.
+    let block = raw_size as u64;
+    let sections = [
+        (
+            "unknown",
+            unknown,
+            max_inflated(unknown_compressed).min(block),
+        ),
+        (
+            "AC",
+            ac_count.saturating_mul(2),
+            max_inflated(ac_compressed),
+        ),
+        (
+            "DC",
+            dc_count.saturating_mul(2),
+            max_inflated(dc_compressed),
+        ),
+        ("inflated RLE", rle_inflated, max_inflated(rle_compressed)),
+        (
+            "raw RLE",
+            rle_raw,
+            rle_inflated
+                .saturating_mul(64)
+                .saturating_add(64)
+                .min(block),
+        ),
+    ];
+    for (name, declared, most) in sections {
+        if declared > most {
+            return Err(format!(
+                "EXR DWA chunk at byte offset {at} declares {declared} bytes for its {name} section, more than its compressed size or its block allows ({most})"
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn read_i32(bytes: &[u8], at: usize) -> Option<i32> {
@@ -407,6 +503,29 @@ mod tests {
             )),
             "{err}"
         );
+    }
+
+    #[test]
+    fn dwa_sections_larger_than_their_compressed_bytes_allow_are_refused() {
+        // A uniform DWAB file written by OpenEXR: its first chunk holds a compressed block.
+        for (counter, section) in [(1, "unknown"), (8, "AC"), (9, "DC"), (6, "inflated RLE")] {
+            let mut bytes = fixture("dwab-half-4096x256.exr");
+            check(&bytes).expect("as written");
+            let n = meta(&bytes).headers[0].chunk_count;
+            let chunk = offset_table(&bytes, n) + 8 * n;
+            let counter_at = chunk + 8 + 8 * counter; // after y and the data size
+            bytes[counter_at..counter_at + 8].copy_from_slice(&(1u64 << 40).to_le_bytes());
+            let err = crate::image_io::decode_exr(&bytes).expect_err("refused");
+            let declared = if matches!(section, "AC" | "DC") {
+                2 << 40
+            } else {
+                1u64 << 40
+            };
+            let expected = format!(
+                "DWA chunk at byte offset {chunk} declares {declared} bytes for its {section} section"
+            );
+            assert!(err.contains(&expected), "{section}: {err}");
+        }
     }
 
     #[test]
