@@ -250,7 +250,7 @@ fn with_slack(max_pixels: u64) -> u64 {
     max_pixels.saturating_add(1 << 16).min(MAX_READ_PIXELS)
 }
 
-/// Reads the first RGB(A) layer of an OpenEXR file as linear RGB (alpha dropped).
+/// Reads an OpenEXR file as linear RGB ([`decode_exr`]: the first RGB(A) layer, else Y as grey).
 pub fn read_exr(path: &Path) -> Result<Image, ImageError> {
     let bytes = crate::files::read_regular_file(path).map_err(|e| io_err(path, e))?;
     decode_exr(&bytes).map_err(|e| io_err(path, e))
@@ -298,19 +298,20 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     use exr::prelude::{ReadChannels as _, ReadLayers as _, ReadSpecificChannel as _};
     // Sequential on purpose: exr's parallel reader decompresses blocks on a rayon pool it
     // spawns, and a panic there is outside this thread's guard (rayon aborts the process).
-    let read = || {
-        let levels = exr::prelude::read()
-            .no_deep_data()
-            .largest_resolution_level();
-        fn new_image(res: exr::prelude::Vec2<usize>) -> Image {
-            Image::new(res.width() as u32, res.height() as u32)
-        }
-        fn set(img: &mut Image, pos: exr::prelude::Vec2<usize>, rgb: Rgb) {
-            let w = img.width as usize;
-            img.pixels[pos.y() * w + pos.x()] = rgb;
-        }
-        let source = std::io::Cursor::new(bytes);
-        if has(&["R", "G", "B"]) {
+    let read =
+        || {
+            let levels = exr::prelude::read()
+                .no_deep_data()
+                .largest_resolution_level();
+            fn new_image(res: exr::prelude::Vec2<usize>) -> Image {
+                Image::new(res.width() as u32, res.height() as u32)
+            }
+            fn set(img: &mut Image, pos: exr::prelude::Vec2<usize>, rgb: Rgb) {
+                let w = img.width as usize;
+                img.pixels[pos.y() * w + pos.x()] = rgb;
+            }
+            let source = std::io::Cursor::new(bytes);
+            if has(&["R", "G", "B"]) {
             levels
                 .rgba_channels(
                     |res, _| new_image(res),
@@ -342,13 +343,16 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
                 .iter()
                 .flat_map(|h| h.channels.list.iter().map(|c| c.name.to_string()))
                 .collect();
+            // The first few name the file well enough and keep the message to one line.
+            let shown = names.iter().take(8).cloned().collect::<Vec<_>>().join(", ");
+            let more = names.len().saturating_sub(8);
+            let more = if more > 0 { format!(" and {more} more") } else { String::new() };
             return Err(format!(
-                "EXR has no layer with R, G and B channels or a Y channel (it has {})",
-                names.join(", ")
+                "EXR has no layer with R, G and B channels or a Y channel (it has {shown}{more})"
             ));
         }
         .map_err(|e| e.to_string())
-    };
+        };
     crate::decoder_guard::guarded("EXR decoder (exr)", read)
 }
 
