@@ -10,8 +10,9 @@
 //! PXR24's 24-bit floats hold exactly, and the `pattern` images are constant on the 4 × 4
 //! blocks B44 and B44A code, which those store exactly. The lossy seeds (DWAA, DWAB, B44 on
 //! `noise`) are compared with OpenEXR's own decoding of them, which the script saved in
-//! `tests/data/openexr_lossy_decoded.txt`. ZSTD and HTJ2K are not read by `exr` and must be
-//! refused with an error.
+//! `tests/data/openexr_lossy_decoded.txt`. A Y-only image must come back grey (R = G = B = Y),
+//! one with only layer-named channels must be refused saying so, and ZSTD and HTJ2K, which
+//! `exr` does not read, must be refused with an error.
 
 use render::image_io::decode_exr;
 use std::collections::HashMap;
