@@ -53,6 +53,13 @@ pub fn max_layer_pixels(header: &Header, n_bytes: usize) -> Result<u64, String> 
     Ok((n_bytes as u64).saturating_mul(expansion) / bytes_per_pixel.max(1))
 }
 
+/// Most bytes one byte of RLE data decodes to: a run of at most 128 equal bytes costs a count
+/// byte and a value byte.
+const RLE_EXPANSION: u64 = 64;
+
+/// Most bytes one byte of deflate data decodes to: a 258-byte match coded in 2 bits.
+const DEFLATE_EXPANSION: u64 = 1_032;
+
 /// The largest factor by which `compression` can expand stored bytes into pixel bytes, or
 /// `None` where `exr` has no decoder. From each method's coding (OpenEXR "Technical
 /// Introduction", compression section), a bound no encoder can beat:
@@ -72,8 +79,8 @@ pub fn max_layer_pixels(header: &Header, n_bytes: usize) -> Result<u64, String> 
 fn max_expansion(compression: Compression) -> Option<u64> {
     Some(match compression {
         Compression::Uncompressed => 1,
-        Compression::RLE => 64,
-        Compression::ZIP1 | Compression::ZIP16 | Compression::PIZ => 1_032,
+        Compression::RLE => RLE_EXPANSION,
+        Compression::ZIP1 | Compression::ZIP16 | Compression::PIZ => DEFLATE_EXPANSION,
         Compression::PXR24 => 1_376,
         Compression::B44 | Compression::B44A => 11,
         Compression::DWAA(_) | Compression::DWAB(_) => 66_048,
@@ -260,7 +267,9 @@ fn chunk_data_end(
 /// with PIZ spends at least 10 bits on a run of at most 256 16-bit symbols (about 410). 64 bytes
 /// of slack cover the streams' own headers.
 fn max_inflated(compressed: u64) -> u64 {
-    compressed.saturating_mul(1_032).saturating_add(64)
+    compressed
+        .saturating_mul(DEFLATE_EXPANSION)
+        .saturating_add(64)
 }
 
 /// Checks the section sizes a DWAA or DWAB chunk at byte offset `at` (its data within the file,
@@ -328,7 +337,7 @@ fn check_dwa_sections(bytes: &[u8], at: usize, meta: &MetaData) -> Result<(), St
             "raw RLE",
             rle_raw,
             rle_inflated
-                .saturating_mul(64)
+                .saturating_mul(RLE_EXPANSION)
                 .saturating_add(64)
                 .min(block),
         ),
