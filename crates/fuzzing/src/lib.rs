@@ -73,6 +73,9 @@ pub fn texture(data: &[u8]) {
         return;
     };
     let exr = pick % 2 == 0;
+    if exr && exr_too_large_to_fuzz(bytes) {
+        return;
+    }
     if pick & 2 == 0 {
         let _ = if exr {
             render::image_io::decode_exr(bytes)
@@ -83,6 +86,35 @@ pub fn texture(data: &[u8]) {
         let raw = pick & 4 != 0;
         let _ = render::texture::BitmapImage::decode(bytes, exr, raw);
     }
+}
+
+/// Most bytes an EXR layer may decode to, counted as its channels' bytes a pixel plus the 12 of
+/// the RGB pixel it becomes, for [`texture`] to decode a file the reader's size guards accept.
+/// Those guards let a file of n bytes describe as many pixels as its compression can expand it
+/// into, and DWA's run-length coding followed by deflate can expand a byte of float data 66 048
+/// times; `exr` decodes such a layer with about 32 bytes of heap a pixel, so a 2 339-byte DWAA
+/// file found in round 12 held 373 MB and a 4 KB one could pass [`FUZZ_HEAP_LIMIT`], which
+/// libFuzzer would report as a crash although the file is within the guards. The branches of
+/// the decoders are reached by small layers as well; files the guards refuse are still decoded
+/// (and refused), so the guards stay fuzzed.
+pub const EXR_TARGET_MAX_LAYER_BYTES: u64 = 64 << 20;
+
+/// Whether the EXR `bytes` are within the reader's size guards
+/// ([`render::image_io::exr_layer_pixel_limit`]) but have a layer that decodes to more than
+/// [`EXR_TARGET_MAX_LAYER_BYTES`]. Unreadable headers are not: their errors stay covered.
+pub fn exr_too_large_to_fuzz(bytes: &[u8]) -> bool {
+    let Ok((meta, _)) = render::exr_layout::read_headers(bytes) else {
+        return false;
+    };
+    let pixels = |h: &exr::meta::header::Header| h.layer_size.area() as u64;
+    let within_guards = meta.headers.iter().all(|h| {
+        render::image_io::exr_layer_pixel_limit(h, bytes.len()).is_ok_and(|max| pixels(h) <= max)
+    });
+    within_guards
+        && meta.headers.iter().any(|h| {
+            pixels(h).saturating_mul(h.channels.bytes_per_pixel as u64 + 12)
+                > EXR_TARGET_MAX_LAYER_BYTES
+        })
 }
 
 /// Most pixels a header may claim for `texture_ldr` to decode the image. Under coverage
@@ -112,5 +144,56 @@ pub fn texture_ldr(data: &[u8]) {
 }
 
 /// Live heap bytes the fuzz targets allow (inputs are at most a few kilobytes; the largest
-/// image any of them may describe under the readers' size guards decodes to well under this).
+/// image any of them decodes, under the readers' size guards and [`EXR_TARGET_MAX_LAYER_BYTES`],
+/// takes well under this).
 pub const FUZZ_HEAP_LIMIT: usize = 512 << 20;
+
+#[cfg(test)]
+mod tests {
+    use super::exr_too_large_to_fuzz;
+
+    fn corpus_input(name: &str) -> Vec<u8> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fuzz/corpus/texture")
+            .join(name);
+        let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        // The first byte picks the reader; the file follows.
+        data[1..].to_vec()
+    }
+
+    /// 5 832 816 × 2 float RGB pixels (280 MB decoded by the count of
+    /// `EXR_TARGET_MAX_LAYER_BYTES`) in 2 339 bytes, within the DWA guard of 66 048 pixel bytes a
+    /// file byte: skipped.
+    const DWAA: &str = "regression-exr-dwaa-5832816x2-float-373MB-heap-in-2339-bytes";
+
+    #[test]
+    fn a_layer_within_the_guards_but_large_is_skipped() {
+        assert!(exr_too_large_to_fuzz(&corpus_input(DWAA)));
+    }
+
+    #[test]
+    fn a_small_layer_is_decoded() {
+        assert!(!exr_too_large_to_fuzz(&corpus_input(
+            "seed-exr-dwaa-float-rgb"
+        )));
+    }
+
+    /// The same header in 1 000 bytes claims more pixels than the guard allows
+    /// (1 000 · 66 048 / 12 + 2¹⁶ < 11 665 632), so the reader refuses it and the harness must
+    /// let it: the guard stays fuzzed.
+    #[test]
+    fn a_layer_beyond_the_guards_is_decoded_and_refused() {
+        let truncated = &corpus_input(DWAA)[..1000];
+        assert!(!exr_too_large_to_fuzz(truncated));
+        let refused = render::image_io::decode_exr(truncated).unwrap_err();
+        assert!(
+            refused.contains("cannot be held by a file of 1000 bytes"),
+            "{refused}"
+        );
+    }
+
+    #[test]
+    fn an_unreadable_header_is_decoded() {
+        assert!(!exr_too_large_to_fuzz(b"v/1\x01 not a header"));
+    }
+}

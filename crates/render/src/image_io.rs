@@ -267,6 +267,19 @@ pub fn read_image(path: &Path) -> Result<Image, ImageError> {
     decoded.map_err(|e| io_err(path, e))
 }
 
+/// Most pixels [`decode_exr`] accepts in a layer described by `header` in a file of `n_bytes`:
+/// what its compression and channels let the bytes hold
+/// ([`crate::exr_layout::max_layer_pixels`]), with slack for tiny files, capped at
+/// [`MAX_READ_PIXELS`]. Errs for compression methods `exr` cannot decode.
+pub fn exr_layer_pixel_limit(
+    header: &exr::meta::header::Header,
+    n_bytes: usize,
+) -> Result<u64, String> {
+    Ok(with_slack(crate::exr_layout::max_layer_pixels(
+        header, n_bytes,
+    )?))
+}
+
 /// Decodes OpenEXR bytes: the first layer with R, G and B channels (alpha dropped) or, in a file
 /// without one, the first with a Y channel, read as grey (R = G = B = Y) as Mitsuba 3 reads a
 /// luminance image (roughness and bump maps are often stored so). The header and the chunk layout
@@ -278,7 +291,7 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
     for header in &meta.headers {
         let size = header.layer_size;
         let pixels = size.width() as u64 * size.height() as u64;
-        if pixels > with_slack(crate::exr_layout::max_layer_pixels(header, bytes.len())?) {
+        if pixels > exr_layer_pixel_limit(header, bytes.len())? {
             return Err(format!(
                 "EXR layer of {}×{} pixels cannot be held by a file of {} bytes (or exceeds the {MAX_READ_PIXELS} accepted)",
                 size.width(),
