@@ -308,23 +308,41 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
                 .all(|&n| h.channels.list.iter().any(|c| c.name.eq(n)))
         })
     };
+    let rgb = has(&["R", "G", "B"]);
+    if !rgb && !has(&["Y"]) {
+        let names: Vec<String> = meta
+            .headers
+            .iter()
+            .flat_map(|h| h.channels.list.iter().map(|c| c.name.to_string()))
+            .collect();
+        // The first few name the file well enough and keep the message to one line.
+        let shown = names.iter().take(8).cloned().collect::<Vec<_>>().join(", ");
+        let more = names.len().saturating_sub(8);
+        let more = if more > 0 {
+            format!(" and {more} more")
+        } else {
+            String::new()
+        };
+        return Err(format!(
+            "EXR has no layer with R, G and B channels or a Y channel (it has {shown}{more})"
+        ));
+    }
     use exr::prelude::{ReadChannels as _, ReadLayers as _, ReadSpecificChannel as _};
+    fn new_image(res: exr::prelude::Vec2<usize>) -> Image {
+        Image::new(res.width() as u32, res.height() as u32)
+    }
+    fn set(img: &mut Image, pos: exr::prelude::Vec2<usize>, rgb: Rgb) {
+        let w = img.width as usize;
+        img.pixels[pos.y() * w + pos.x()] = rgb;
+    }
     // Sequential on purpose: exr's parallel reader decompresses blocks on a rayon pool it
     // spawns, and a panic there is outside this thread's guard (rayon aborts the process).
-    let read =
-        || {
-            let levels = exr::prelude::read()
-                .no_deep_data()
-                .largest_resolution_level();
-            fn new_image(res: exr::prelude::Vec2<usize>) -> Image {
-                Image::new(res.width() as u32, res.height() as u32)
-            }
-            fn set(img: &mut Image, pos: exr::prelude::Vec2<usize>, rgb: Rgb) {
-                let w = img.width as usize;
-                img.pixels[pos.y() * w + pos.x()] = rgb;
-            }
-            let source = std::io::Cursor::new(bytes);
-            if has(&["R", "G", "B"]) {
+    let read = || {
+        let levels = exr::prelude::read()
+            .no_deep_data()
+            .largest_resolution_level();
+        let source = std::io::Cursor::new(bytes);
+        let decoded = if rgb {
             levels
                 .rgba_channels(
                     |res, _| new_image(res),
@@ -337,7 +355,7 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
                 .non_parallel()
                 .from_buffered(source)
                 .map(|img| img.layer_data.channel_data.pixels)
-        } else if has(&["Y"]) {
+        } else {
             levels
                 .specific_channels()
                 .required("Y")
@@ -350,22 +368,9 @@ pub fn decode_exr(bytes: &[u8]) -> Result<Image, String> {
                 .non_parallel()
                 .from_buffered(source)
                 .map(|img| img.layer_data.channel_data.pixels)
-        } else {
-            let names: Vec<String> = meta
-                .headers
-                .iter()
-                .flat_map(|h| h.channels.list.iter().map(|c| c.name.to_string()))
-                .collect();
-            // The first few name the file well enough and keep the message to one line.
-            let shown = names.iter().take(8).cloned().collect::<Vec<_>>().join(", ");
-            let more = names.len().saturating_sub(8);
-            let more = if more > 0 { format!(" and {more} more") } else { String::new() };
-            return Err(format!(
-                "EXR has no layer with R, G and B channels or a Y channel (it has {shown}{more})"
-            ));
-        }
-        .map_err(|e| e.to_string())
         };
+        decoded.map_err(|e| e.to_string())
+    };
     crate::decoder_guard::guarded("EXR decoder (exr)", read)
 }
 
