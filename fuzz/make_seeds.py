@@ -64,6 +64,32 @@ def jpeg_bytes():
     return b.getvalue()
 
 
+def hdr_bytes(width, height, scanlines, header=""):
+    """A Radiance RGBE file (Ward, Graphics Gems II, "Real pixels"): the "#?RADIANCE" line, header
+    lines, a blank line, the "-Y height +X width" line, then each scanline in one of the three
+    encodings the image crate reads: "flat" (4 bytes a pixel), "rle" (the 2, 2, width marker
+    followed by each of the four components as runs and literal spans) or "old" (flat pixels
+    with 1, 1, 1, n markers repeating the previous pixel n times)."""
+    out = bytearray(b"#?RADIANCE\n" + header.encode() + b"FORMAT=32-bit_rle_rgbe\n\n")
+    out += b"-Y %d +X %d\n" % (height, width)
+    for y in range(height):
+        row = [((x * 37 + y * 11) % 256, (x * 5) % 256, 128, 128 + (x + y) % 3) for x in range(width)]
+        if scanlines == "flat":
+            for px in row:
+                out += bytes(px)
+        elif scanlines == "old":
+            out += bytes(row[0])
+            out += bytes((1, 1, 1, width - 1))
+        else:
+            out += bytes((2, 2, width >> 8, width & 255))
+            for c in range(4):
+                values = [px[c] for px in row]
+                half = width // 2
+                # a run of the first value over the first half, then literals for the rest
+                out += bytes((128 + half, values[0])) + bytes((width - half,)) + bytes(values[half:])
+    return bytes(out)
+
+
 SENSOR = """<sensor type="perspective"><float name="fov" value="40"/>
     <transform name="to_world"><lookat origin="0 2 5" target="0 0 0" up="0 1 0"/></transform>
     <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
@@ -135,3 +161,8 @@ if __name__ == "__main__":
         write(os.path.join(CORPUS, "texture", "seed-exr"), b"\x00" + f.read())
     write(os.path.join(CORPUS, "texture", "seed-png"), b"\x01" + png_bytes())
     write(os.path.join(CORPUS, "texture", "seed-jpeg"), b"\x01" + jpeg_bytes())
+    for name, hdr in [("flat", hdr_bytes(3, 2, "flat", "# a comment\nEXPOSURE=1.5\n")),
+                      ("rle", hdr_bytes(16, 3, "rle", "PIXASPECT=1.0\nGAMMA=1.0\n")),
+                      ("old-rle", hdr_bytes(8, 2, "old", "PRIMARIES=0.64 0.33 0.3 0.6 0.15 0.06 0.3127 0.329\n"))]:
+        write(os.path.join(CORPUS, "texture", f"seed-hdr-{name}"), b"\x01" + hdr)
+        write(os.path.join(CORPUS, "texture", f"seed-hdr-{name}-bitmap"), b"\x03" + hdr)
