@@ -31,7 +31,10 @@ fn check(name: &str, width: u32, height: u32, source: impl Fn(u32, u32) -> (u32,
         .join("../../fuzz/corpus/texture")
         .join(format!("seed-hdr-{name}"));
     let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(bytes[0], 1, "{name}: the first byte picks PNG/JPEG/HDR and the RGB reader");
+    assert_eq!(
+        bytes[0], 1,
+        "{name}: the first byte picks PNG/JPEG/HDR and the RGB reader"
+    );
     let image = render::image_io::decode_png_jpeg_hdr(&bytes[1..])
         .unwrap_or_else(|e| panic!("{name}: refused: {e}"));
     assert_eq!((image.width, image.height), (width, height), "{name}");
