@@ -30,9 +30,15 @@ VARIANT (all pixel values follow `pattern` or `noise`, which the test recomputes
     luminance                       half Y alone, which the reader takes as grey
     layer                           "diffuse.R"-style names and Z, which it refuses
     special                         NaN and infinities (seed only)
-and two multi-part files, seed-exr-multipart-*. For the lossy seeds (see `lossy`) the script
+and two multi-part files, seed-exr-multipart-*, and two ZIP half RGB 13 x 7 `pattern` files
+whose headers hold every standard attribute exr gives a field of its own and custom attributes
+of the other types OpenEXR writes, seed-exr-zip-attributes-{latlong,cube}. Those were added in
+round 16, when 49 of the 64 PCs the EXR half had gained in 40 minutes were in exr's
+`Header::read`, on inputs with a few standard attributes beside a damaged one: a header with
+all of them lets one mutation reach each field. For the lossy seeds (see `lossy`) the script
 also writes OpenEXR's own decoding to crates/fuzzing/tests/data/openexr_lossy_decoded.txt.
 """
+import fractions
 import os
 import sys
 
@@ -126,6 +132,42 @@ def variants(compression):
                             for k, n in enumerate(rgb)}
 
 
+def every_attribute(envmap, line_order):
+    """The header of the attribute seeds: each standard attribute that exr 1.74's
+    `Header::read` stores in a field of its own, with a valid value of the type it expects, and
+    custom attributes of every other type the bindings write (exr keeps those by name)."""
+    chromaticities = (0.64, 0.33, 0.3, 0.6, 0.15, 0.06, 0.3127, 0.329)
+    return {
+        "compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage,
+        "name": "beauty", "view": "left", "multiView": ["left", "right"],
+        "owner": "manylight", "comments": "fuzz seed", "capDate": "2026:12:18 06:00:00",
+        "software": "make_exr_seeds.py", "wrapmodes": "clamp,periodic",
+        "renderingTransform": "rt", "lookModTransform": "lmt",
+        "utcOffset": 3600.0, "longitude": 8.5, "latitude": 47.4, "altitude": 400.0,
+        "focus": 2.5, "expTime": 0.01, "aperture": 2.8, "isoSpeed": 100.0,
+        "near": 0.1, "far": 1000.0, "fieldOfViewHorizontal": 1.0, "fieldOfViewVertical": 0.6,
+        "whiteLuminance": 100.0, "adoptedNeutral": (0.3127, 0.329), "xDensity": 72.0,
+        "dwaCompressionLevel": 45.0, "chromaticities": chromaticities, "envmap": envmap,
+        # film manufacturer, type, prefix, count, perforation offset, per frame, per count
+        "keyCode": OpenEXR.KeyCode(1, 2, 3, 4, 5, 4, 64),
+        # hours, minutes, seconds, frame, 6 flags, 8 binary groups
+        "timeCode": OpenEXR.TimeCode(1, 2, 3, 4, 0, 1, 0, 1, 0, 1, 1, 2, 3, 4, 5, 6, 7, 8),
+        "framesPerSecond": fractions.Fraction(24000, 1001),
+        "deepImageState": fractions.Fraction(1, 1),
+        "worldToCamera": np.eye(4, dtype="float32"), "worldToNDC": np.eye(4, dtype="float32"),
+        "originalDataWindow": ((0, 0), (12, 6)),
+        "preview": OpenEXR.PreviewImage(np.arange(24, dtype="uint8").reshape(2, 3, 4)),
+        "customInt": 7, "customFloat": 0.5, "customString": "s", "customLineOrder": line_order,
+        "customV2i": (1, 2), "customV3i": (1, 2, 3), "customV3f": (1.0, 2.0, 3.0),
+        "customBox2f": ((0.0, 0.0), (1.0, 1.0)), "customM33f": np.eye(3, dtype="float32"),
+        "customRational": fractions.Fraction(1, 3), "customChromaticities": chromaticities,
+        "customTimeCode": OpenEXR.TimeCode(5, 6, 7, 8, 1, 0, 1, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0),
+        "customBytes": OpenEXR.Bytes(b"\x00\x01\x02", "blob"),
+        # Types exr does not know, which it keeps as opaque bytes.
+        "customM33d": np.eye(3), "customM44d": np.eye(4), "customV2d": np.array([1.0, 2.0]),
+    }
+
+
 def main():
     if not os.path.isdir(OUT):
         sys.exit(f"{OUT}: no such folder (run from the repository checkout)")
@@ -152,6 +194,11 @@ def main():
     ]
     written.append(("seed-exr-multipart-z-then-rgb", OpenEXR.File(z_then_rgb)))
     written.append(("seed-exr-multipart-two-rgb", OpenEXR.File(two_rgb)))
+    for name, envmap, line_order in (("latlong", OpenEXR.ENVMAP_LATLONG, OpenEXR.INCREASING_Y),
+                                     ("cube", OpenEXR.ENVMAP_CUBE, OpenEXR.RANDOM_Y)):
+        written.append((f"seed-exr-zip-attributes-{name}",
+                        OpenEXR.File(every_attribute(envmap, line_order),
+                                     planes(7, 13, rgb, ["float16"] * 3))))
     scratch = os.path.join(OUT, ".seed.exr")
     decoded = ["# R, G, B of every pixel (rows from the top) of the lossy seeds, as OpenEXR "
                "3.5.3 decodes them: NAME WIDTH HEIGHT VALUES (written by fuzz/make_exr_seeds.py)"]

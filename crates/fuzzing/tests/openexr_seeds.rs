@@ -68,6 +68,8 @@ fn written(variant: &str) -> Option<Written> {
         // (half, PIZ), the first of `two-rgb` (float, PXR24).
         "z-then-rgb" => (13, 7, pattern, half),
         "two-rgb" => (13, 7, pattern, ['f'; 3]),
+        // Headers with every standard attribute and custom ones of each type beside them.
+        "attributes-latlong" | "attributes-cube" => (13, 7, pattern, half),
         _ => return None,
     })
 }
@@ -176,10 +178,10 @@ fn openexr_written_seeds_decode_to_what_openexr_wrote() {
     );
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     // 12 variants of each of the 10 compressions read, less DWAA's and DWAB's 3 mipmaps, 2
-    // multi-part files; 12 of each of the 2 compressions not read.
+    // multi-part files, 2 with every attribute; 12 of each of the 2 compressions not read.
     assert_eq!(
         (exact + against_openexr, refused),
-        (116, 24),
+        (118, 24),
         "seeds missing"
     );
 }
