@@ -1,33 +1,33 @@
 //! `manylight experiment SCENE --reference REF --methods path,vpl:emission=diffuse,vsl --time T`:
 //! the equal-time comparison of the VSL paper's figures. Each method renders the scene for the
 //! same wall-clock budget T (rendering only; loading and BVH building are shared and not
-//! counted), in increments — batches of camera samples for `path` (1, 1, 2, 4, … spp), passes
-//! with fresh light sets for `vpl` and `vsl` — and after every increment the running image is
-//! measured against the reference (relMSE). The report (`metrics::report`) shows the final
+//! counted) through the one pass driver (`render::integrator::driver`), in passes — batches of
+//! camera samples for `path`, fresh light sets for `vpl` and `vsl` — and after every pass the
+//! running image is measured against the reference (relMSE). A pass starts only if it is expected
+//! to end within T and is dropped if T runs out during it, except the first, which always runs:
+//! each method's seconds are printed and reported beside its error. The report (`metrics::report`) shows the final
 //! images beside the reference with error maps, the metrics table with times, and relMSE
 //! against time as an SVG plot.
 //!
 //! Methods are separated by commas; a method's options follow a colon as `name=value` items,
 //! also comma-separated (`vpl:emission=diffuse,clamp=geometry`), named as the `render` flags
 //! with `_` or `-` (`vpls`, `clamp_value`, `radius_fraction`, …), a bare name meaning `true`
-//! (`vpl:progressive`), plus `spp` (camera samples per pixel per pass, default 1) and
-//! `max_depth`. Every method starts from the same seed.
+//! (`vpl:progressive`), plus `spp` (camera samples per pixel of each pass, default 1) and
+//! `max_depth`. Each integrator checks its own options (`crate::integrators`), and every method
+//! is checked before the first renders. Every method starts from the same seed.
 
 use crate::compare_cmd::{options, read};
-use crate::render_cmd::{VplArgs, vpl_config};
+use crate::integrators::{self, Common, Configured, PassSize, Source};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use metrics::pixel::pixel_means;
 use metrics::report::{ErrorSeries, ReportImage, ReportInput, ReportOptions};
 use render::film::Image;
-use render::integrator::{self, PathTracer, RenderSettings};
-use render::math::Rgb;
-use render::sampling::rng::mix64;
+use render::integrator::driver::{PassPlan, run_passes};
+use render::integrator::params::Param;
 use render::scene::Scene;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
-use std::time::Instant;
-use virtual_lights::passes::render_vpl_passes;
 
 #[derive(Args)]
 pub struct ExperimentArgs {
@@ -56,28 +56,6 @@ pub struct ExperimentArgs {
     seed: u64,
 }
 
-/// Option names a method accepts (besides the integrator's own `max_depth`).
-const METHOD_OPTIONS: &[&str] = &[
-    "spp",
-    "max_depth",
-    "vpls",
-    "emission",
-    "clamp",
-    "clamp_value",
-    "progressive",
-    "clamp_growth",
-    "compensate",
-    "radius",
-    "knn",
-    "radius_scale",
-    "radius_fraction",
-    "vsl_samples",
-    "gather",
-    "rows",
-    "columns",
-    "gather_fraction",
-];
-
 /// One method: integrator, options, and the label it is reported under.
 #[derive(Debug, PartialEq)]
 pub struct Method {
@@ -94,14 +72,15 @@ pub fn parse_methods(spec: &str) -> Result<Vec<Method>> {
         let (kind, first) = match item.split_once(':') {
             Some((k, o)) => (Some(k), Some(o)),
             None if item.contains('=') => (None, Some(item)),
-            None if matches!(item, "path" | "vpl" | "vsl") || methods.is_empty() => {
-                (Some(item), None)
-            }
+            None if integrators::is_known(item) || methods.is_empty() => (Some(item), None),
             None => (None, Some(item)),
         };
         if let Some(kind) = kind {
-            if !matches!(kind, "path" | "vpl" | "vsl") {
-                bail!("--methods: unknown method '{kind}' (expected path, vpl or vsl)");
+            if !integrators::is_known(kind) {
+                bail!(
+                    "--methods: unknown method '{kind}' (expected one of {})",
+                    integrators::names()
+                );
             }
             methods.push(Method {
                 label: kind.to_string(),
@@ -115,13 +94,6 @@ pub fn parse_methods(spec: &str) -> Result<Vec<Method>> {
             };
             let (name, value) = opt.split_once('=').unwrap_or((opt, "true"));
             let name = name.trim().replace('-', "_");
-            if !METHOD_OPTIONS.contains(&name.as_str()) {
-                bail!(
-                    "--methods: unknown option '{name}' for {} (accepted: {})",
-                    m.kind,
-                    METHOD_OPTIONS.join(", ")
-                );
-            }
             m.label = if m.options.is_empty() {
                 format!("{}:{opt}", m.label)
             } else {
@@ -141,80 +113,87 @@ struct Outcome {
     image: Image,
     seconds: f64,
     series: Vec<(f64, f64)>,
-    increments: u32,
+    passes: u32,
 }
 
 fn relmse(image: &Image, reference: &Image) -> f64 {
     pixel_means(image, reference).relmse
 }
 
-fn option<T: std::str::FromStr>(m: &Method, name: &str) -> Result<Option<T>> {
-    match m.options.iter().find(|(k, _)| k == name) {
-        None => Ok(None),
-        Some((_, v)) => v
-            .parse()
-            .map(Some)
-            .map_err(|_| anyhow::anyhow!("{}: option '{name}': cannot parse '{v}'", m.label)),
-    }
+/// A method's integrator with its options checked, and the samples of each of its passes.
+struct Plan {
+    configured: Configured,
+    pass_spp: u32,
 }
 
-/// `path`: batches of 1, 1, 2, 4, … spp (independent seeds), averaged, until the next batch
-/// would end past the budget.
-fn run_path(
-    scene: &Scene,
-    tracer: &PathTracer,
-    reference: &Image,
-    seed: u64,
-    budget: f64,
-) -> Outcome {
-    let (w, h) = (reference.width, reference.height);
-    let mut sum = vec![[0.0f64; 3]; (w * h) as usize];
-    let mut spp_total = 0u32;
-    let mut series = Vec::new();
-    let mut image = Image::new(w, h);
-    let start = Instant::now();
-    let mut batch = 1u32;
-    let mut increments = 0u32;
-    loop {
-        let settings = RenderSettings {
-            width: w,
-            height: h,
-            spp: batch,
-            seed: mix64(seed ^ mix64(increments as u64 + 1)),
-            spp_per_pass: batch,
+/// Reads a method's options: `spp` and `max_depth` here, the rest by its integrator, each
+/// located as `--methods LABEL`.
+fn plan(m: &Method, common: Common) -> Result<Plan> {
+    let origin = format!("--methods {}", m.label);
+    let mut entries = Vec::new();
+    let mut common = common;
+    let mut pass_spp = 1;
+    for (name, value) in &m.options {
+        let number = |what: &str| -> Result<i64> {
+            value.parse::<i64>().with_context(|| {
+                format!("{origin}: option '{name}': cannot read '{value}' as {what}")
+            })
         };
-        let out = integrator::render(
-            scene,
-            tracer,
-            &settings,
-            &|_, _| {},
-            &AtomicBool::new(false),
-        );
-        for (s, p) in sum.iter_mut().zip(&out.image.pixels) {
-            for c in 0..3 {
-                s[c] += p[c] as f64 * batch as f64;
-            }
+        match name.as_str() {
+            "spp" => match number("an integer ≥ 1")? {
+                n @ 1..=65536 => pass_spp = n as u32,
+                n => bail!("{origin}: option 'spp': {n} is out of range (1 to 65536)"),
+            },
+            "max_depth" => match number("an integer ≥ −1")? {
+                n @ -1..=65536 => common.max_depth = n as i32,
+                n => bail!("{origin}: option 'max_depth': {n} is out of range (−1 to 65536)"),
+            },
+            _ => entries.push(Param {
+                name: name.clone(),
+                value: value.clone(),
+                origin: origin.clone(),
+            }),
         }
-        spp_total += batch;
-        increments += 1;
-        for (px, s) in image.pixels.iter_mut().zip(&sum) {
-            let n = spp_total as f64;
-            *px = Rgb::new((s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32);
-        }
-        let elapsed = start.elapsed().as_secs_f64();
-        series.push((elapsed, relmse(&image, reference)));
-        let per_spp = elapsed / spp_total as f64;
-        let next = if increments == 1 { 1 } else { batch * 2 };
-        if elapsed + per_spp * next as f64 > budget {
-            break;
-        }
-        batch = next;
     }
+    let params = render::integrator::params::Params::new(&m.kind, entries);
+    let configured = integrators::configure(&m.kind, &params, common)?;
+    Ok(Plan {
+        configured,
+        pass_spp,
+    })
+}
+
+/// Renders one method for `budget` seconds, measuring the running image after every pass.
+fn run_method(scene: &Scene, plan: &Plan, reference: &Image, seed: u64, budget: f64) -> Outcome {
+    let size = PassSize {
+        pass_spp: plan.pass_spp,
+        spp_limit: None,
+        passes: None,
+    };
+    let mut source = Source::new(&plan.configured, scene, seed, size);
+    let start = std::time::Instant::now();
+    let mut series = Vec::new();
+    let out = run_passes(
+        source.as_dyn(),
+        (reference.width, reference.height),
+        PassPlan {
+            passes: None,
+            time: Some(budget),
+        },
+        &AtomicBool::new(false),
+        &|_| {},
+        &mut |_, sums| {
+            series.push((
+                start.elapsed().as_secs_f64(),
+                relmse(&sums.image(), reference),
+            ));
+        },
+    );
     Outcome {
-        image,
-        seconds: start.elapsed().as_secs_f64(),
+        image: out.image,
+        seconds: out.seconds,
         series,
-        increments,
+        passes: out.passes_done,
     }
 }
 
@@ -245,6 +224,7 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     {
         bail!("{}: the report is HTML; use a .html name", output.display());
     }
+    crate::output::check_writable(&output)?;
     let reference = read(&args.reference, "reference")?;
     let options_scene = scene::LoadOptions {
         defines: args.define.clone(),
@@ -255,7 +235,12 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     }
     desc.film.width = reference.width;
     desc.film.height = reference.height;
-    let integrator_desc = desc.integrator.clone();
+    // Every method's options are checked before the first one renders.
+    let common = Common::of(&desc.integrator);
+    let plans = methods
+        .iter()
+        .map(|m| plan(m, common))
+        .collect::<Result<Vec<_>>>()?;
     let scene = Scene::build(desc);
     if let Some(dir) = &args.images {
         std::fs::create_dir_all(dir)
@@ -263,66 +248,9 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     }
 
     let mut outcomes = Vec::new();
-    for m in &methods {
-        let max_depth = option(m, "max_depth")?.unwrap_or(integrator_desc.max_depth);
+    for (m, plan) in methods.iter().zip(&plans) {
         eprintln!("{}: rendering for {} s", m.label, args.time);
-        let outcome = match m.kind.as_str() {
-            "path" => {
-                let tracer = PathTracer {
-                    max_depth,
-                    rr_depth: integrator_desc.rr_depth,
-                    hide_emitters: integrator_desc.hide_emitters,
-                };
-                run_path(&scene, &tracer, &reference, args.seed, args.time)
-            }
-            kind => {
-                let mut config = vpl_config(
-                    &VplArgs::default(),
-                    &m.options,
-                    &scene,
-                    max_depth,
-                    integrator_desc.hide_emitters,
-                    kind == "vsl",
-                )
-                .with_context(|| m.label.clone())?;
-                config.passes = u32::MAX;
-                let spp = option::<u32>(m, "spp")?.unwrap_or(1).max(1);
-                let settings = RenderSettings {
-                    width: reference.width,
-                    height: reference.height,
-                    spp,
-                    seed: args.seed,
-                    spp_per_pass: spp,
-                };
-                let start = Instant::now();
-                let mut series = Vec::new();
-                let budget = args.time;
-                let mut keep_going = |t: u32| {
-                    let elapsed = start.elapsed().as_secs_f64();
-                    let mean = if t > 1 { elapsed / (t - 1) as f64 } else { 0.0 };
-                    t == 1 || elapsed + mean <= budget
-                };
-                let mut on_pass = |_t: u32, image: &Image| {
-                    series.push((start.elapsed().as_secs_f64(), relmse(image, &reference)));
-                };
-                let out = render_vpl_passes(
-                    &scene,
-                    &config,
-                    &settings,
-                    &|_, _| {},
-                    &AtomicBool::new(false),
-                    &mut keep_going,
-                    &mut on_pass,
-                );
-                let increments = out.output.spp_done / spp;
-                Outcome {
-                    image: out.output.image,
-                    seconds: start.elapsed().as_secs_f64(),
-                    series,
-                    increments,
-                }
-            }
-        };
+        let outcome = run_method(&scene, plan, &reference, args.seed, args.time);
         if let Some(dir) = &args.images {
             let name: String = m
                 .label
@@ -337,9 +265,10 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     let compare = options("auto", None, "aces", false)?;
     let input = ReportInput {
         title: format!(
-            "{}: equal time, {} s per method",
+            "{}: equal time, {} s budget per method ({})",
             scene_name(&args.scene),
-            args.time
+            args.time,
+            rendered_range(&outcomes)
         ),
         reference: ReportImage {
             label: "reference".into(),
@@ -368,8 +297,12 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
             format!("scene: {}", args.scene.display()),
             format!("reference: {}", args.reference.display()),
             format!(
-                "{}×{} pixels, seed {}, {} s of rendering per method (loading and BVH building excluded)",
-                reference.width, reference.height, args.seed, args.time
+                "{}×{} pixels, seed {}, a budget of {} s of rendering per method, {} (loading and BVH building excluded; a method's first pass always runs whole)",
+                reference.width,
+                reference.height,
+                args.seed,
+                args.time,
+                rendered_range(&outcomes)
             ),
         ],
     };
@@ -383,16 +316,26 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     report.write(&output)?;
     println!(
         "{:<40} {:>8} {:>10} {:>12}",
-        "method", "seconds", "increments", "relMSE"
+        "method", "seconds", "passes", "relMSE"
     );
     for ((m, o), metrics) in methods.iter().zip(&outcomes).zip(&report.metrics) {
         println!(
             "{:<40} {:>8.2} {:>10} {:>12.5}",
-            m.label, o.seconds, o.increments, metrics.means.relmse
+            m.label, o.seconds, o.passes, metrics.means.relmse
         );
     }
     println!("report written to {}", output.display());
     Ok(())
+}
+
+/// "rendered 29.8–30.0 s": the shortest and longest time a method actually rendered.
+fn rendered_range(outcomes: &[Outcome]) -> String {
+    let lo = outcomes
+        .iter()
+        .map(|o| o.seconds)
+        .fold(f64::INFINITY, f64::min);
+    let hi = outcomes.iter().map(|o| o.seconds).fold(0.0, f64::max);
+    format!("rendered {lo:.1}–{hi:.1} s")
 }
 
 #[cfg(test)]
@@ -419,8 +362,31 @@ mod tests {
             vec![("progressive".to_string(), "true".to_string())]
         );
         assert!(parse_methods("pt").is_err());
-        assert!(parse_methods("vpl:colour=red").is_err());
         assert!(parse_methods("emission=full").is_err());
         assert!(parse_methods("").is_err());
+    }
+
+    /// Options are checked by the method's integrator, with the method as their origin.
+    #[test]
+    fn method_options_are_checked_by_their_integrator() {
+        let common = Common {
+            max_depth: -1,
+            rr_depth: 5,
+            hide_emitters: false,
+        };
+        let check = |spec: &str| plan(&parse_methods(spec).unwrap()[0], common).map(|_| ());
+        assert!(check("vsl:vsl_samples=4,spp=16,gather_fraction=0.25").is_ok());
+        let e = check("vpl:colour=red").unwrap_err().to_string();
+        assert!(
+            e.starts_with("--methods vpl:colour=red: integrator 'vpl', property 'colour'")
+                && e.contains("vpls"),
+            "{e}"
+        );
+        let e = check("path:vpls=10").unwrap_err().to_string();
+        assert!(e.contains("'vpls': not a parameter"), "{e}");
+        let e = check("vsl:radius=global,knn=3").unwrap_err().to_string();
+        assert!(e.contains("radius = knn"), "{e}");
+        assert!(check("vpl:spp=0").is_err());
+        assert!(check("vpl:clamp=geometry,clamp_value=-1").is_err());
     }
 }

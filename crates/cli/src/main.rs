@@ -3,6 +3,8 @@
 mod compare_cmd;
 mod experiment_cmd;
 mod info_cmd;
+mod integrators;
+mod output;
 mod render_cmd;
 mod report_cmd;
 
@@ -23,7 +25,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render a scene to an image (.exr linear float RGB, or .png sRGB 8-bit).
-    Render(render_cmd::RenderArgs),
+    Render(Box<render_cmd::RenderArgs>),
     /// Print what a scene file contains and every warning its loading produced.
     Info(info_cmd::InfoArgs),
     /// Measure an image against a reference: MSE, relMSE, SMAPE, PSNR, FLIP, bias.
@@ -49,7 +51,7 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Render(args) => render_cmd::run(args),
+        Command::Render(args) => render_cmd::run(*args),
         Command::Info(args) => info_cmd::run(args),
         Command::Compare(args) => compare_cmd::run(args),
         Command::Report(args) => report_cmd::run(args),

@@ -12,12 +12,14 @@ mod common;
 use common::*;
 use metrics::block_test::block_test_passes;
 use render::film::Image;
-use render::integrator::RenderSettings;
+use render::integrator::driver::{PassPlan, run_passes};
 use render::scene::Scene;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use virtual_lights::passes::{Gather, VplRenderConfig, max_bounce_for_depth, render_vpl_passes};
-use virtual_lights::{ClampMode, LightTracer, VplEmission};
+use virtual_lights::passes::{
+    Clamp, Gather, LightModel, PointOptions, VplPasses, VplRenderConfig, max_bounce_for_depth,
+};
+use virtual_lights::{LightTracer, VplEmission};
 
 /// Size of the images compared (the blocks are 8×8).
 const SIZE: u32 = 48;
@@ -45,7 +47,7 @@ fn vpl_passes(
     light_paths: u32,
     passes: u32,
     emission: VplEmission,
-    clamp: ClampMode,
+    clamp: Clamp,
 ) -> Vec<Image> {
     let desc = load_at_size(path);
     let max_depth = desc.integrator.max_depth;
@@ -54,35 +56,31 @@ fn vpl_passes(
             n_paths: light_paths,
             max_bounce: max_bounce_for_depth(max_depth),
         },
-        passes,
-        emission,
-        clamp,
-        progressive: None,
+        model: LightModel::Points(PointOptions {
+            emission,
+            clamp,
+            compensate: false,
+            clamp_growth: None,
+        }),
         max_depth,
         hide_emitters: desc.integrator.hide_emitters,
-        compensate: false,
-        spheres: None,
         gather: Gather::Brute,
         gather_fraction: 1.0,
     };
     let scene = Scene::build(desc);
-    let settings = RenderSettings {
-        width: SIZE,
-        height: SIZE,
-        spp: 1,
-        seed: 7,
-        spp_per_pass: 1,
-    };
     let mut previous: Option<Image> = None;
     let mut out = Vec::new();
-    render_vpl_passes(
-        &scene,
-        &config,
-        &settings,
-        &|_, _| {},
+    run_passes(
+        &mut VplPasses::new(&scene, &config, 7, 1),
+        (SIZE, SIZE),
+        PassPlan {
+            passes: Some(passes),
+            time: None,
+        },
         &AtomicBool::new(false),
-        &mut |_| true,
-        &mut |t, mean| {
+        &|_| {},
+        &mut |t, sums| {
+            let mean = sums.image();
             // pass_t = t·mean_t − (t − 1)·mean_{t−1}
             let mut pass = mean.clone();
             if let Some(prev) = &previous {
@@ -90,7 +88,7 @@ fn vpl_passes(
                     *m = *m * t as f32 - *q * (t - 1) as f32;
                 }
             }
-            previous = Some(mean.clone());
+            previous = Some(mean);
             out.push(pass);
         },
     );
@@ -126,7 +124,7 @@ fn unclamped_vpls_match_the_path_tracer_on_cornell_box() {
         LIGHT_PATHS,
         PASSES,
         VplEmission::Full,
-        ClampMode::None,
+        Clamp::None,
     );
     let r = compare("cornell-box", "cornell-box", &passes, PATH_SPP);
     assert_agrees("cornell-box", &r);
@@ -141,7 +139,7 @@ fn unclamped_vpls_match_the_path_tracer_on_spot_reflector() {
         LIGHT_PATHS,
         PASSES,
         VplEmission::Full,
-        ClampMode::None,
+        Clamp::None,
     );
     let r = compare("spot-reflector", "spot-reflector", &full, PATH_SPP);
     assert_agrees("spot-reflector", &r);
@@ -152,7 +150,7 @@ fn unclamped_vpls_match_the_path_tracer_on_spot_reflector() {
         LIGHT_PATHS,
         PASSES,
         VplEmission::DiffuseOnly,
-        ClampMode::Geometry(1.0),
+        Clamp::Geometry(Some(1.0)),
     );
     let r = compare(
         "spot-reflector",

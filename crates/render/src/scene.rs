@@ -27,20 +27,24 @@ pub struct ShapeDesc {
 pub struct IntegratorDesc {
     /// Plugin name (`path`, `vpl`, …) as written in the file.
     pub kind: String,
+    /// Where the element starts (`file:line:col`; empty when there is no element).
+    pub location: String,
     /// Mitsuba's meaning: −1 unbounded, 1 = emitters seen directly, 2 = direct light, …
     pub max_depth: i32,
     /// Depth from which Russian roulette starts (Mitsuba's `rr_depth`, default 5).
     pub rr_depth: i32,
     /// Hide directly visible emitters (Mitsuba's `hide_emitters`).
     pub hide_emitters: bool,
-    /// Remaining properties as (name, value text), for integrators that read more options.
-    pub properties: Vec<(String, String)>,
+    /// The other properties, as written and located: the integrator named `kind` reads and
+    /// validates them ([`crate::integrator::params`]).
+    pub properties: Vec<crate::integrator::params::Param>,
 }
 
 impl Default for IntegratorDesc {
     fn default() -> Self {
         Self {
             kind: "path".into(),
+            location: String::new(),
             max_depth: -1,
             rr_depth: 5,
             hide_emitters: false,

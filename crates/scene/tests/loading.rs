@@ -100,13 +100,14 @@ fn defaults_defines_and_type_substitution() {
     assert_eq!(d.integrator.max_depth, 4);
     assert_eq!(d.integrator.rr_depth, 5);
     assert!(!d.integrator.hide_emitters);
-    assert_eq!(
-        d.integrator.properties,
-        vec![
-            ("max_depth".into(), "4".into()),
-            ("note".into(), "x4-y".into())
-        ]
-    );
+    // The base properties are read by the loader; the rest go on, located, to the integrator.
+    let props: Vec<(&str, &str, &str)> = d
+        .integrator
+        .properties
+        .iter()
+        .map(|p| (p.name.as_str(), p.value.as_str(), p.origin.as_str()))
+        .collect();
+    assert_eq!(props, vec![("note", "x4-y", "t.xml:3:107")]);
     let opts = LoadOptions {
         defines: vec![
             ("integrator".into(), "vpl".into()),

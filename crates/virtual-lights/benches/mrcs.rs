@@ -33,9 +33,7 @@ use std::time::Instant;
 use virtual_lights::mrcs::{MrcsConfig, reduce_lights};
 use virtual_lights::passes::max_bounce_for_depth;
 use virtual_lights::radius::{RadiusRule, radii};
-use virtual_lights::{
-    ClampMode, LightTracer, SphereLights, VplEmission, VplIntegrator, trace_vpls,
-};
+use virtual_lights::{LightShape, LightTracer, SphereLights, VplIntegrator, trace_vpls};
 
 /// Every STRIDE-th reference pixel in x and y is covered by the brute-force subset.
 const STRIDE: u32 = 8;
@@ -189,15 +187,12 @@ fn main() {
             );
             let brute = VplIntegrator {
                 vpls: &vpls,
-                spheres: Some(SphereLights {
+                lights: LightShape::Spheres(SphereLights {
                     radius: &radius,
                     max_samples: VSL_SAMPLES,
                 }),
-                emission: VplEmission::Full,
-                clamp: ClampMode::None,
                 max_depth,
                 hide_emitters: false,
-                compensate: false,
                 light_scale: None,
                 gather_fraction: 1.0,
             };

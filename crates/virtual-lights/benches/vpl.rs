@@ -28,7 +28,8 @@ use virtual_lights::radius::{RadiusRule, radii};
 use virtual_lights::vsl::{ConeGeometry, Strategies, estimate};
 use virtual_lights::vsl_ends::{LightEnd, ReceiverEnd};
 use virtual_lights::{
-    ClampMode, LightTracer, SphereLights, VplEmission, VplIntegrator, VplSet, trace_vpls,
+    ClampMode, LightShape, LightTracer, PointLights, SphereLights, VplEmission, VplIntegrator,
+    VplSet, trace_vpls,
 };
 
 const RUNS: usize = 3;
@@ -71,15 +72,12 @@ fn vsl_row(scene: &Scene, vpls: &VplSet, max_depth: i32, side: u32) {
     );
     let integrator = VplIntegrator {
         vpls,
-        spheres: Some(SphereLights {
+        lights: LightShape::Spheres(SphereLights {
             radius: &radius,
             max_samples: 64,
         }),
-        emission: VplEmission::Full,
-        clamp: ClampMode::None,
         max_depth,
         hide_emitters: false,
-        compensate: false,
         light_scale: None,
         gather_fraction: 1.0,
     };
@@ -179,12 +177,13 @@ fn main() {
             let gen_t = median(gen_times);
             let integrator = VplIntegrator {
                 vpls: &vpls,
-                spheres: None,
-                emission: VplEmission::Full,
-                clamp: ClampMode::None,
+                lights: LightShape::Points(PointLights {
+                    emission: VplEmission::Full,
+                    clamp: ClampMode::None,
+                    compensate: false,
+                }),
                 max_depth,
                 hide_emitters: false,
-                compensate: false,
                 light_scale: None,
                 gather_fraction: 1.0,
             };

@@ -22,4 +22,6 @@ pub mod vsl_ends;
 
 pub use light_tracer::{LightTracer, trace_vpls};
 pub use vpl::VplSet;
-pub use vpl_integrator::{ClampMode, SphereLights, VplEmission, VplIntegrator};
+pub use vpl_integrator::{
+    ClampMode, LightShape, PointLights, SphereLights, VplEmission, VplIntegrator,
+};

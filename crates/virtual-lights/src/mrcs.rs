@@ -18,9 +18,9 @@
 
 use crate::mrcs_cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
 use crate::vpl::VplSet;
-use crate::vpl_integrator::{SphereLights, VplIntegrator};
+use crate::vpl_integrator::{LightShape, SphereLights, VplIntegrator};
 use rayon::prelude::*;
-use render::integrator::{RayCounters, pixel_sample};
+use render::integrator::{RayCounters, camera_sample};
 use render::math::Rgb;
 use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
@@ -114,7 +114,6 @@ pub fn reduced_matrix(
 ) -> (ReducedColumns, RayCounters) {
     let n = integrator.vpls.len();
     let camera = scene.camera.prepare(width, height);
-    let filter = scene.film.filter;
     let mut columns = ReducedColumns::zeros(3 * pixels.len(), n);
     let mut counters = RayCounters::default();
     // A few rows per thread at a time, so that only these rows are held twice.
@@ -123,10 +122,8 @@ pub fn reduced_matrix(
         let rows: Vec<(Vec<Rgb>, RayCounters)> = chunk_pixels
             .par_iter()
             .map(|&(x, y)| {
-                let pixel = (y * width + x) as usize;
-                let (u_film, mut rng) = pixel_sample(seed, pixel, 0);
-                let film = filter.sample_film_position(x, y, width, height, u_film);
-                let (ray, t_max) = camera.ray(film);
+                let (ray, t_max, mut rng) =
+                    camera_sample(scene, &camera, (x, y, width, height), seed, 0);
                 let mut row = vec![Rgb::ZERO; n];
                 let mut local = RayCounters::default();
                 integrator
@@ -166,12 +163,16 @@ impl ReducedLights {
     /// The integrator that gathers only the representatives, scaled: `full` (the integrator the
     /// lights were reduced for) with this light set, its radii and scales.
     pub fn integrator<'a>(&'a self, full: &VplIntegrator<'a>) -> VplIntegrator<'a> {
-        VplIntegrator {
-            vpls: &self.vpls,
-            spheres: full.spheres.map(|s| SphereLights {
+        let lights = match full.lights {
+            LightShape::Spheres(s) => LightShape::Spheres(SphereLights {
                 radius: &self.radius,
                 ..s
             }),
+            points => points,
+        };
+        VplIntegrator {
+            vpls: &self.vpls,
+            lights,
             light_scale: Some(&self.scale),
             ..*full
         }

@@ -1,6 +1,6 @@
 //! The `vpl` integrator: instant radiosity with a fixed VPL set (one pass); with
-//! [`SphereLights`] set, the same camera paths gather the VPLs as virtual spherical lights (the
-//! `vsl` integrator, [`crate::vsl`]).
+//! [`LightShape::Spheres`], the same camera paths gather the VPLs as virtual spherical lights
+//! (the `vsl` integrator, [`crate::vsl`]).
 //!
 //! Camera paths follow delta surfaces to the first non-delta hit x. There, direct light is
 //! computed as in the path tracer (next-event estimation and BSDF sampling with MIS, never
@@ -70,18 +70,29 @@ pub struct SphereLights<'a> {
     pub max_samples: u32,
 }
 
-/// Instant radiosity over one VPL set (point lights, or spheres when `spheres` is set).
-pub struct VplIntegrator<'a> {
-    pub vpls: &'a VplSet,
-    /// Gather from virtual spherical lights instead of points.
-    pub spheres: Option<SphereLights<'a>>,
+/// Virtual point lights with the classic instant-radiosity baselines.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLights {
     pub emission: VplEmission,
     pub clamp: ClampMode,
+    /// Kollig–Keller compensation of a geometry clamp (the config refuses it with other clamps).
+    pub compensate: bool,
+}
+
+/// How each virtual light is gathered: as a point or as a sphere.
+#[derive(Clone, Copy, Debug)]
+pub enum LightShape<'a> {
+    Points(PointLights),
+    Spheres(SphereLights<'a>),
+}
+
+/// Instant radiosity over one VPL set (point lights, or spheres).
+pub struct VplIntegrator<'a> {
+    pub vpls: &'a VplSet,
+    pub lights: LightShape<'a>,
     /// Mitsuba's meaning (segments from the camera; −1 unbounded).
     pub max_depth: i32,
     pub hide_emitters: bool,
-    /// Kollig–Keller compensation of the geometry clamp (ignored for other clamp modes).
-    pub compensate: bool,
     /// Factor on each light's contribution, applied after clamping: the scale of a cluster's
     /// representative in matrix row-column sampling ([`crate::mrcs`]); `None` is 1 for all.
     pub light_scale: Option<&'a [f32]>,
@@ -109,6 +120,17 @@ struct GatherVertex<'s> {
 /// weight (1 − b/G) and albedo shrink the contribution geometrically).
 const MAX_COMPENSATION_LEVEL: u32 = 16;
 
+/// How the virtual-light terms at one gather vertex are drawn and weighted.
+#[derive(Clone, Copy, Debug)]
+struct GatherTerms {
+    /// Seed of the lights' own generators ([`VplIntegrator::pair_seed`]).
+    pair_seed: u64,
+    /// Weight of the virtual-light terms (0: direct light only).
+    weight: f32,
+    /// Depth of compensation recursion.
+    level: u32,
+}
+
 impl VplIntegrator<'_> {
     /// `max_depth` with −1 (unbounded) replaced by the path tracer's hard cap.
     fn depth_cap(&self) -> i32 {
@@ -119,27 +141,20 @@ impl VplIntegrator<'_> {
         }
     }
 
-    /// Radiance reflected at the non-delta point `sp` (reached after `segments` segments)
-    /// towards `wo`, without its emission: direct light, and `gather_weight` times the VPL sum
-    /// (with `pair_seed`, see [`Self::pair_seed`]) and the compensation (none when 0).
-    #[allow(clippy::too_many_arguments)]
+    /// Radiance reflected at the non-delta vertex `x` towards `x.wo`, without its emission:
+    /// direct light, and `terms.weight` times the VPL sum and the compensation.
     fn reflected(
         &self,
         scene: &Scene,
-        sp: &render::geometry::SurfacePoint,
-        bsdf: &render::bsdf::Bsdf,
-        wo: render::math::Vec3,
-        segments: i32,
-        pair_seed: u64,
-        gather_weight: f32,
+        x: &GatherVertex,
+        terms: GatherTerms,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
-        level: u32,
     ) -> Rgb {
-        let max_depth = self.depth_cap();
-        if segments >= max_depth {
+        if x.segments >= self.depth_cap() {
             return Rgb::ZERO;
         }
+        let (sp, bsdf, wo) = (&x.sp, x.bsdf, x.wo);
         let ctx = ShadingContext::from(sp);
         // Direct light: next-event estimation plus BSDF sampling towards emitters (MIS).
         let mut radiance = next_event(scene, sp, bsdf, wo, rng, counters);
@@ -162,38 +177,34 @@ impl VplIntegrator<'_> {
                 radiance += bs.weight * escaped(scene, r.dir, prev.map(|p| p.1));
             }
         }
-        if gather_weight == 0.0 {
+        if terms.weight == 0.0 {
             return radiance;
         }
-        radiance
-            + gather_weight
-                * self.indirect(
-                    scene, sp, bsdf, wo, segments, pair_seed, rng, counters, level,
-                )
+        radiance + terms.weight * self.indirect(scene, x, terms, rng, counters)
     }
 
     /// The virtual-light part of [`Self::reflected`]: the VPL (or VSL) sum and, with a geometry
     /// clamp and `compensate`, the energy the clamp removed.
-    #[allow(clippy::too_many_arguments)]
     fn indirect(
         &self,
         scene: &Scene,
-        sp: &render::geometry::SurfacePoint,
-        bsdf: &render::bsdf::Bsdf,
-        wo: render::math::Vec3,
-        segments: i32,
-        pair_seed: u64,
+        x: &GatherVertex,
+        terms: GatherTerms,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
-        level: u32,
     ) -> Rgb {
         let max_depth = self.depth_cap();
+        let (sp, bsdf, wo) = (&x.sp, x.bsdf, x.wo);
         let ctx = ShadingContext::from(sp);
-        let mut radiance = self.gather(scene, sp, bsdf, wo, segments, pair_seed, counters);
+        let mut radiance = self.gather(scene, x, terms.pair_seed, counters);
         // The energy the geometry clamp removed.
-        if let (true, ClampMode::Geometry(b)) = (self.compensate, self.clamp)
-            && segments + 2 <= max_depth
-            && level < MAX_COMPENSATION_LEVEL
+        if let LightShape::Points(PointLights {
+            clamp: ClampMode::Geometry(b),
+            compensate: true,
+            ..
+        }) = self.lights
+            && x.segments + 2 <= max_depth
+            && terms.level < MAX_COMPENSATION_LEVEL
         {
             let u_lobe = rng.next_f32();
             let u = rng.next_2d();
@@ -210,20 +221,19 @@ impl VplIntegrator<'_> {
                     let removed = 1.0 - b / g;
                     let bsdf_y = scene.bsdf_of(hit.shape);
                     if removed > 0.0 && !bsdf_y.is_delta() {
-                        let wo_y = y.shading.to_local(-dir);
-                        let seed_y = self.pair_seed(rng);
-                        let l_y = self.reflected(
-                            scene,
-                            &y,
-                            bsdf_y,
-                            wo_y,
-                            segments + 1,
-                            seed_y,
-                            1.0,
-                            rng,
-                            counters,
-                            level + 1,
-                        );
+                        let y_vertex = GatherVertex {
+                            wo: y.shading.to_local(-dir),
+                            sp: y,
+                            bsdf: bsdf_y,
+                            throughput: Rgb::ONE,
+                            segments: x.segments + 1,
+                        };
+                        let y_terms = GatherTerms {
+                            pair_seed: self.pair_seed(rng),
+                            weight: 1.0,
+                            level: terms.level + 1,
+                        };
+                        let l_y = self.reflected(scene, &y_vertex, y_terms, rng, counters);
                         radiance += bs.weight * removed * l_y;
                     }
                 }
@@ -242,61 +252,52 @@ impl VplIntegrator<'_> {
         ((rng.next_u32() as u64) << 32) | rng.next_u32() as u64
     }
 
-    /// Sum of VPL (or VSL) contributions at the non-delta point reached after `segments`
-    /// segments, each with one shadow ray to the light's position.
-    #[allow(clippy::too_many_arguments)]
+    /// Sum of VPL (or VSL) contributions at the non-delta vertex `x`, each with one shadow ray
+    /// to the light's position.
     fn gather(
         &self,
         scene: &Scene,
-        sp: &render::geometry::SurfacePoint,
-        bsdf: &render::bsdf::Bsdf,
-        wo: render::math::Vec3,
-        segments: i32,
+        x: &GatherVertex,
         pair_seed: u64,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let receiver = self.spheres.map(|_| ReceiverEnd::new(sp, bsdf, wo));
+        let receiver = self.receiver(x);
         let mut sum = Rgb::ZERO;
         for i in 0..self.vpls.len() {
-            sum += self.light_contribution(
-                scene,
-                sp,
-                bsdf,
-                wo,
-                receiver.as_ref(),
-                i,
-                segments,
-                pair_seed,
-                counters,
-            );
+            sum += self.light_contribution(scene, x, receiver.as_ref(), i, pair_seed, counters);
         }
         sum
     }
 
-    /// Contribution of light `i` at the non-delta point `sp` (reached after `segments`
-    /// segments), visibility and `light_scale` included: one entry of the many-light matrix.
-    #[allow(clippy::too_many_arguments)]
+    /// The receiver end of the cone integrals at `x` (spheres only; set up once per vertex).
+    fn receiver<'s>(&self, x: &GatherVertex<'s>) -> Option<ReceiverEnd<'s>> {
+        match self.lights {
+            LightShape::Spheres(_) => Some(ReceiverEnd::new(&x.sp, x.bsdf, x.wo)),
+            LightShape::Points(_) => None,
+        }
+    }
+
+    /// Contribution of light `i` at the non-delta vertex `x`, visibility and `light_scale`
+    /// included (before `x.throughput`): one entry of the many-light matrix.
     #[inline]
     fn light_contribution(
         &self,
         scene: &Scene,
-        sp: &render::geometry::SurfacePoint,
-        bsdf: &render::bsdf::Bsdf,
-        wo: render::math::Vec3,
+        x: &GatherVertex,
         receiver: Option<&ReceiverEnd>,
         i: usize,
-        segments: i32,
         pair_seed: u64,
         counters: &mut RayCounters,
     ) -> Rgb {
         let bounce = self.vpls.bounce[i] as i32;
-        if segments + 1 + bounce > self.depth_cap() {
+        if x.segments + 1 + bounce > self.depth_cap() {
             return Rgb::ZERO;
         }
+        let sp = &x.sp;
         let v = self.vpls.get(i);
         let bsdf_y = scene.bsdf_of(v.shape);
-        let c = match (self.spheres, receiver) {
-            (Some(spheres), Some(receiver)) => {
+        let c = match (self.lights, receiver) {
+            (LightShape::Spheres(spheres), Some(receiver)) => {
                 let radius = spheres.radius.get(i).copied().unwrap_or(0.0);
                 // A VPL is the `bounce`-th vertex of light path `path`: a key unique in its set.
                 let key = ((v.path as u64) << 16) | v.bounce as u64;
@@ -311,8 +312,11 @@ impl VplIntegrator<'_> {
                     &mut rng,
                 )
             }
-            _ => pair_terms(sp, bsdf, wo, &v, bsdf_y, self.emission)
-                .map_or(Rgb::ZERO, |t| self.clamp.apply(t.power_bsdfs, t.g)),
+            (LightShape::Points(points), _) => {
+                pair_terms(sp, x.bsdf, x.wo, &v, bsdf_y, points.emission)
+                    .map_or(Rgb::ZERO, |t| points.clamp.apply(t.power_bsdfs, t.g))
+            }
+            (LightShape::Spheres(_), None) => Rgb::ZERO,
         };
         if c == Rgb::ZERO {
             return Rgb::ZERO;
@@ -412,19 +416,9 @@ impl VplIntegrator<'_> {
             return;
         }
         let pair_seed = self.pair_seed(rng);
-        let receiver = self.spheres.map(|_| ReceiverEnd::new(&x.sp, x.bsdf, x.wo));
+        let receiver = self.receiver(&x);
         for (i, entry) in row.iter_mut().enumerate().take(self.vpls.len()) {
-            let c = self.light_contribution(
-                scene,
-                &x.sp,
-                x.bsdf,
-                x.wo,
-                receiver.as_ref(),
-                i,
-                x.segments,
-                pair_seed,
-                counters,
-            );
+            let c = self.light_contribution(scene, &x, receiver.as_ref(), i, pair_seed, counters);
             *entry += x.throughput * c;
         }
     }
@@ -497,20 +491,12 @@ impl VplIntegrator<'_> {
             self.first_gather_vertex(scene, camera_ray, t_max, rng, counters);
         if let Some(x) = vertex {
             // Drawn first, as `add_light_contributions` does, so rows see the same numbers.
-            let pair_seed = self.pair_seed(rng);
-            radiance += x.throughput
-                * self.reflected(
-                    scene,
-                    &x.sp,
-                    x.bsdf,
-                    x.wo,
-                    x.segments,
-                    pair_seed,
-                    gather_weight,
-                    rng,
-                    counters,
-                    0,
-                );
+            let terms = GatherTerms {
+                pair_seed: self.pair_seed(rng),
+                weight: gather_weight,
+                level: 0,
+            };
+            radiance += x.throughput * self.reflected(scene, &x, terms, rng, counters);
         }
         radiance
     }
@@ -555,12 +541,13 @@ mod tests {
         let vpls = VplSet::default();
         let integrator = |gather_fraction| VplIntegrator {
             vpls: &vpls,
-            spheres: None,
-            emission: VplEmission::Full,
-            clamp: ClampMode::None,
+            lights: LightShape::Points(PointLights {
+                emission: VplEmission::Full,
+                clamp: ClampMode::None,
+                compensate: false,
+            }),
             max_depth: -1,
             hide_emitters: false,
-            compensate: false,
             light_scale: None,
             gather_fraction,
         };

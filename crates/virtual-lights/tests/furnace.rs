@@ -12,10 +12,11 @@ use render::geometry::{ShapeGeometry, Sphere};
 use render::integrator::RenderSettings;
 use render::math::{Rgb, Vec3};
 use render::scene::{Scene, SceneDescription, ShapeDesc};
-use std::sync::atomic::AtomicBool;
+use virtual_lights::VplEmission;
 use virtual_lights::light_tracer::{LightTracer, trace_vpls};
-use virtual_lights::passes::{Gather, VplRenderConfig, render_vpl_passes};
-use virtual_lights::{ClampMode, VplEmission};
+use virtual_lights::passes::{
+    Clamp, Gather, LightModel, PointOptions, VplRenderConfig, render_passes,
+};
 
 const R: f32 = 1.0;
 
@@ -85,12 +86,7 @@ fn vpl_power_per_bounce_matches_closed_form() {
     }
 }
 
-fn render_mean(
-    scene: &Scene,
-    clamp: ClampMode,
-    passes: u32,
-    progressive: Option<f32>,
-) -> (f64, f64) {
+fn render_mean(scene: &Scene, clamp: Clamp, passes: u32, progressive: Option<f32>) -> (f64, f64) {
     render_mean_with(scene, clamp, passes, progressive, false, 1.0).0
 }
 
@@ -99,7 +95,7 @@ fn render_mean(
 /// correlated and the per-pixel spread would understate it).
 fn render_mean_with(
     scene: &Scene,
-    clamp: ClampMode,
+    clamp: Clamp,
     passes: u32,
     progressive: Option<f32>,
     compensate: bool,
@@ -110,14 +106,14 @@ fn render_mean_with(
             n_paths: 256,
             max_bounce: 256,
         },
-        passes,
-        emission: VplEmission::Full,
-        clamp,
-        progressive,
+        model: LightModel::Points(PointOptions {
+            emission: VplEmission::Full,
+            clamp,
+            compensate,
+            clamp_growth: progressive,
+        }),
         max_depth: -1,
         hide_emitters: false,
-        compensate,
-        spheres: None,
         gather: Gather::Brute,
         gather_fraction,
     };
@@ -133,19 +129,11 @@ fn render_mean_with(
     // The running mean after pass t is m_t, so pass t's own image mean is t·m_t − (t−1)·m_{t−1}.
     let mut pass_means = Vec::new();
     let mut previous = 0.0f64;
-    let out = render_vpl_passes(
-        scene,
-        &config,
-        &settings,
-        &|_, _| {},
-        &AtomicBool::new(false),
-        &mut |_| true,
-        &mut |t, image| {
-            let m = image.mean();
-            pass_means.push(t as f64 * m - (t as f64 - 1.0) * previous);
-            previous = m;
-        },
-    );
+    let out = render_passes(scene, &config, &settings, passes, &mut |t, sums| {
+        let m = sums.image().mean();
+        pass_means.push(t as f64 * m - (t as f64 - 1.0) * previous);
+        previous = m;
+    });
     let n = pass_means.len() as f64;
     let mean = pass_means.iter().sum::<f64>() / n;
     let var = pass_means.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / (n - 1.0);
@@ -159,7 +147,7 @@ fn render_mean_with(
 #[test]
 fn unclamped_vpls_converge_to_furnace_radiance() {
     let scene = furnace(0.5, 1.0);
-    let (mean, se) = render_mean(&scene, ClampMode::None, 24, None);
+    let (mean, se) = render_mean(&scene, Clamp::None, 24, None);
     assert!(
         (mean - 2.0).abs() < 5.0 * se + 1e-4,
         "mean {mean} expected 2 (se {se})"
@@ -173,7 +161,7 @@ fn geometry_clamp_scales_indirect_light_as_predicted_and_is_monotone() {
     let g = 1.0 / (4.0 * R * R) as f64;
     let mut last = 0.0;
     for b in [0.05f32, 0.1, 0.2, 1.0, f32::INFINITY] {
-        let (mean, se) = render_mean(&scene, ClampMode::Geometry(b), 24, None);
+        let (mean, se) = render_mean(&scene, Clamp::Geometry(Some(b)), 24, None);
         // Direct part: L_e + a L_e; indirect (VPLs): a² L_e/(1 − a) scaled by min(1, b/G).
         let scale = (b as f64 / g).min(1.0);
         let expected = 1.0 + 0.5 + 0.25 / 0.5 * scale;
@@ -199,14 +187,14 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
             n_paths: 300,
             max_bounce: 8,
         },
-        passes: 2,
-        emission: VplEmission::Full,
-        clamp: ClampMode::Geometry(0.1),
-        progressive: Some(2.0 / 3.0),
+        model: LightModel::Points(PointOptions {
+            emission: VplEmission::Full,
+            clamp: Clamp::Geometry(Some(0.1)),
+            compensate: true,
+            clamp_growth: Some(2.0 / 3.0),
+        }),
         max_depth: -1,
         hide_emitters: false,
-        compensate: true,
-        spheres: None,
         gather: Gather::Brute,
         gather_fraction: 0.5,
     };
@@ -223,18 +211,10 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
             .build()
             .unwrap();
         pool.install(|| {
-            render_vpl_passes(
-                &scene,
-                &config,
-                &settings,
-                &|_, _| {},
-                &AtomicBool::new(false),
-                &mut |_| true,
-                &mut |_, _| {},
-            )
-            .output
-            .image
-            .pixels
+            render_passes(&scene, &config, &settings, 2, &mut |_, _| {})
+                .output
+                .image
+                .pixels
         })
     };
     let one = run(1);
@@ -251,12 +231,12 @@ fn vpl_render_is_identical_for_one_and_two_threads() {
 #[test]
 fn compensated_geometry_clamp_converges_to_furnace_radiance() {
     let scene = furnace(0.5, 1.0);
-    let ((mean, se), _) = render_mean_with(&scene, ClampMode::Geometry(0.1), 24, None, true, 1.0);
+    let ((mean, se), _) = render_mean_with(&scene, Clamp::Geometry(Some(0.1)), 24, None, true, 1.0);
     assert!(
         (mean - 2.0).abs() < 5.0 * se + 1e-4,
         "mean {mean} expected 2 (se {se})"
     );
-    let (clamped, _) = render_mean(&scene, ClampMode::Geometry(0.1), 24, None);
+    let (clamped, _) = render_mean(&scene, Clamp::Geometry(Some(0.1)), 24, None);
     assert!(
         clamped < 1.9,
         "the clamp alone must lose energy here: {clamped}"
@@ -272,7 +252,7 @@ fn compensated_geometry_clamp_converges_to_furnace_radiance() {
 fn gathering_at_a_fraction_of_the_samples_is_unbiased_and_skips_the_rest() {
     let scene = furnace(0.5, 1.0);
     let f = 0.3;
-    for (clamp, compensate) in [(ClampMode::None, false), (ClampMode::Geometry(0.1), true)] {
+    for (clamp, compensate) in [(Clamp::None, false), (Clamp::Geometry(Some(0.1)), true)] {
         let ((mean, se), _) = render_mean_with(&scene, clamp, 8, None, compensate, f);
         assert!(
             (mean - 2.0).abs() < 5.0 * se + 1e-4,
@@ -281,8 +261,8 @@ fn gathering_at_a_fraction_of_the_samples_is_unbiased_and_skips_the_rest() {
     }
     // Shadow rays: one next-event ray per sample (8 passes × 64 pixels × 10 samples), plus one
     // per VPL at the gathering samples; at fraction 1 (1 sample per pixel) every sample gathers.
-    let ((_, _), all) = render_mean_with(&scene, ClampMode::None, 8, None, false, 1.0);
-    let ((_, _), some) = render_mean_with(&scene, ClampMode::None, 8, None, false, f);
+    let ((_, _), all) = render_mean_with(&scene, Clamp::None, 8, None, false, 1.0);
+    let ((_, _), some) = render_mean_with(&scene, Clamp::None, 8, None, false, f);
     let vpl_rays_per_sample =
         |rays: u64, spp: f64| (rays as f64 - 8.0 * 64.0 * spp) / (8.0 * 64.0 * spp);
     let ratio = vpl_rays_per_sample(some, 10.0) / vpl_rays_per_sample(all, 1.0);

@@ -11,11 +11,13 @@ use render::scene::Scene;
 use std::sync::atomic::AtomicBool;
 use virtual_lights::mrcs::{MrcsConfig, reduce_lights};
 use virtual_lights::passes::{
-    Gather, PassesOutput, VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes,
+    Clamp, Gather, LightModel, PassesOutput, PointOptions, SphereOptions, VplRenderConfig,
+    max_bounce_for_depth, render_passes,
 };
 use virtual_lights::radius::RadiusRule;
 use virtual_lights::{
-    ClampMode, LightTracer, SphereLights, VplEmission, VplIntegrator, VplSet, trace_vpls,
+    ClampMode, LightShape, LightTracer, PointLights, SphereLights, VplEmission, VplIntegrator,
+    VplSet, trace_vpls,
 };
 
 fn settings(size: u32) -> RenderSettings {
@@ -35,29 +37,26 @@ fn one_pass(scene: &Scene, n_paths: u32, vsl: bool, gather: Gather, size: u32) -
             n_paths,
             max_bounce: max_bounce_for_depth(-1),
         },
-        passes: 1,
-        emission: VplEmission::Full,
-        clamp: ClampMode::None,
-        progressive: None,
+        model: if vsl {
+            LightModel::Spheres(SphereOptions {
+                radius: RadiusRule::default(),
+                max_samples: 16,
+                progressive: false,
+            })
+        } else {
+            LightModel::Points(PointOptions {
+                emission: VplEmission::Full,
+                clamp: Clamp::None,
+                compensate: false,
+                clamp_growth: None,
+            })
+        },
         max_depth: -1,
         hide_emitters: false,
-        compensate: false,
-        spheres: vsl.then_some(VslConfig {
-            radius: RadiusRule::default(),
-            max_samples: 16,
-        }),
         gather,
         gather_fraction: 1.0,
     };
-    render_vpl_passes(
-        scene,
-        &config,
-        &settings(size),
-        &|_, _| {},
-        &AtomicBool::new(false),
-        &mut |_| true,
-        &mut |_, _| {},
-    )
+    render_passes(scene, &config, &settings(size), 1, &mut |_, _| {})
 }
 
 fn rel_mse(a: &Image, b: &Image) -> f64 {
@@ -137,15 +136,20 @@ fn one_light_and_coincident_copies_are_exact_with_one_column() {
             let radius = vec![0.05 * scene.bounding_sphere.1; set.len()];
             let full = VplIntegrator {
                 vpls: set,
-                spheres: vsl.then_some(SphereLights {
-                    radius: &radius,
-                    max_samples: 16,
-                }),
-                emission: VplEmission::Full,
-                clamp: ClampMode::None,
+                lights: if vsl {
+                    LightShape::Spheres(SphereLights {
+                        radius: &radius,
+                        max_samples: 16,
+                    })
+                } else {
+                    LightShape::Points(PointLights {
+                        emission: VplEmission::Full,
+                        clamp: ClampMode::None,
+                        compensate: false,
+                    })
+                },
                 max_depth: -1,
                 hide_emitters: true,
-                compensate: false,
                 light_scale: None,
                 gather_fraction: 1.0,
             };

@@ -14,13 +14,14 @@ use render::film::Image;
 use render::integrator::{self, PathTracer, RenderSettings};
 use render::sampling::Pcg32;
 use render::scene::Scene;
+use virtual_lights::VplEmission;
 use virtual_lights::light_tracer::LightTracer;
 use virtual_lights::mrcs::MrcsConfig;
 use virtual_lights::passes::{
-    Gather, VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes,
+    Clamp, Gather, LightModel, PointOptions, SphereOptions, VplRenderConfig, max_bounce_for_depth,
+    render_passes,
 };
 use virtual_lights::radius::RadiusRule;
-use virtual_lights::{ClampMode, VplEmission};
 
 fn scene_count() -> u64 {
     std::env::var("RANDOM_SCENES")
@@ -214,35 +215,42 @@ fn settings() -> RenderSettings {
 
 fn many_light(
     emission: VplEmission,
-    clamp: ClampMode,
+    clamp: Clamp,
     compensate: bool,
     spheres: Option<RadiusRule>,
     gather: Gather,
     passes: u32,
-) -> VplRenderConfig {
-    VplRenderConfig {
+) -> (VplRenderConfig, u32) {
+    // Several passes come with progressive clamping (points) or radii (spheres).
+    let model = match spheres {
+        Some(radius) => LightModel::Spheres(SphereOptions {
+            radius,
+            max_samples: 8,
+            progressive: passes > 1,
+        }),
+        None => LightModel::Points(PointOptions {
+            emission,
+            clamp,
+            compensate,
+            clamp_growth: (passes > 1).then_some(2.0 / 3.0),
+        }),
+    };
+    let config = VplRenderConfig {
         tracer: LightTracer {
             n_paths: 24,
             max_bounce: max_bounce_for_depth(6),
         },
-        passes,
-        emission,
-        clamp,
-        progressive: (passes > 1).then_some(2.0 / 3.0),
+        model,
         max_depth: 6,
         hide_emitters: false,
-        compensate,
-        spheres: spheres.map(|radius| VslConfig {
-            radius,
-            max_samples: 8,
-        }),
         gather,
         gather_fraction: 1.0,
-    }
+    };
+    (config, passes)
 }
 
 /// The integrators under test, by name.
-fn configs() -> Vec<(&'static str, Option<VplRenderConfig>)> {
+fn configs() -> Vec<(&'static str, Option<(VplRenderConfig, u32)>)> {
     let mrcs = Gather::Mrcs(MrcsConfig {
         rows: 16,
         columns: 12,
@@ -250,7 +258,7 @@ fn configs() -> Vec<(&'static str, Option<VplRenderConfig>)> {
     let knn = Some(RadiusRule::default());
     let global = Some(RadiusRule::Global { fraction: 0.05 });
     let (full, diffuse) = (VplEmission::Full, VplEmission::DiffuseOnly);
-    let (unclamped, geometry) = (ClampMode::None, ClampMode::Geometry(4.0));
+    let (unclamped, geometry) = (Clamp::None, Clamp::Geometry(Some(4.0)));
     let brute = Gather::Brute;
     vec![
         ("path", None),
@@ -266,7 +274,7 @@ fn configs() -> Vec<(&'static str, Option<VplRenderConfig>)> {
             "vpl full contribution-clamp, progressive",
             Some(many_light(
                 full,
-                ClampMode::Contribution(0.5),
+                Clamp::Contribution(Some(0.5)),
                 false,
                 None,
                 brute,
@@ -295,16 +303,24 @@ fn configs() -> Vec<(&'static str, Option<VplRenderConfig>)> {
         ),
         (
             "vsl mrcs, gathering at half the samples",
-            Some(VplRenderConfig {
-                gather_fraction: 0.5,
-                ..many_light(full, unclamped, false, knn, mrcs, 1)
+            Some({
+                let (config, passes) = many_light(full, unclamped, false, knn, mrcs, 1);
+                let config = VplRenderConfig {
+                    gather_fraction: 0.5,
+                    ..config
+                };
+                (config, passes)
             }),
         ),
     ]
 }
 
 /// Renders with `threads` worker threads: the image and the count of dropped samples.
-fn render_with(scene: &Scene, config: &Option<VplRenderConfig>, threads: usize) -> (Image, u64) {
+fn render_with(
+    scene: &Scene,
+    config: &Option<(VplRenderConfig, u32)>,
+    threads: usize,
+) -> (Image, u64) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -319,18 +335,7 @@ fn render_with(scene: &Scene, config: &Option<VplRenderConfig>, threads: usize) 
             };
             integrator::render(scene, &tracer, &settings(), &|_, _| {}, &cancel)
         }
-        Some(c) => {
-            render_vpl_passes(
-                scene,
-                c,
-                &settings(),
-                &|_, _| {},
-                &cancel,
-                &mut |_| true,
-                &mut |_, _| {},
-            )
-            .output
-        }
+        Some((c, passes)) => render_passes(scene, c, &settings(), *passes, &mut |_, _| {}).output,
     });
     (out.image, out.counters.dropped_nonfinite)
 }

@@ -12,11 +12,12 @@ use render::integrator::{self, PathTracer, RenderSettings};
 use render::scene::Scene;
 use std::sync::atomic::AtomicBool;
 use virtual_lights::passes::{
-    Gather, VplRenderConfig, VslConfig, max_bounce_for_depth, render_vpl_passes,
+    Gather, LightModel, SphereOptions, VplRenderConfig, max_bounce_for_depth, render_passes,
 };
 use virtual_lights::radius::RadiusRule;
 use virtual_lights::{
-    ClampMode, LightTracer, SphereLights, VplEmission, VplIntegrator, trace_vpls,
+    ClampMode, LightShape, LightTracer, PointLights, SphereLights, VplEmission, VplIntegrator,
+    trace_vpls,
 };
 
 fn settings(size: u32, spp: u32) -> RenderSettings {
@@ -50,12 +51,13 @@ fn t6_small_spheres_give_the_vpl_image() {
     );
     let base = VplIntegrator {
         vpls: &vpls,
-        spheres: None,
-        emission: VplEmission::Full,
-        clamp: ClampMode::None,
+        lights: LightShape::Points(PointLights {
+            emission: VplEmission::Full,
+            clamp: ClampMode::None,
+            compensate: false,
+        }),
         max_depth: -1,
         hide_emitters: false,
-        compensate: false,
         light_scale: None,
         gather_fraction: 1.0,
     };
@@ -65,7 +67,7 @@ fn t6_small_spheres_give_the_vpl_image() {
     let median_rel_diff = |fraction: f32| {
         let radius = vec![fraction * scene_radius; vpls.len()];
         let vsl = VplIntegrator {
-            spheres: Some(SphereLights {
+            lights: LightShape::Spheres(SphereLights {
                 radius: &radius,
                 max_samples: 64,
             }),
@@ -90,22 +92,19 @@ fn t6_small_spheres_give_the_vpl_image() {
 }
 
 /// Mean over the image of each pass (recovered from the running means).
-fn pass_means(scene: &Scene, config: &VplRenderConfig, s: &RenderSettings) -> Vec<f64> {
+fn pass_means(
+    scene: &Scene,
+    config: &VplRenderConfig,
+    s: &RenderSettings,
+    passes: u32,
+) -> Vec<f64> {
     let mut means = Vec::new();
     let mut previous = 0.0f64;
-    render_vpl_passes(
-        scene,
-        config,
-        s,
-        &|_, _| {},
-        &AtomicBool::new(false),
-        &mut |_| true,
-        &mut |t, running| {
-            let m = running.mean();
-            means.push(m * t as f64 - previous * (t - 1) as f64);
-            previous = m;
-        },
-    );
+    render_passes(scene, config, s, passes, &mut |t, running| {
+        let m = running.image().mean();
+        means.push(m * t as f64 - previous * (t - 1) as f64);
+        previous = m;
+    });
     means
 }
 
@@ -128,23 +127,19 @@ fn t7_progressive_radii_move_towards_the_reference() {
             n_paths: 100,
             max_bounce: max_bounce_for_depth(65),
         },
-        passes: 12,
-        emission: VplEmission::Full,
-        clamp: ClampMode::None,
-        progressive: progressive.then_some(2.0 / 3.0),
-        max_depth: 65,
-        hide_emitters: false,
-        compensate: false,
-        gather: Gather::Brute,
-        gather_fraction: 1.0,
-        spheres: Some(VslConfig {
+        model: LightModel::Spheres(SphereOptions {
             radius: RadiusRule::Knn { k: 10, scale: 3.0 },
             max_samples: 16,
+            progressive: progressive.then_some(2.0 / 3.0).is_some(),
         }),
+        max_depth: 65,
+        hide_emitters: false,
+        gather: Gather::Brute,
+        gather_fraction: 1.0,
     };
     let s = settings(32, 1);
-    let fixed = pass_means(&scene, &config(false), &s);
-    let shrinking = pass_means(&scene, &config(true), &s);
+    let fixed = pass_means(&scene, &config(false), &s, 12);
+    let shrinking = pass_means(&scene, &config(true), &s, 12);
     let n = fixed.len() as f64;
     let bias = |m: &[f64]| m.iter().sum::<f64>() / n / reference - 1.0;
     let diffs: Vec<f64> = fixed

@@ -1,0 +1,109 @@
+//! The integrator flags of `render`: each is an override of the integrator property of the same
+//! name with underscores (`--radius-fraction 0.1` is `radius_fraction = 0.1`), so flags and
+//! scene-file properties are read and checked by the same code, and a flag the integrator does
+//! not take is an error naming the ones it does.
+
+use clap::Args;
+use render::integrator::params::Param;
+
+/// Options of the integrators (also readable from `<integrator>` properties of the same names
+/// with underscores).
+#[derive(Args, Clone, Default)]
+pub struct IntegratorFlags {
+    /// Light paths traced per pass (default 1024).
+    #[arg(long, help_heading = "vpl and vsl")]
+    vpls: Option<String>,
+    /// Fraction of each pixel's camera samples that gather the virtual lights, evenly spread
+    /// and weighted by its inverse (unbiased); direct light is computed at every sample, so more
+    /// --spp at a lower fraction buys anti-aliasing and direct light cheaply (default 1).
+    #[arg(long, help_heading = "vpl and vsl")]
+    gather_fraction: Option<String>,
+    /// How lights are summed at each pixel, `brute` (every light) or `mrcs` (matrix row-column
+    /// sampling: one scaled representative per cluster of lights) (default brute).
+    #[arg(long, help_heading = "vpl and vsl")]
+    gather: Option<String>,
+    /// mrcs: sampled rows (pixels) per pass, rounded to a grid over the image (default 256).
+    #[arg(long, help_heading = "vpl and vsl")]
+    rows: Option<String>,
+    /// mrcs: clusters, i.e. representative lights gathered at every pixel (default 1024).
+    #[arg(long, help_heading = "vpl and vsl")]
+    columns: Option<String>,
+    /// vpl: relax the clamp per pass, B_t = B_0 · t^β; vsl: shrink the radii per pass.
+    #[arg(long, help_heading = "vpl and vsl")]
+    progressive: bool,
+    /// VPL emission, `full` BSDF or `diffuse` part only (default full).
+    #[arg(long, help_heading = "vpl")]
+    emission: Option<String>,
+    /// Clamping, `none`, `geometry` or `contribution` (default none).
+    #[arg(long, help_heading = "vpl")]
+    clamp: Option<String>,
+    /// Clamp bound B (default derived from the scene size, see README).
+    #[arg(long, help_heading = "vpl")]
+    clamp_value: Option<String>,
+    /// β of --progressive (default 2/3).
+    #[arg(long, help_heading = "vpl")]
+    clamp_growth: Option<String>,
+    /// Recover the energy the geometry clamp removes (Kollig–Keller bias compensation).
+    #[arg(long, help_heading = "vpl")]
+    compensate: bool,
+    /// Radius rule, `knn` (scale × distance to the k-th nearest VPL) or `global` (fraction ×
+    /// scene radius) (default knn).
+    #[arg(long, help_heading = "vsl")]
+    radius: Option<String>,
+    /// k of --radius knn (default 10).
+    #[arg(long, help_heading = "vsl")]
+    knn: Option<String>,
+    /// Scale s of --radius knn (default 1).
+    #[arg(long, help_heading = "vsl")]
+    radius_scale: Option<String>,
+    /// Fraction p of the scene's bounding radius for --radius global (default 0.05).
+    #[arg(long, help_heading = "vsl")]
+    radius_fraction: Option<String>,
+    /// Most cone-integral samples per strategy and light (default 64).
+    #[arg(long, help_heading = "vsl")]
+    vsl_samples: Option<String>,
+}
+
+impl IntegratorFlags {
+    /// The flags given, as property overrides whose origin is the flag.
+    pub fn overrides(&self) -> Vec<Param> {
+        let text = [
+            ("vpls", &self.vpls),
+            ("gather_fraction", &self.gather_fraction),
+            ("gather", &self.gather),
+            ("rows", &self.rows),
+            ("columns", &self.columns),
+            ("emission", &self.emission),
+            ("clamp", &self.clamp),
+            ("clamp_value", &self.clamp_value),
+            ("clamp_growth", &self.clamp_growth),
+            ("radius", &self.radius),
+            ("knn", &self.knn),
+            ("radius_scale", &self.radius_scale),
+            ("radius_fraction", &self.radius_fraction),
+            ("vsl_samples", &self.vsl_samples),
+        ];
+        let switches = [
+            ("progressive", self.progressive),
+            ("compensate", self.compensate),
+        ];
+        text.into_iter()
+            .filter_map(|(name, v)| v.as_ref().map(|v| flag(name, v)))
+            .chain(
+                switches
+                    .into_iter()
+                    .filter(|(_, on)| *on)
+                    .map(|(name, _)| flag(name, "true")),
+            )
+            .collect()
+    }
+}
+
+/// Property `name` set by its flag.
+pub fn flag(name: &str, value: &str) -> Param {
+    Param {
+        name: name.to_string(),
+        value: value.to_string(),
+        origin: format!("--{}", name.replace('_', "-")),
+    }
+}

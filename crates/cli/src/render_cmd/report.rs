@@ -1,0 +1,114 @@
+//! What `render` prints when it is done, and the `--stats` JSON.
+
+use crate::integrators::PassSize;
+use anyhow::{Context, Result};
+use render::integrator::driver::DriverOutput;
+use std::path::Path;
+use virtual_lights::mrcs::MrcsStats;
+
+/// One finished render.
+pub struct Summary<'a> {
+    pub output: &'a Path,
+    pub scene: &'a Path,
+    pub kind: &'a str,
+    pub seed: u64,
+    pub out: &'a DriverOutput,
+    pub size: PassSize,
+    pub time: Option<f64>,
+    pub load_s: f64,
+    pub build_s: f64,
+    pub mrcs: Option<MrcsStats>,
+    pub stats: Option<&'a Path>,
+}
+
+/// Prints the one-line summary (and MRCS's) and writes `--stats`.
+pub fn summary(s: &Summary) -> Result<()> {
+    let out = s.out;
+    let (width, height) = (out.image.width, out.image.height);
+    let render_s = out.seconds;
+    let samples = width as u64 * height as u64 * out.spp_done as u64;
+    let rays = out.counters.rays();
+    let budget = match s.time {
+        Some(t) => format!(" (budget {t} s)"),
+        None => String::new(),
+    };
+    eprintln!(
+        "{}: {}×{} at {} spp, {} pass(es), in {:.2} s{budget} ({:.3} M samples/s, {:.2} M rays/s){}",
+        s.output.display(),
+        width,
+        height,
+        out.spp_done,
+        out.passes_done,
+        render_s,
+        samples as f64 / render_s / 1e6,
+        rays as f64 / render_s / 1e6,
+        if out.interrupted {
+            " — interrupted, partial"
+        } else {
+            ""
+        }
+    );
+    if out.counters.dropped_nonfinite > 0 {
+        eprintln!(
+            "warning: dropped {} non-finite samples",
+            out.counters.dropped_nonfinite
+        );
+    }
+    if let Some(m) = &s.mrcs {
+        eprintln!(
+            "mrcs: {} rows and {} columns per pass, {} pass(es); {} of {} lights seen by no row (left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
+            m.rows,
+            m.columns,
+            m.passes,
+            m.unseen_lights,
+            m.lights,
+            m.rows_s,
+            m.cluster_s,
+            m.columns_s,
+            m.matrix_bytes as f64 / 1e6
+        );
+    }
+    let Some(path) = s.stats else {
+        return Ok(());
+    };
+    let mut stats = serde_json::json!({
+        "scene": s.scene.display().to_string(),
+        "output": s.output.display().to_string(),
+        "integrator": s.kind,
+        "load_s": s.load_s,
+        "build_s": s.build_s,
+        "render_s": render_s,
+        "time_budget_s": s.time,
+        "width": width,
+        "height": height,
+        "spp": out.spp_done,
+        "spp_requested": s.size.passes.map(|p| s.size.spp_limit.unwrap_or(p * s.size.pass_spp)),
+        "passes": out.passes_done,
+        "passes_requested": s.size.passes,
+        "pass_spp": s.size.pass_spp,
+        "interrupted": out.interrupted,
+        "seed": s.seed,
+        "threads": rayon::current_num_threads(),
+        "rays": rays,
+        "closest_rays": out.counters.closest,
+        "shadow_rays": out.counters.shadow,
+        "samples_per_s": samples as f64 / render_s,
+        "dropped_nonfinite": out.counters.dropped_nonfinite,
+    });
+    if let Some(m) = &s.mrcs {
+        stats["mrcs"] = serde_json::json!({
+            "passes": m.passes,
+            "rows": m.rows,
+            "columns": m.columns,
+            "lights": m.lights,
+            "unseen_lights": m.unseen_lights,
+            "rows_s": m.rows_s,
+            "cluster_s": m.cluster_s,
+            "columns_s": m.columns_s,
+            "matrix_bytes": m.matrix_bytes,
+            "row_rays": m.row_counters.rays(),
+        });
+    }
+    std::fs::write(path, serde_json::to_string_pretty(&stats)? + "\n")
+        .with_context(|| format!("{}: writing stats", path.display()))
+}
