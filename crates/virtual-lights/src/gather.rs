@@ -1,4 +1,4 @@
-//! One VPL's contribution to one receiver point (ALGORITHMS.md §2.3–2.5):
+//! One VPL's contribution to one receiver point (docs/algorithms.md §4.3–§4.4):
 //! C = Φ · f_x(ω_c → ω_o) |cos θ_x| · f_y(ω_in → −ω_c) |cos θ_y| / d² · V, with the receiver's
 //! cosine in its shading frame (as camera paths use it) and the light's outgoing cosine on the
 //! geometric normal times the adjoint shading correction |ω_in·n_s| / |ω_in·n_g|.

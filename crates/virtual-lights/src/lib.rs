@@ -7,7 +7,7 @@
 //! gathers the same lights as virtual spherical lights (Hašan et al. 2009: [`vsl`], radii in
 //! [`radius`]). Either sums every light at every pixel or, with matrix row-column sampling
 //! ([`mrcs`]), one scaled representative per cluster of lights. Equations and tests:
-//! `../shared/docs/ALGORITHMS.md` §2, §3, §4, §5, §7.
+//! `docs/algorithms.md` §3–§6.
 
 pub mod gather;
 pub mod light_tracer;

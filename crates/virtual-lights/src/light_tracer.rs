@@ -1,4 +1,4 @@
-//! Light tracing to virtual point lights (ALGORITHMS.md §2.1; Keller 1997, pbrt-v2's `igi`).
+//! Light tracing to virtual point lights (docs/algorithms.md §3; Keller 1997, pbrt-v2's `igi`).
 //!
 //! Each path starts at an emitter chosen by power, with an emitted ray from the emitter's own
 //! emission sampling (`Emitter::sample_emission`: for area lights a point uniform over the area

@@ -1,4 +1,4 @@
-//! Matrix row-column sampling (Hašan, Pellacini, Bala, SIGGRAPH 2007; ALGORITHMS.md §4.1): the
+//! Matrix row-column sampling (Hašan, Pellacini, Bala, SIGGRAPH 2007; docs/algorithms.md §6): the
 //! many-light part of the image is the sum of the columns of a pixels × lights matrix; a few
 //! sampled rows tell which lights look alike, the lights are clustered
 //! ([`crate::mrcs_cluster`]), and one scaled representative per cluster is gathered at every

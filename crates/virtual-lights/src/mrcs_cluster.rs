@@ -1,5 +1,5 @@
 //! Clustering of reduced columns for matrix row-column sampling (Hašan, Pellacini, Bala,
-//! "Matrix Row-Column Sampling for the Many-Light Problem", SIGGRAPH 2007; ALGORITHMS.md §4.1).
+//! "Matrix Row-Column Sampling for the Many-Light Problem", SIGGRAPH 2007; docs/algorithms.md §6.3–§6.6).
 //!
 //! Reduced column ρ_j holds light j's contribution (RGB) to each of the r sampled rows, a vector
 //! of length 3r. Clusters minimise Σ_C Σ_{i,j∈C} (‖ρ_i‖‖ρ_j‖ − ρ_i·ρ_j), which is zero when the

@@ -1,8 +1,8 @@
 //! Independent passes: each pass traces a fresh VPL set and renders the image with it; the output
 //! is the mean of the passes, and the variance of that mean comes from the spread between passes.
 //! With `progressive`, the clamp bound grows per pass as b_t = b_0 · t^β (t = 1, 2, …), so the
-//! average converges to the unclamped answer for 0 < β < 1 (ALGORITHMS.md §7). For virtual
-//! spherical lights, `progressive` instead shrinks the radii per pass (`radius`, §3.5). With
+//! average converges to the unclamped answer for 0 < β < 1 (docs/algorithms.md §4.7). For virtual
+//! spherical lights, `progressive` instead shrinks the radii per pass (`radius`, §5.9). With
 //! [`Gather::Mrcs`], each pass gathers a reduced set of scaled representatives instead of every
 //! light (matrix row-column sampling, [`crate::mrcs`]).
 
@@ -109,7 +109,7 @@ pub fn render_vpl_passes(
             break;
         }
         let vpls = trace_vpls(scene, &config.tracer, settings.seed, t as u64);
-        // VSL radii for this set, shrunk per pass when progressive (§3.5).
+        // VSL radii for this set, shrunk per pass when progressive (docs/algorithms.md §5.9).
         let radius: Vec<f32> = match &config.spheres {
             None => Vec::new(),
             Some(vsl) => {

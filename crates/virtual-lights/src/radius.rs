@@ -1,4 +1,4 @@
-//! VSL radii (ALGORITHMS.md §3.5; the rule is our choice, the paper's is not known):
+//! VSL radii (docs/algorithms.md §5.8; the rule is our choice, the paper's is not known):
 //!
 //! * k nearest neighbours (default): r_i = s · d_k(i), the distance from VPL i to the k-th
 //!   nearest other VPL of the same set, so that each sphere covers about k lights and the blur

@@ -4,15 +4,15 @@
 //!
 //! Camera paths follow delta surfaces to the first non-delta hit x. There, direct light is
 //! computed as in the path tracer (next-event estimation and BSDF sampling with MIS, never
-//! clamped — design (A) of ALGORITHMS.md §2.2), and indirect light is the sum over all VPLs,
-//! with one shadow ray each (§2.3), optionally clamped (§2.4) and with diffuse-only emission
-//! (§2.5). Path lengths respect `max_depth` as the path tracer counts them: a VPL at bounce k
+//! clamped — docs/algorithms.md §4.2), and indirect light is the sum over all VPLs,
+//! with one shadow ray each (§4.3), optionally clamped (§4.5) and with diffuse-only emission
+//! (§4.4). Path lengths respect `max_depth` as the path tracer counts them: a VPL at bounce k
 //! seen from x completes a path of (segments to x) + 1 + k segments. With `gather_fraction`
 //! below 1, only an evenly spread subset of each pixel's camera samples gathers, weighted by the
 //! inverse fraction (stratified splitting of the pixel estimate: direct light keeps every sample).
 //!
 //! Bias compensation (Kollig & Keller 2004, "Illumination in the Presence of Weak
-//! Singularities"; ALGORITHMS.md §5): a geometry clamp G' = min(G, b) removes the fraction
+//! Singularities"; docs/algorithms.md §4.6): a geometry clamp G' = min(G, b) removes the fraction
 //! max(0, 1 − b/G) of each pair's transport. It is recovered by sampling the receiver's BSDF,
 //! tracing a gather ray no longer than 1/√b (no pair farther away is clamped, since G ≤ 1/d²),
 //! and, at the surface y it reaches, adding (1 − b/G) times the radiance *reflected* at y towards

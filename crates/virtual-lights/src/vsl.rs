@@ -1,6 +1,6 @@
 //! The contribution of one virtual spherical light (Hašan, Křivánek, Walter, Bala, "Virtual
 //! Spherical Lights for Many-Light Rendering of Glossy Scenes", SIGGRAPH Asia 2009;
-//! ALGORITHMS.md §3.2–§3.9).
+//! docs/algorithms.md §5).
 //!
 //! A VSL is a VPL (position y, power Φ, BSDF f_y, incident direction ω_in) whose power is spread
 //! over a sphere of radius r. Its reflected radiance at a receiver x is the integral over the cone
@@ -9,22 +9,22 @@
 //! L = V(x, y) · Φ / (π r²) · ∫_cone f_x(ω → ω_o) cos θ_x · f_y(ω_in → −ω) cos θ_y dω,
 //!
 //! with the half-angle θ_max = asin(min(1, r/d)) about ω_c = (y − x)/d (the hemisphere about ω_c
-//! when x is inside the sphere, §3.4), and visibility tested once, to the centre (§3.2).
+//! when x is inside the sphere, §5.3), and visibility tested once, to the centre (§5.7).
 //!
 //! The integral is estimated with three strategies over the same variable ω — uniform cone
 //! sampling, sampling f_x, and sampling f_y (ω = −u for a sampled light direction u, no
 //! Jacobian), each stratified by its own scrambling of a (0, 2) sequence — combined with the
 //! balance heuristic in its multi-sample form (Veach 1997, §9.2): every sample is divided by
 //! Σ_t n_t p_t(ω), with the pdfs of all strategies in use evaluated for every sample inside the
-//! cone (outside it the integrand is zero, §3.6). A Lambertian end draws no samples (n_t = 0):
+//! cone (outside it the integrand is zero, §5.5). A Lambertian end draws no samples (n_t = 0):
 //! cone sampling already follows its cosine closely; nor does a lobe broader than the cone at
 //! its axis ([`LOBE_CONCENTRATION`]). The sample
 //! count per strategy grows with the cone, n = ⌈n_max √(1 − cos θ_max)⌉ clamped to [1, n_max]
-//! (§3.6), and for r/d below [`FAR_FIELD_RATIO`] the VPL formula is used (relative difference
-//! ≈ (r/d)²/4, §3.7). A pair whose centres are behind either surface is culled (see
+//! (§5.6), and for r/d below [`FAR_FIELD_RATIO`] the VPL formula is used (relative difference
+//! ≈ (r/d)²/4, §5.4). A pair whose centres are behind either surface is culled (see
 //! [`estimate`]).
 //!
-//! The approximations behind the integral (§3.3): the surfaces inside the sphere are replaced by
+//! The approximations behind the integral (§5.2): the surfaces inside the sphere are replaced by
 //! the VPL's own plane, normal and BSDF; all of its light arrives from ω_in; visibility is the
 //! centre's; the sphere's cone weighted by cos θ_y stands in for the disc that carries the power;
 //! illumination is blurred over about r (bias O(r²) where it is smooth, more near creases).
@@ -168,7 +168,7 @@ pub fn estimate(
     }
     let s = geometry.ratio();
     if s < FAR_FIELD_RATIO {
-        // Far field: the unclamped VPL formula (§3.7).
+        // Far field: the unclamped VPL formula (docs/algorithms.md §5.4).
         let radiance =
             power * receiver.value(axis) * light.value(-axis) / (geometry.dist * geometry.dist);
         return VslEstimate {
@@ -176,7 +176,7 @@ pub fn estimate(
             samples: 0,
         };
     }
-    // Cull the pair when either centre is behind the other's surface. §3.6 suggests culling only
+    // Cull the pair when either centre is behind the other's surface. docs/algorithms.md §5.7 weighs culling only
     // when the whole cone is below a horizon, but the cone integral knows nothing of positions:
     // a VPL on the lit inside of a thin two-sided shell (a lamp shade) would then light points
     // on the outside that lie within r of it, through the surface — on veach-bidir such leaks

@@ -1,5 +1,5 @@
 //! Closed-form checks of VPL generation and gathering inside a closed, uniformly emitting
-//! diffuse sphere (ALGORITHMS.md §2.6): radius R, albedo a, emitted radiance L_e, normals
+//! diffuse sphere (docs/algorithms.md §7.3): radius R, albedo a, emitted radiance L_e, normals
 //! inwards. Total power Φ = π · 4πR² · L_e; every light path stays inside, so the expected VPL
 //! power at bounce k is Φ a^{k−1}; the radiance everywhere is L_e/(1 − a). On a sphere
 //! cos θ_x = cos θ_y = d/2R, so G = 1/(4R²) for every pair: no singularity, and a geometry clamp

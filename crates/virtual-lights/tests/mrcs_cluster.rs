@@ -1,5 +1,5 @@
 //! Clustering and representatives of matrix row-column sampling on synthetic reduced matrices
-//! (ALGORITHMS.md §4.1 tests (i)–(iii) at the matrix level; the image-level tests are in
+//! (docs/algorithms.md §6.8 tests (i)–(iii) at the matrix level; the image-level tests are in
 //! `mrcs_images.rs`).
 
 use render::sampling::Pcg32;

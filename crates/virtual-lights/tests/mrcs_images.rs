@@ -1,4 +1,4 @@
-//! Matrix row-column sampling on rendered images (ALGORITHMS.md §4.1 tests): as many columns as
+//! Matrix row-column sampling on rendered images (docs/algorithms.md §6.8 tests): as many columns as
 //! lights reproduces brute force exactly; a single light, or many coincident copies of one, is
 //! exact with one column; the error against brute force falls as the columns grow.
 

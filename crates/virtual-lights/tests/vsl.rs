@@ -1,4 +1,4 @@
-//! Tests T1–T5 and T8 of ALGORITHMS.md §3.10 for the VSL cone integral (`virtual_lights::vsl`),
+//! Tests T1–T5 and T8 of docs/algorithms.md §5.11 for the VSL cone integral (`virtual_lights::vsl`),
 //! against closed forms and against its own single strategies. Every statistical check states
 //! its seed and sample count; the tolerance is 4 standard errors of the estimated mean (a
 //! two-sided normal tail of 6·10⁻⁵ per check, so the file's ~60 checks fail by chance with
@@ -115,7 +115,7 @@ fn t1_head_on_closed_form() {
             "d/r = {d}: {m} ± {se}, closed form {exact}"
         );
     }
-    // The table of ALGORITHMS.md §3.10 for d/r = 2 and 5.
+    // The table of docs/algorithms.md §5.11 for d/r = 2 and 5.
     let c2 = (1.0f64 - 0.25).sqrt();
     assert!((2.0 / 3.0 * (1.0 - c2.powi(3)) - 0.233654).abs() < 1e-6);
 }

@@ -1,4 +1,4 @@
-//! Image-level VSL tests (ALGORITHMS.md §3.10 T6 and T7) on the bundled scenes:
+//! Image-level VSL tests (docs/algorithms.md §5.11 T6 and T7) on the bundled scenes:
 //! - T6: at a fixed VPL set, shrinking the radius turns the VSL image into the unclamped VPL
 //!   image (the far-field limit, relative difference ≈ (r/d)²/4 per pair);
 //! - T7: progressive radius shrinking moves the average of passes towards the path-traced
