@@ -2,8 +2,9 @@
 //! (`render::integrator::driver`): each pass traces a fresh VPL set and renders the image with
 //! it; the output is the mean of the passes, and the variance of that mean comes from the spread
 //! between passes. With progressive clamping, the clamp bound grows per pass as b_t = b_0 · t^β
-//! (t = 1, 2, …), so the average converges to the unclamped answer for 0 < β < 1. For virtual spherical lights, `progressive` instead
-//! shrinks the radii per pass ([`crate::radius`]). With [`Gather::Mrcs`], each pass gathers a
+//! (t = 1, 2, …), so the average converges to the unclamped answer for 0 < β < 1
+//! (docs/algorithms.md §4.7). For virtual spherical lights, `progressive` instead shrinks the
+//! radii per pass ([`crate::radius`], docs/algorithms.md §5.9). With [`Gather::Mrcs`], each pass gathers a
 //! reduced set of scaled representatives instead of every light (matrix row-column sampling,
 //! [`crate::mrcs`]).
 //!
@@ -48,7 +49,7 @@ pub struct SphereOptions {
     pub radius: RadiusRule,
     /// Most cone-integral samples per strategy and light.
     pub max_samples: u32,
-    /// Shrink the radii per pass (§ progressive radii in [`crate::radius`]).
+    /// Shrink the radii per pass (docs/algorithms.md §5.9).
     pub progressive: bool,
 }
 
