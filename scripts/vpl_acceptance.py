@@ -28,7 +28,7 @@ def compare(img, ref):
 
 
 def render(scene, out, w, h, args, vpl_args):
-    cmd = [BIN, "render", scene, "-o", out, "--width", str(w), "--height", str(h), "--spp", "1",
+    cmd = [BIN, "render", scene, "-o", out, "--width", str(w), "--height", str(h),
            "--seed", "7", "--quiet", "--integrator", "vpl", "--vpls", str(args.vpls)] + vpl_args
     t0 = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -45,8 +45,11 @@ def locate(name):
 
 
 def render(scene, out, w, h, n_paths, extra, spp):
-    """Renders; returns (render seconds from --stats, loading excluded; passes done)."""
-    cmd = [BIN, "render", scene, "-o", out, "--width", str(w), "--height", str(h), "--spp", str(spp),
+    """Renders passes of `spp` camera samples per pixel (as many as `--passes` in `extra`, else
+    one); returns (render seconds from --stats, loading excluded; passes done)."""
+    passes = int(extra[extra.index("--passes") + 1]) if "--passes" in extra else 1
+    cmd = [BIN, "render", scene, "-o", out, "--width", str(w), "--height", str(h),
+           "--spp", str(spp * passes),
            "--seed", str(SEED), "--quiet", "--vpls", str(n_paths), "--stats", out + ".json"] + extra
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     stats = json.load(open(out + ".json"))

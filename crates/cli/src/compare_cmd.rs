@@ -33,15 +33,8 @@ pub struct CompareArgs {
         value_name = "NAME"
     )]
     error_metric: String,
-    /// FLIP variant: auto (LDR-FLIP when both inputs are 8-bit images, HDR-FLIP otherwise), ldr, hdr.
-    #[arg(long, default_value = "auto")]
-    flip: String,
-    /// Pixels per degree of visual angle for FLIP [default: 67.02, FLIP's standard monitor].
-    #[arg(long)]
-    ppd: Option<f32>,
-    /// HDR-FLIP tone mapper: aces, hable, reinhard.
-    #[arg(long, default_value = "aces")]
-    tone_mapper: String,
+    #[command(flatten)]
+    flip: FlipArgs,
     /// Per-pixel variance of the test image's mean (from `render --variance`): with
     /// --reference-variance, runs the 8×8 block z-test (significance 0.01, Šidák-corrected) and
     /// exits with status 2 when a block disagrees beyond the noise.
@@ -69,6 +62,27 @@ pub(crate) fn read(path: &Path, role: &str) -> Result<Image> {
 }
 
 /// Compare options from the shared flags; `ldr_inputs` says whether every input is 8-bit.
+/// How FLIP is computed (`compare` and `report`).
+#[derive(Args)]
+pub struct FlipArgs {
+    /// FLIP variant: auto (LDR-FLIP when all inputs are 8-bit images, HDR-FLIP otherwise), ldr, hdr.
+    #[arg(long, default_value = "auto")]
+    flip: String,
+    /// Pixels per degree of visual angle for FLIP [default: 67.02, FLIP's standard monitor].
+    #[arg(long)]
+    ppd: Option<f32>,
+    /// HDR-FLIP tone mapper: aces, hable, reinhard.
+    #[arg(long, default_value = "aces")]
+    tone_mapper: String,
+}
+
+impl FlipArgs {
+    /// The comparison options, given whether every input is an 8-bit image.
+    pub fn options(&self, ldr_inputs: bool) -> Result<CompareOptions> {
+        options(&self.flip, self.ppd, &self.tone_mapper, ldr_inputs)
+    }
+}
+
 pub(crate) fn options(
     flip: &str,
     ppd: Option<f32>,
@@ -131,12 +145,9 @@ pub fn run(args: CompareArgs) -> Result<()> {
     };
     let test = read(&args.image, "test")?;
     let reference = read(&args.reference, "reference")?;
-    let opts = options(
-        &args.flip,
-        args.ppd,
-        &args.tone_mapper,
-        is_ldr_file(&args.image) && is_ldr_file(&args.reference),
-    )?;
+    let opts = args
+        .flip
+        .options(is_ldr_file(&args.image) && is_ldr_file(&args.reference))?;
     let c = metrics::compare(&test, &reference, &opts).map_err(|e| {
         anyhow::anyhow!(
             "{} vs {}: {e}",

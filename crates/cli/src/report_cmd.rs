@@ -1,7 +1,7 @@
 //! `manylight report --reference REF TEST[:label]... -o report.html`: one self-contained HTML page
 //! comparing test images with a reference (see `metrics::report`).
 
-use crate::compare_cmd::{options, read};
+use crate::compare_cmd::{FlipArgs, read};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use metrics::report::{ReportImage, ReportInput, ReportOptions};
@@ -30,15 +30,8 @@ pub struct ReportArgs {
     /// Number of worst-region crops shown.
     #[arg(long, default_value_t = 3)]
     crops: usize,
-    /// FLIP variant: auto (LDR-FLIP when all inputs are 8-bit images, HDR-FLIP otherwise), ldr, hdr.
-    #[arg(long, default_value = "auto")]
-    flip: String,
-    /// Pixels per degree of visual angle for FLIP [default: 67.02].
-    #[arg(long)]
-    ppd: Option<f32>,
-    /// HDR-FLIP tone mapper: aces, hable, reinhard.
-    #[arg(long, default_value = "aces")]
-    tone_mapper: String,
+    #[command(flatten)]
+    flip: FlipArgs,
 }
 
 /// Splits `path[:label]`: an existing file name is taken whole; otherwise the text after the
@@ -116,7 +109,7 @@ pub fn run(args: ReportArgs) -> Result<()> {
                 Some("png" | "jpg" | "jpeg")
             )
         });
-    let compare = options(&args.flip, args.ppd, &args.tone_mapper, all_ldr)?;
+    let compare = args.flip.options(all_ldr)?;
     let tests: Vec<ReportImage> = specs
         .iter()
         .zip(&images)

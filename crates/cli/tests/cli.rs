@@ -346,7 +346,7 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
         ),
         (
             &["--integrator", "vpl", "--columns", "8"][..],
-            "--gather mrcs",
+            "--columns: integrator 'vpl': rows and columns are options of gather = mrcs",
         ),
         (
             &["--integrator", "vsl", "--gather-fraction", "0"][..],
@@ -488,7 +488,7 @@ fn checkpoints_survive_a_kill() {
                 "--vpls",
                 "64",
                 "--spp",
-                "2",
+                "200000000",
                 "--passes",
                 "100000000",
                 "--checkpoint",

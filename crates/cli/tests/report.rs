@@ -365,7 +365,10 @@ fn experiment_renders_each_method_for_equal_time_and_plots_the_error() {
     assert_eq!(std::fs::read_dir(&images).unwrap().count(), 2);
     for (bad, needle) in [
         ("pt", "unknown method"),
-        ("vpl:colour=red", "unknown option"),
+        (
+            "vpl:colour=red",
+            "property 'colour': not a parameter of this integrator",
+        ),
     ] {
         let o = bin()
             .args(["experiment", s(&cornell), "--reference", s(&reference)])

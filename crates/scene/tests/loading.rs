@@ -107,7 +107,7 @@ fn defaults_defines_and_type_substitution() {
         .iter()
         .map(|p| (p.name.as_str(), p.value.as_str(), p.origin.as_str()))
         .collect();
-    assert_eq!(props, vec![("note", "x4-y", "t.xml:3:107")]);
+    assert_eq!(props, vec![("note", "x4-y", "test.xml:4:70")]);
     let opts = LoadOptions {
         defines: vec![
             ("integrator".into(), "vpl".into()),

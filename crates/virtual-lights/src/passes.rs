@@ -216,6 +216,21 @@ fn point_options(p: &Params) -> Result<PointOptions, ParamError> {
 
 /// `vsl`'s own options: radius rule, sample cap, progressive radii.
 fn sphere_options(p: &Params) -> Result<SphereOptions, ParamError> {
+    // The point-light baselines do not apply: say why rather than "not a parameter".
+    for name in [
+        "emission",
+        "clamp",
+        "clamp_value",
+        "clamp_growth",
+        "compensate",
+    ] {
+        if p.is_given(name) {
+            return Err(p.error_at(
+                name,
+                "virtual spherical lights always emit with the full BSDF and are never clamped or compensated (that is integrator vpl)",
+            ));
+        }
+    }
     let radius = match p.choice("radius", &["knn", "global"], "knn")? {
         "global" => {
             for name in ["knn", "radius_scale"] {

@@ -88,9 +88,15 @@ impl Params {
         found
     }
 
-    /// Whether `name` was given at all.
+    /// Whether `name` was given at all (reading it: it is one the integrator takes).
     pub fn contains(&self, name: &'static str) -> bool {
         self.lookup(name).is_some()
+    }
+
+    /// Whether `name` was given, without reading it: for refusing, with a reason, a parameter
+    /// the integrator does not take.
+    pub fn is_given(&self, name: &str) -> bool {
+        self.entries.iter().any(|e| e.name == name)
     }
 
     /// The value of `name` parsed as `T` (`what` describes the expected form), or `None`.
@@ -186,8 +192,8 @@ impl Params {
     }
 
     fn error(&self, p: &Param, message: &str) -> ParamError {
-        if p.origin.starts_with("--") {
-            // The origin is the flag, which names the parameter already.
+        if p.origin == format!("--{}", p.name.replace('_', "-")) {
+            // The origin is the parameter's own flag, which names it already.
             ParamError(format!(
                 "{}: integrator '{}': {message}",
                 p.origin, self.integrator
