@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod ply_writer;
+
 use std::path::{Path, PathBuf};
 
 use render::scene::SceneDescription;
