@@ -103,7 +103,7 @@ pub const EXR_TARGET_MAX_LAYER_BYTES: u64 = 64 << 20;
 /// ([`render::image_io::exr_layer_pixel_limit`]) but have a layer that decodes to more than
 /// [`EXR_TARGET_MAX_LAYER_BYTES`]. Unreadable headers are not: their errors stay covered.
 pub fn exr_too_large_to_fuzz(bytes: &[u8]) -> bool {
-    let Ok((meta, _)) = render::exr_layout::read_headers(bytes) else {
+    let Ok((meta, _)) = render::image_io::exr_layout::read_headers(bytes) else {
         return false;
     };
     let pixels = |h: &exr::meta::header::Header| h.layer_size.area() as u64;

@@ -9,10 +9,7 @@
 pub mod accel;
 pub mod bsdf;
 pub mod camera;
-pub mod decoder_guard;
 pub mod emitter;
-pub mod exr_layout;
-pub mod files;
 pub mod film;
 pub mod geometry;
 pub mod image_io;

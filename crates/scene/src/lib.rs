@@ -40,7 +40,7 @@ pub struct LoadOptions {
 /// Loads the scene file at `path`.
 pub fn load_file(path: &Path, options: &LoadOptions) -> Result<SceneDescription, LoadError> {
     let file: Arc<Path> = Arc::from(path);
-    let bytes = render::files::read_regular_file(path).map_err(|e| {
+    let bytes = render::image_io::files::read_regular_file(path).map_err(|e| {
         LoadError::new(
             &Location::whole_file(&file),
             format!("cannot read scene file: {e}"),

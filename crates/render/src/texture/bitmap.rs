@@ -95,7 +95,7 @@ impl BitmapImage {
             .extension()
             .and_then(|e| e.to_str())
             .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-        let bytes = crate::files::read_regular_file(path)
+        let bytes = crate::image_io::files::read_regular_file(path)
             .map_err(|e| format!("{}: {e}", path.display()))?;
         Self::decode(&bytes, is_exr, raw).map_err(|e| format!("{}: {e}", path.display()))
     }

@@ -55,7 +55,7 @@ pub fn run(e: &mut Element, file: &Arc<Path>, ctx: &mut Context) -> Result<()> {
                 format!("includes nested more than {MAX_INCLUDE_DEPTH} deep"),
             ));
         }
-        let text = render::files::read_regular_text(&path).map_err(|err| {
+        let text = render::image_io::files::read_regular_text(&path).map_err(|err| {
             LoadError::new(
                 &a.loc,
                 format!("cannot read included file '{}': {err}", path.display()),

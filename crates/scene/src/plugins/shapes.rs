@@ -273,7 +273,7 @@ fn file_mesh(
     let path = resolve(name, &name_loc, &scene_loc);
     let file: Arc<Path> = Arc::from(path.as_path());
     let read = || -> Result<Vec<u8>> {
-        render::files::read_regular_file(&path).map_err(|e| {
+        render::image_io::files::read_regular_file(&path).map_err(|e| {
             LoadError::new(
                 &name_loc,
                 format!("cannot read mesh file '{}': {e}", path.display()),
