@@ -13,8 +13,6 @@
 //! Any other emitter plugin (`sunsky`, `projector`, …) is rejected before instantiation with the
 //! plugin's name, file and line ([`super::is_supported`]).
 
-use std::path::{Path, PathBuf};
-
 use glam::{DMat4, DVec3};
 use render::emitter::{
     ConstantEmitter, DirectionalEmitter, Emitter, EnvmapEmitter, PointEmitter, SpotEmitter,
@@ -173,16 +171,6 @@ fn to_world(o: &Object) -> Result<Mat4> {
     Ok(m.as_mat4())
 }
 
-/// Finds an image: relative to the file that names it, else to the main scene file.
-fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
-    let first = named_in.file.parent().unwrap_or(Path::new("")).join(name);
-    if first.exists() {
-        return first;
-    }
-    let second = scene.file.parent().unwrap_or(Path::new("")).join(name);
-    if second.exists() { second } else { first }
-}
-
 fn envmap(b: &Builder, o: &Object) -> Result<Emitter> {
     let p = &o.props;
     let Some(name) = p.string("filename")? else {
@@ -192,8 +180,7 @@ fn envmap(b: &Builder, o: &Object) -> Result<Emitter> {
         ));
     };
     let name_loc = prop_loc(o, "filename").clone();
-    let scene_loc = b.object(0)?.loc.clone();
-    let path = resolve(name, &name_loc, &scene_loc);
+    let path = b.resolve_file(name, &name_loc)?;
     // EXR and Radiance HDR as stored, 8-bit formats decoded from sRGB.
     let image = render::image_io::read_image(&path)
         .map_err(|e| LoadError::new(&name_loc, format!("cannot read environment map: {e}")))?;

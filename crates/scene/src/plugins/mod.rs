@@ -14,11 +14,12 @@ pub mod shapes;
 pub mod textures;
 
 use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
 
 use render::bsdf::Bsdf;
 use render::scene::SceneDescription;
 
-use crate::error::{LoadError, Result, warning};
+use crate::error::{LoadError, Location, Result, warning};
 use crate::graph::{Child, Graph, Kind, Object};
 
 /// Whether `plugin` is a supported plugin of `kind`. Integrators and samplers of any name are
@@ -175,6 +176,23 @@ impl<'g> Builder<'g> {
                 format!("{} cannot contain {what}", parent.describe()),
             ),
         }
+    }
+
+    /// The file that `name` (a property's value, given at `named_in`) refers to: relative to
+    /// the file that names it (an included file, say), else to the main scene file. When
+    /// neither exists, the first, so that a read error names where it was looked for first.
+    pub fn resolve_file(&self, name: &str, named_in: &Location) -> Result<PathBuf> {
+        let scene = &self.object(0)?.loc;
+        let in_named = named_in.file.parent().unwrap_or(Path::new("")).join(name);
+        if in_named.exists() {
+            return Ok(in_named);
+        }
+        let in_scene = scene.file.parent().unwrap_or(Path::new("")).join(name);
+        Ok(if in_scene.exists() {
+            in_scene
+        } else {
+            in_named
+        })
     }
 
     /// Pushes a warning at the location of object `i`.

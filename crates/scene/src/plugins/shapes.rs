@@ -12,7 +12,7 @@
 //! shading frame takes its first axis `s` from dp/du (`render::geometry::triangle`), which is
 //! Mitsuba's convention: anisotropic BSDFs' `alpha_u` runs along dp/du.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 use glam::{DMat4, DVec3};
@@ -239,16 +239,6 @@ fn sphere(
     }))
 }
 
-/// Finds a mesh file: relative to the file that names it, else to the main scene file.
-fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
-    let first = named_in.file.parent().unwrap_or(Path::new("")).join(name);
-    if first.exists() {
-        return first;
-    }
-    let second = scene.file.parent().unwrap_or(Path::new("")).join(name);
-    if second.exists() { second } else { first }
-}
-
 /// Reads the mesh file of an `obj`, `ply` or `serialized` shape and places it in world space;
 /// `None` (with a warning) for a mesh without faces or without area.
 fn file_mesh(
@@ -269,8 +259,7 @@ fn file_mesh(
         .get("filename")
         .map(|q| q.loc.clone())
         .unwrap_or(o.loc.clone());
-    let scene_loc = b.object(0)?.loc.clone();
-    let path = resolve(name, &name_loc, &scene_loc);
+    let path = b.resolve_file(name, &name_loc)?;
     let file: Arc<Path> = Arc::from(path.as_path());
     let read = || -> Result<Vec<u8>> {
         render::image_io::files::read_regular_file(&path).map_err(|e| {

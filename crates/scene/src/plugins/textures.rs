@@ -59,15 +59,6 @@ pub fn uv_transform(m: &DMat4) -> UvTransform {
     }
 }
 
-fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
-    let first = named_in.file.parent().unwrap_or(Path::new("")).join(name);
-    if first.exists() {
-        return first;
-    }
-    let second = scene.file.parent().unwrap_or(Path::new("")).join(name);
-    if second.exists() { second } else { first }
-}
-
 fn string_choice<'a>(o: &'a Object, name: &str) -> Result<Option<(&'a str, Location)>> {
     let p = &o.props;
     let loc = p.get(name).map(|q| q.loc.clone());
@@ -143,8 +134,7 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Texture> {
                     let _ = p.get(n);
                 }
             }
-            let scene_loc = b.object(0)?.loc.clone();
-            let path = resolve(name, &name_loc, &scene_loc);
+            let path = b.resolve_file(name, &name_loc)?;
             let image = shared_image(&path, raw).map_err(|e| {
                 LoadError::new(&name_loc, format!("cannot read texture image: {e}"))
             })?;
