@@ -314,9 +314,6 @@ fn old_versions_are_upgraded_to_snake_case() {
 
 #[test]
 fn rectangles_and_cubes_need_primitives() {
-    if !common::primitives_ready() {
-        return;
-    }
     let xml = scene(
         "<shape type=\"rectangle\"><transform name=\"to_world\"><translate z=\"2\"/></transform>\
          <boolean name=\"flip_normals\" value=\"true\"/></shape><shape type=\"cube\"/><shape type=\"disk\"/>",

@@ -319,23 +319,21 @@ fn shading_frame_s_follows_dp_du() {
         sp.shading.s
     );
     // Mitsuba's rectangle has u along its local +x: rotated 90° about z, s is world +y.
-    if common::primitives_ready() {
-        let d = load_in(
-            &dir,
-            "scene.xml",
-            &scene(
-                "<shape type=\"rectangle\"><transform name=\"to_world\"><rotate z=\"1\" angle=\"90\"/></transform></shape>",
-            ),
-        )
-        .unwrap();
-        for prim in 0..2 {
-            let sp = mesh(&d).surface_point_at(prim, Vec2::new(0.25, 0.25));
-            assert!(
-                (sp.shading.s - Vec3::Y).length() < 1e-5,
-                "{:?}",
-                sp.shading.s
-            );
-            assert!((sp.shading.n - Vec3::Z).length() < 1e-5);
-        }
+    let d = load_in(
+        &dir,
+        "scene.xml",
+        &scene(
+            "<shape type=\"rectangle\"><transform name=\"to_world\"><rotate z=\"1\" angle=\"90\"/></transform></shape>",
+        ),
+    )
+    .unwrap();
+    for prim in 0..2 {
+        let sp = mesh(&d).surface_point_at(prim, Vec2::new(0.25, 0.25));
+        assert!(
+            (sp.shading.s - Vec3::Y).length() < 1e-5,
+            "{:?}",
+            sp.shading.s
+        );
+        assert!((sp.shading.n - Vec3::Z).length() < 1e-5);
     }
 }

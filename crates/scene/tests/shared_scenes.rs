@@ -46,9 +46,6 @@ fn cornell_box() {
     let Some(p) = shared("cornell-box") else {
         return;
     };
-    if !common::primitives_ready() {
-        return;
-    }
     let d = load(&p, &[]);
     assert_eq!(d.shapes.len(), 8);
     assert_eq!(emitters(&d), 1);
@@ -92,9 +89,6 @@ fn cornell_box() {
 #[test]
 fn veach_mis() {
     let Some(p) = shared("veach-mis") else { return };
-    if !common::primitives_ready() {
-        return;
-    }
     let d = load(&p, &[("max_depth", "5")]);
     assert_eq!(d.shapes.len(), 9);
     assert_eq!(emitters(&d), 3);
@@ -131,9 +125,6 @@ fn veach_bidir() {
     let Some(p) = shared("veach-bidir") else {
         return;
     };
-    if !common::primitives_ready() {
-        return;
-    }
     let d = load(&p, &[]);
     assert_eq!(d.shapes.len(), 14);
     assert_eq!(emitters(&d), 2);

@@ -8,25 +8,6 @@ use std::path::{Path, PathBuf};
 use render::scene::SceneDescription;
 use scene::{LoadError, LoadOptions};
 
-/// Whether the mesh primitives and `TriangleMesh::transform` are implemented in `render` yet
-/// (they are being written in parallel); tests that need them skip until then.
-pub fn primitives_ready() -> bool {
-    let prev = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
-    let ok = std::panic::catch_unwind(|| {
-        let mut m = render::geometry::primitives::rectangle();
-        m.transform(render::math::Mat4::IDENTITY);
-        let _ = render::geometry::primitives::cube();
-        let _ = render::geometry::primitives::disk();
-    })
-    .is_ok();
-    std::panic::set_hook(prev);
-    if !ok {
-        eprintln!("skipped: render's mesh primitives are not implemented yet");
-    }
-    ok
-}
-
 /// Loads `xml` as if it were `dir/name`.
 pub fn load_in(dir: &Path, name: &str, xml: &str) -> Result<SceneDescription, LoadError> {
     scene::load_str(xml, &dir.join(name), &LoadOptions::default())
