@@ -59,12 +59,10 @@ fn check_bundled(name: &str, w: u32, h: u32, spp: u32) {
     check(&dir.join("scene.xml"), &dir.join("reference"), w, h, spp);
 }
 
-/// `check` for a scene of ../shared with its reference there; skips, saying so, when absent.
+/// `check` for a scene of ../shared with its reference there (tests calling it are ignored
+/// when ../shared is absent).
 fn check_shared(name: &str, w: u32, h: u32, spp: u32) {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping {name}: ../shared is absent");
-        return;
-    };
+    let shared = shared_dir();
     check(
         &shared.join(format!("scenes/{name}/scene.xml")),
         &shared.join(format!("references/{name}")),
@@ -123,11 +121,13 @@ fn veach_mis_missing_a_bounce_is_rejected() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn veach_bidir_matches_mitsuba() {
     check_shared("veach-bidir", 128, 128, 512);
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn staircase2_matches_mitsuba() {
     // The Mitsuba 0.5 original (the reference was rendered from its converted copy).
     check_shared("staircase2", 128, 128, 256);
@@ -154,6 +154,7 @@ fn textured_light_matches_mitsuba() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn living_room_matches_mitsuba() {
     // The 0.5 original: environment map through windows, textures, mask, roughplastic.
     check_shared("living-room", 160, 90, 256);

@@ -96,8 +96,8 @@ fn read_obj(path: &std::path::Path) -> Option<TriangleMesh> {
 }
 
 fn veach_bidir() -> Option<Vec<ShapeGeometry>> {
-    let dir = std::path::Path::new("/work/shared/scenes/veach-bidir/models");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
+    let shared = testkit::shared_dir::locate(std::path::Path::new(env!("CARGO_MANIFEST_DIR")));
+    let mut paths: Vec<_> = std::fs::read_dir(shared.join("scenes/veach-bidir/models"))
         .ok()?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "obj"))

@@ -1,23 +1,20 @@
-//! The published Mitsuba 3 scenes under /work/shared/scenes load with the expected content.
+//! The published Mitsuba 3 scenes under ../shared/scenes (beside the repository) load with the
+//! expected content; without them these tests show as ignored.
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use render::bsdf::BsdfModel;
 use render::scene::SceneDescription;
 use scene::LoadOptions;
 
-fn shared(name: &str) -> Option<std::path::PathBuf> {
-    let p = Path::new("/work/shared/scenes")
+/// The `scene.xml` of the shared scene `name`.
+fn shared(name: &str) -> PathBuf {
+    testkit::shared_dir!()
+        .join("scenes")
         .join(name)
-        .join("scene.xml");
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipped: {} is absent", p.display());
-        None
-    }
+        .join("scene.xml")
 }
 
 fn load(path: &Path, defines: &[(&str, &str)]) -> SceneDescription {
@@ -42,10 +39,9 @@ fn emitters(d: &SceneDescription) -> usize {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn cornell_box() {
-    let Some(p) = shared("cornell-box") else {
-        return;
-    };
+    let p = shared("cornell-box");
     let d = load(&p, &[]);
     assert_eq!(d.shapes.len(), 8);
     assert_eq!(emitters(&d), 1);
@@ -87,8 +83,9 @@ fn cornell_box() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn veach_mis() {
-    let Some(p) = shared("veach-mis") else { return };
+    let p = shared("veach-mis");
     let d = load(&p, &[("max_depth", "5")]);
     assert_eq!(d.shapes.len(), 9);
     assert_eq!(emitters(&d), 3);
@@ -121,10 +118,9 @@ fn veach_mis() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn veach_bidir() {
-    let Some(p) = shared("veach-bidir") else {
-        return;
-    };
+    let p = shared("veach-bidir");
     let d = load(&p, &[]);
     assert_eq!(d.shapes.len(), 14);
     assert_eq!(emitters(&d), 2);

@@ -248,13 +248,10 @@ fn old_mesh_shapes_take_upgraded_names() {
 /// stops at the first of them; the error must then be exactly that. Otherwise the passes' effects
 /// are checked on the loaded scene.
 fn shared_old_scene(name: &str, film: (u32, u32), media_warnings: usize) {
-    let path = Path::new("/work/shared/scenes")
+    let path = testkit::shared_dir!()
+        .join("scenes")
         .join(name)
         .join("scene.xml");
-    if !path.exists() {
-        eprintln!("skipped: {} is absent", path.display());
-        return;
-    }
     let text = std::fs::read_to_string(&path).unwrap();
     // The tree passes alone: upgraded names, no media.
     let mut ctx = Context::default();
@@ -305,11 +302,13 @@ fn shared_old_scene(name: &str, film: (u32, u32), media_warnings: usize) {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn shared_staircase2() {
     shared_old_scene("staircase2", (1024, 1024), 1);
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn shared_living_room() {
     shared_old_scene("living-room", (1280, 720), 0);
 }

@@ -16,10 +16,10 @@ pub fn repo_root() -> PathBuf {
         .unwrap()
 }
 
-/// `../shared` beside the repository, if present.
-pub fn shared_dir() -> Option<PathBuf> {
-    let p = repo_root().join("../shared");
-    p.is_dir().then_some(p)
+/// `../shared` beside the repository (see `testkit::shared_dir`); tests that read it are
+/// ignored, with the reason, when it is absent.
+pub fn shared_dir() -> PathBuf {
+    testkit::shared_dir!().to_path_buf()
 }
 
 /// Loads a scene with `-D` style defines.
