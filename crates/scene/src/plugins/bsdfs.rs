@@ -129,18 +129,22 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
             let mut nested = None;
             for (c, ci, co) in b.children(i)? {
                 match co.kind {
-                    Kind::Bsdf if nested.is_none() => nested = Some(ci),
-                    Kind::Texture => b.finish(ci),
+                    Kind::Bsdf if nested.is_none() => nested = Some((ci, co)),
+                    // The height map is ignored with the bump map, which the warning says.
+                    Kind::Texture => b.ignore(ci),
                     _ => return Err(b.reject_child(o, c, co)),
                 }
             }
-            let Some(nested) = nested else {
+            let Some((nested, nested_object)) = nested else {
                 return Err(LoadError::new(&o.loc, "bumpmap needs a nested BSDF"));
             };
             let _ = o.props.get("scale");
             b.warn(
                 &o.loc,
-                "bump mapping is not supported; the nested BSDF is used without it",
+                format!(
+                    "bump map ignored (not supported): the nested {} is rendered without it",
+                    nested_object.describe()
+                ),
             );
             return b.bsdf_model(nested);
         }

@@ -150,6 +150,21 @@ impl<'g> Builder<'g> {
         }
     }
 
+    /// Marks object `i` and the objects nested in it used without reporting their properties:
+    /// for what is ignored as a whole under a warning of its own (a bump map's height map).
+    pub fn ignore(&mut self, i: usize) {
+        if !self.finished.insert(i) {
+            return;
+        }
+        let g: &'g Graph = self.graph;
+        let Some(o) = g.objects.get(i) else {
+            return;
+        };
+        for c in &o.children {
+            self.ignore(c.object);
+        }
+    }
+
     /// The children of object `i` with the objects they link to.
     pub fn children(&self, i: usize) -> Result<Vec<(&'g Child, usize, &'g Object)>> {
         let o = self.object(i)?;
