@@ -86,5 +86,12 @@ pub fn run(args: InfoArgs) -> Result<()> {
     for w in &desc.warnings {
         println!("  {w}");
     }
+    // What summary warnings stand for (each mesh's zero-area triangles), which renders omit.
+    if !desc.details.is_empty() {
+        println!("details    {}", desc.details.len());
+        for d in &desc.details {
+            println!("  {d}");
+        }
+    }
     Ok(())
 }

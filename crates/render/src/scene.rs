@@ -64,6 +64,9 @@ pub struct SceneDescription {
     pub emitters: Vec<Emitter>,
     /// Warnings collected while loading (already formatted with file and line).
     pub warnings: Vec<String>,
+    /// What a summary warning stands for, item by item (each mesh's zero-area triangles),
+    /// formatted as warnings are: for `manylight info`, not printed with every render.
+    pub details: Vec<String>,
 }
 
 /// A compiled scene, shared read-only by all render threads.

@@ -1,7 +1,7 @@
-//! Degenerate geometry is skipped with a located warning, never an error or a NaN later:
-//! zero-area triangles are dropped from their mesh, and a shape (or area emitter) with no area
-//! left — a zero-radius sphere, a rectangle scaled flat, a mesh of collinear triangles — is left
-//! out of the scene.
+//! Degenerate geometry is skipped with a warning, never an error or a NaN later: zero-area
+//! triangles are dropped from their mesh (one summary warning for all meshes, each mesh in the
+//! details), and a shape (or area emitter) with no area left — a zero-radius sphere, a
+//! rectangle scaled flat, a mesh of collinear triangles — is left out of the scene.
 
 mod common;
 
@@ -90,12 +90,57 @@ fn degenerate_mesh_triangles_are_dropped() {
         .collect();
     assert_eq!(w.len(), 2, "{w:?}");
     assert!(
-        w[0].contains("s.xml:2:") && w[0].contains("2 of 3 triangles"),
+        w[0].contains("s.xml:3:") && w[0].contains("zero area") && w[0].contains("shape skipped"),
         "{w:?}"
     );
+    // The partly degenerate mesh is in one summary, its own line in the details.
     assert!(
-        w[1].contains("s.xml:3:") && w[1].contains("zero area"),
+        w[1].contains("s.xml:1:")
+            && w[1].contains("2 triangles with zero area skipped in 1 mesh ")
+            && w[1].contains("manylight info"),
         "{w:?}"
     );
+    assert_eq!(d.details.len(), 1, "{:?}", d.details);
+    assert!(
+        d.details[0].contains("s.xml:2:") && d.details[0].contains("2 of 3 triangles"),
+        "{:?}",
+        d.details
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Many meshes with a few zero-area triangles each make one warning line, not one per mesh;
+/// each mesh keeps its line in the details.
+#[test]
+fn many_partly_degenerate_meshes_make_one_warning() {
+    let dir = temp_dir("degenerate-many");
+    // Two proper triangles and one with a repeated vertex.
+    std::fs::write(
+        dir.join("m.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nf 1 1 2\n",
+    )
+    .unwrap();
+    let shapes: String = (0..5)
+        .map(|_| "<shape type=\"obj\"><string name=\"filename\" value=\"m.obj\"/></shape>\n")
+        .collect();
+    let d = load_in(&dir, "s.xml", &scene(&shapes)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(d.shapes.len(), 5);
+    let w: Vec<_> = own_warnings(&d)
+        .into_iter()
+        .filter(|w| w.contains("zero area"))
+        .collect();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("5 triangles with zero area skipped in 5 meshes"),
+        "{w:?}"
+    );
+    assert_eq!(d.details.len(), 5, "{:?}", d.details);
+    for (k, line) in d.details.iter().enumerate() {
+        assert!(
+            line.contains(&format!("s.xml:{}:", k + 2)) && line.contains("1 of 3 triangles"),
+            "{:?}",
+            d.details
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

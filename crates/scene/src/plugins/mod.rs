@@ -73,6 +73,10 @@ pub struct Builder<'g> {
     pub graph: &'g Graph,
     /// Warnings, formatted.
     pub warnings: Vec<String>,
+    /// Per-item detail behind a summary warning, formatted as warnings.
+    pub details: Vec<String>,
+    /// Meshes that lost zero-area triangles, and how many triangles they lost in all.
+    pub degenerate: (usize, usize),
     /// Each BSDF object's model, built once.
     bsdf_models: HashMap<usize, Bsdf>,
     /// Index in `bsdfs` of each BSDF object a shape uses.
@@ -90,6 +94,8 @@ impl<'g> Builder<'g> {
         Self {
             graph,
             warnings: Vec::new(),
+            details: Vec::new(),
+            degenerate: (0, 0),
             bsdf_models: HashMap::new(),
             bsdf_index: HashMap::new(),
             bsdfs: Vec::new(),
@@ -300,6 +306,19 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
         }
     }
     b.finish(0);
+    let (meshes, triangles) = b.degenerate;
+    if meshes > 0 {
+        let meshes = match meshes {
+            1 => "1 mesh".to_string(),
+            n => format!("{n} meshes"),
+        };
+        b.warn(
+            &root.loc,
+            format!(
+                "{triangles} triangles with zero area skipped in {meshes} (see `manylight info` for each mesh)"
+            ),
+        );
+    }
     if !have_sensor {
         b.warn(
             &root.loc,
@@ -315,5 +334,6 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
         return Err(e);
     }
     desc.bsdfs = std::mem::take(&mut b.bsdfs);
+    desc.details = std::mem::take(&mut b.details);
     Ok((desc, b.warnings))
 }

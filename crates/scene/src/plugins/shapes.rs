@@ -140,8 +140,9 @@ fn is_degenerate(a: glam::Vec3, b: glam::Vec3, c: glam::Vec3) -> bool {
     !cross.is_finite() || cross <= 1e-7 * e1.length() * e2.length()
 }
 
-/// Removes the mesh's degenerate triangles (in world space) with a warning; `false`, with a
-/// warning that the shape is skipped, when none is left (a zero-area shape or emitter).
+/// Removes the mesh's degenerate triangles (in world space), counted for the one summary warning
+/// and described in the details; `false`, with a warning that the shape is skipped, when none
+/// is left (a zero-area shape or emitter).
 fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMesh) -> bool {
     let before = mesh.indices.len();
     let positions = &mesh.positions;
@@ -164,10 +165,12 @@ fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMes
         return false;
     }
     if dropped > 0 {
-        b.warn(
+        b.details.push(warning(
             &o.loc,
             format!("{dropped} of {before} triangles have zero area; skipped"),
-        );
+        ));
+        b.degenerate.0 += 1;
+        b.degenerate.1 += dropped;
     }
     true
 }
