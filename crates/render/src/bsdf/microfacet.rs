@@ -71,6 +71,19 @@ pub(crate) fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// The unit half vector of `wo` and `wi` in double precision; `None` when they cancel (or the
+/// sum is not finite). Shared by the reflection lobes (rough conductor, rough plastic, Ward).
+#[inline]
+pub(crate) fn half_vector(wo: Vec3, wi: Vec3) -> Option<[f64; 3]> {
+    let h = [
+        wo.x as f64 + wi.x as f64,
+        wo.y as f64 + wi.y as f64,
+        wo.z as f64 + wi.z as f64,
+    ];
+    let l = dot3(h, h).sqrt();
+    (l > 0.0 && l.is_finite()).then(|| [h[0] / l, h[1] / l, h[2] / l])
+}
+
 #[inline]
 fn normalize3(a: [f64; 3]) -> Option<[f64; 3]> {
     let l = dot3(a, a).sqrt();

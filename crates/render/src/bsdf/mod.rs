@@ -100,6 +100,22 @@ pub struct BsdfSample {
     pub eta: f32,
 }
 
+impl BsdfSample {
+    /// A sample `wi` (upper hemisphere) of a non-delta reflection lobe whose BSDF value there is
+    /// `f` and whose density is `pdf`: weight f·cos θi / pdf; `None` unless that is finite.
+    #[inline]
+    pub(crate) fn reflection(wi: Vec3, f: Rgb, pdf: f32) -> Option<BsdfSample> {
+        let weight = f * (wi.z / pdf);
+        weight.is_finite().then_some(BsdfSample {
+            wi,
+            weight,
+            pdf,
+            is_delta: false,
+            eta: 1.0,
+        })
+    }
+}
+
 /// Mitsuba's `mask`: the nested BSDF with probability `opacity`, a pass-through (wi = −wo,
 /// weight 1, a delta lobe) otherwise. Opacity is clamped to [0, 1].
 #[derive(Clone, Debug)]

@@ -122,13 +122,6 @@ impl Plastic {
         if !(pdf > 0.0 && wi.z > 0.0) {
             return None;
         }
-        let weight = self.eval(uv, wo, wi) * (wi.z / pdf);
-        weight.is_finite().then_some(BsdfSample {
-            wi,
-            weight,
-            pdf,
-            is_delta: false,
-            eta: 1.0,
-        })
+        BsdfSample::reflection(wi, self.eval(uv, wo, wi), pdf)
     }
 }

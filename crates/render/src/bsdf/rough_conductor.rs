@@ -16,7 +16,7 @@ use super::BsdfSample;
 use super::MicrofacetDistribution;
 use super::fresnel::fresnel_conductor_rgb;
 use super::microfacet::Microfacet;
-use super::microfacet::{dot3, dv};
+use super::microfacet::{dot3, dv, half_vector};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::texture::Texture;
 
@@ -38,21 +38,6 @@ pub struct RoughConductor {
     pub specular_reflectance: Texture,
     /// Sample visible normals (Mitsuba's `sample_visible`, default true).
     pub sample_visible: bool,
-}
-
-#[inline]
-fn half_vector(wo: Vec3, wi: Vec3) -> Option<[f64; 3]> {
-    let h = [
-        wo.x as f64 + wi.x as f64,
-        wo.y as f64 + wi.y as f64,
-        wo.z as f64 + wi.z as f64,
-    ];
-    let l = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-    if l > 0.0 && l.is_finite() {
-        Some([h[0] / l, h[1] / l, h[2] / l])
-    } else {
-        None
-    }
 }
 
 #[inline]

@@ -21,7 +21,7 @@
 use super::BsdfSample;
 use super::fresnel::fresnel_dielectric;
 use super::microfacet::{Microfacet, MicrofacetDistribution};
-use super::microfacet::{dot3, dv};
+use super::microfacet::{dot3, dv, half_vector};
 use super::quadrature::gauss_legendre;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};
@@ -48,16 +48,6 @@ pub struct RoughPlastic {
     external_transmittance: Box<[f32; TRANSMITTANCE_RES]>,
     internal_reflectance: f32,
     specular_sampling_weight: f32,
-}
-
-fn half_vector(wo: Vec3, wi: Vec3) -> Option<[f64; 3]> {
-    let h = [
-        wo.x as f64 + wi.x as f64,
-        wo.y as f64 + wi.y as f64,
-        wo.z as f64 + wi.z as f64,
-    ];
-    let l = dot3(h, h).sqrt();
-    (l > 0.0 && l.is_finite()).then(|| [h[0] / l, h[1] / l, h[2] / l])
 }
 
 /// Albedo ∫ F D G / (4 cos θo) dωi of a rough dielectric interface with relative index `eta`
@@ -229,13 +219,6 @@ impl RoughPlastic {
         if !(pdf > 0.0) {
             return None;
         }
-        let weight = self.eval(uv, wo, wi) * (wi.z / pdf);
-        weight.is_finite().then_some(BsdfSample {
-            wi,
-            weight,
-            pdf,
-            is_delta: false,
-            eta: 1.0,
-        })
+        BsdfSample::reflection(wi, self.eval(uv, wo, wi), pdf)
     }
 }

@@ -12,6 +12,7 @@
 //! discarded. The classic normalisation is reciprocal but not energy-bounded at grazing angles.
 
 use super::BsdfSample;
+use super::microfacet::half_vector;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};
 use crate::texture::{Texture, luminance};
@@ -28,16 +29,6 @@ pub struct Ward {
     pub diffuse_reflectance: Texture,
     /// Specular reflectance ρ_s (textured).
     pub specular_reflectance: Texture,
-}
-
-fn half(wo: Vec3, wi: Vec3) -> Option<[f64; 3]> {
-    let h = [
-        wo.x as f64 + wi.x as f64,
-        wo.y as f64 + wi.y as f64,
-        wo.z as f64 + wi.z as f64,
-    ];
-    let l = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-    (l > 0.0 && l.is_finite()).then(|| [h[0] / l, h[1] / l, h[2] / l])
 }
 
 impl Ward {
@@ -69,7 +60,7 @@ impl Ward {
             return Rgb::ZERO;
         }
         let mut v = self.diffuse_reflectance.eval(uv) * std::f32::consts::FRAC_1_PI;
-        if let Some(h) = half(wo, wi) {
+        if let Some(h) = half_vector(wo, wi) {
             // ρ_s e^{…}/(4π α_x α_y √(cos θo cos θi)) = ρ_s p_h h_z³ / (4 √(cos θo cos θi)).
             let s = self.p_h(h) * h[2].powi(3) / (4.0 * (wo.z as f64 * wi.z as f64).sqrt());
             if s.is_finite() {
@@ -86,7 +77,7 @@ impl Ward {
         }
         let ps = self.spec_prob(uv) as f64;
         let mut spec = 0.0;
-        if let Some(h) = half(wo, wi) {
+        if let Some(h) = half_vector(wo, wi) {
             let oh = wo.x as f64 * h[0] + wo.y as f64 * h[1] + wo.z as f64 * h[2];
             if oh > 0.0 {
                 spec = self.p_h(h) / (4.0 * oh);
@@ -128,13 +119,6 @@ impl Ward {
         if !(pdf > 0.0) {
             return None;
         }
-        let weight = self.eval(uv, wo, wi) * (wi.z / pdf);
-        weight.is_finite().then_some(BsdfSample {
-            wi,
-            weight,
-            pdf,
-            is_delta: false,
-            eta: 1.0,
-        })
+        BsdfSample::reflection(wi, self.eval(uv, wo, wi), pdf)
     }
 }
