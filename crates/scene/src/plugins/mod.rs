@@ -14,11 +14,12 @@ pub mod shapes;
 pub mod textures;
 
 use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
 
 use render::bsdf::Bsdf;
 use render::scene::SceneDescription;
 
-use crate::error::{LoadError, Result, warning};
+use crate::error::{LoadError, Location, Result, warning};
 use crate::graph::{Child, Graph, Kind, Object};
 
 /// Whether `plugin` is a supported plugin of `kind`. Integrators and samplers of any name are
@@ -72,6 +73,10 @@ pub struct Builder<'g> {
     pub graph: &'g Graph,
     /// Warnings, formatted.
     pub warnings: Vec<String>,
+    /// Per-item detail behind a summary warning, formatted as warnings.
+    pub details: Vec<String>,
+    /// Meshes that lost zero-area triangles, and how many triangles they lost in all.
+    pub degenerate: (usize, usize),
     /// Each BSDF object's model, built once.
     bsdf_models: HashMap<usize, Bsdf>,
     /// Index in `bsdfs` of each BSDF object a shape uses.
@@ -89,6 +94,8 @@ impl<'g> Builder<'g> {
         Self {
             graph,
             warnings: Vec::new(),
+            details: Vec::new(),
+            degenerate: (0, 0),
             bsdf_models: HashMap::new(),
             bsdf_index: HashMap::new(),
             bsdfs: Vec::new(),
@@ -149,6 +156,21 @@ impl<'g> Builder<'g> {
         }
     }
 
+    /// Marks object `i` and the objects nested in it used without reporting their properties:
+    /// for what is ignored as a whole under a warning of its own (a bump map's height map).
+    pub fn ignore(&mut self, i: usize) {
+        if !self.finished.insert(i) {
+            return;
+        }
+        let g: &'g Graph = self.graph;
+        let Some(o) = g.objects.get(i) else {
+            return;
+        };
+        for c in &o.children {
+            self.ignore(c.object);
+        }
+    }
+
     /// The children of object `i` with the objects they link to.
     pub fn children(&self, i: usize) -> Result<Vec<(&'g Child, usize, &'g Object)>> {
         let o = self.object(i)?;
@@ -175,6 +197,23 @@ impl<'g> Builder<'g> {
                 format!("{} cannot contain {what}", parent.describe()),
             ),
         }
+    }
+
+    /// The file that `name` (a property's value, given at `named_in`) refers to: relative to
+    /// the file that names it (an included file, say), else to the main scene file. When
+    /// neither exists, the first, so that a read error names where it was looked for first.
+    pub fn resolve_file(&self, name: &str, named_in: &Location) -> Result<PathBuf> {
+        let scene = &self.object(0)?.loc;
+        let in_named = named_in.file.parent().unwrap_or(Path::new("")).join(name);
+        if in_named.exists() {
+            return Ok(in_named);
+        }
+        let in_scene = scene.file.parent().unwrap_or(Path::new("")).join(name);
+        Ok(if in_scene.exists() {
+            in_scene
+        } else {
+            in_named
+        })
     }
 
     /// Pushes a warning at the location of object `i`.
@@ -267,6 +306,19 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
         }
     }
     b.finish(0);
+    let (meshes, triangles) = b.degenerate;
+    if meshes > 0 {
+        let meshes = match meshes {
+            1 => "1 mesh".to_string(),
+            n => format!("{n} meshes"),
+        };
+        b.warn(
+            &root.loc,
+            format!(
+                "{triangles} triangles with zero area skipped in {meshes} (see `manylight info` for each mesh)"
+            ),
+        );
+    }
     if !have_sensor {
         b.warn(
             &root.loc,
@@ -282,5 +334,6 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
         return Err(e);
     }
     desc.bsdfs = std::mem::take(&mut b.bsdfs);
+    desc.details = std::mem::take(&mut b.details);
     Ok((desc, b.warnings))
 }

@@ -12,7 +12,7 @@
 //! shading frame takes its first axis `s` from dp/du (`render::geometry::triangle`), which is
 //! Mitsuba's convention: anisotropic BSDFs' `alpha_u` runs along dp/du.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 use glam::{DMat4, DVec3};
@@ -140,8 +140,9 @@ fn is_degenerate(a: glam::Vec3, b: glam::Vec3, c: glam::Vec3) -> bool {
     !cross.is_finite() || cross <= 1e-7 * e1.length() * e2.length()
 }
 
-/// Removes the mesh's degenerate triangles (in world space) with a warning; `false`, with a
-/// warning that the shape is skipped, when none is left (a zero-area shape or emitter).
+/// Removes the mesh's degenerate triangles (in world space), counted for the one summary warning
+/// and described in the details; `false`, with a warning that the shape is skipped, when none
+/// is left (a zero-area shape or emitter).
 fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMesh) -> bool {
     let before = mesh.indices.len();
     let positions = &mesh.positions;
@@ -164,10 +165,12 @@ fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMes
         return false;
     }
     if dropped > 0 {
-        b.warn(
+        b.details.push(warning(
             &o.loc,
             format!("{dropped} of {before} triangles have zero area; skipped"),
-        );
+        ));
+        b.degenerate.0 += 1;
+        b.degenerate.1 += dropped;
     }
     true
 }
@@ -239,16 +242,6 @@ fn sphere(
     }))
 }
 
-/// Finds a mesh file: relative to the file that names it, else to the main scene file.
-fn resolve(name: &str, named_in: &Location, scene: &Location) -> PathBuf {
-    let first = named_in.file.parent().unwrap_or(Path::new("")).join(name);
-    if first.exists() {
-        return first;
-    }
-    let second = scene.file.parent().unwrap_or(Path::new("")).join(name);
-    if second.exists() { second } else { first }
-}
-
 /// Reads the mesh file of an `obj`, `ply` or `serialized` shape and places it in world space;
 /// `None` (with a warning) for a mesh without faces or without area.
 fn file_mesh(
@@ -269,11 +262,10 @@ fn file_mesh(
         .get("filename")
         .map(|q| q.loc.clone())
         .unwrap_or(o.loc.clone());
-    let scene_loc = b.object(0)?.loc.clone();
-    let path = resolve(name, &name_loc, &scene_loc);
+    let path = b.resolve_file(name, &name_loc)?;
     let file: Arc<Path> = Arc::from(path.as_path());
     let read = || -> Result<Vec<u8>> {
-        render::files::read_regular_file(&path).map_err(|e| {
+        render::image_io::files::read_regular_file(&path).map_err(|e| {
             LoadError::new(
                 &name_loc,
                 format!("cannot read mesh file '{}': {e}", path.display()),
