@@ -58,8 +58,7 @@ pub fn draw_text(
     rgb: &mut [u8],
     width: u32,
     height: u32,
-    x: i64,
-    y: i64,
+    (x, y): (i64, i64),
     text: &str,
     scale: u32,
     colour: [u8; 3],
@@ -161,7 +160,7 @@ mod tests {
     fn draws_a_one_in_the_right_pixels() {
         let (w, h) = (8u32, 7u32);
         let mut buf = vec![0u8; (w * h * 3) as usize];
-        draw_text(&mut buf, w, h, 1, 1, "1", 1, [255, 0, 0]);
+        draw_text(&mut buf, w, h, (1, 1), "1", 1, [255, 0, 0]);
         let set = |x: u32, y: u32| buf[(3 * (y * w + x)) as usize] == 255;
         // Column 2 (the stem) is set for all five rows; the bottom row is three wide.
         assert!((1..6).all(|y| set(2, y)));

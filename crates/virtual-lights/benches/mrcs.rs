@@ -32,7 +32,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 use virtual_lights::mrcs::{MrcsConfig, reduce_lights};
 use virtual_lights::passes::max_bounce_for_depth;
-use virtual_lights::radius::{RadiusRule, radii};
+use virtual_lights::vsl::radius::{RadiusRule, radii};
 use virtual_lights::{LightShape, LightTracer, SphereLights, VplIntegrator, trace_vpls};
 
 /// Every STRIDE-th reference pixel in x and y is covered by the brute-force subset.

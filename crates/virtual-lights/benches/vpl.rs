@@ -24,9 +24,9 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 use virtual_lights::passes::max_bounce_for_depth;
-use virtual_lights::radius::{RadiusRule, radii};
+use virtual_lights::vsl::ends::{LightEnd, ReceiverEnd};
+use virtual_lights::vsl::radius::{RadiusRule, radii};
 use virtual_lights::vsl::{ConeGeometry, Strategies, estimate};
-use virtual_lights::vsl_ends::{LightEnd, ReceiverEnd};
 use virtual_lights::{
     ClampMode, LightShape, LightTracer, PointLights, SphereLights, VplEmission, VplIntegrator,
     VplSet, trace_vpls,

@@ -5,20 +5,17 @@
 //! the first non-delta camera vertex, with the classic baselines (diffuse-only emission,
 //! clamping), Kollig–Keller bias compensation and progressive passes. The `vsl` integrator
 //! gathers the same lights as virtual spherical lights (Hašan et al. 2009: [`vsl`], radii in
-//! [`radius`]). Either sums every light at every pixel or, with matrix row-column sampling
+//! [`vsl::radius`]). Either sums every light at every pixel or, with matrix row-column sampling
 //! ([`mrcs`]), one scaled representative per cluster of lights. Equations and tests:
 //! `docs/algorithms.md` §3–§6.
 
 pub mod gather;
 pub mod light_tracer;
 pub mod mrcs;
-pub mod mrcs_cluster;
 pub mod passes;
-pub mod radius;
 pub mod vpl;
 pub mod vpl_integrator;
 pub mod vsl;
-pub mod vsl_ends;
 
 pub use light_tracer::{LightTracer, trace_vpls};
 pub use vpl::VplSet;

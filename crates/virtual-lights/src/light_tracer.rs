@@ -103,13 +103,10 @@ fn trace_one(scene: &Scene, tracer: &LightTracer, path: u32, rng: &mut Pcg32, ou
         }
         // Light-side direction is known; sample where the light goes next.
         let w_in_local = sp.shading.to_local(w_in);
-        let u_lobe = rng.next_f32();
-        let u = rng.next_2d();
-        let Some(bs) = bsdf.sample(
+        let Some(bs) = bsdf.sample_rng(
             &ShadingContext::from(&sp),
             w_in_local,
-            u_lobe,
-            u,
+            rng,
             TransportMode::Importance,
         ) else {
             return;

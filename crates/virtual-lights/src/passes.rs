@@ -4,7 +4,7 @@
 //! between passes. With progressive clamping, the clamp bound grows per pass as b_t = b_0 · t^β
 //! (t = 1, 2, …), so the average converges to the unclamped answer for 0 < β < 1
 //! (docs/algorithms.md §4.7). For virtual spherical lights, `progressive` instead shrinks the
-//! radii per pass ([`crate::radius`], docs/algorithms.md §5.9). With [`Gather::Mrcs`], each pass gathers a
+//! radii per pass ([`crate::vsl::radius`], docs/algorithms.md §5.9). With [`Gather::Mrcs`], each pass gathers a
 //! reduced set of scaled representatives instead of every light (matrix row-column sampling,
 //! [`crate::mrcs`]).
 //!
@@ -13,10 +13,11 @@
 
 use crate::light_tracer::{LightTracer, trace_vpls};
 use crate::mrcs::{MrcsConfig, MrcsStats, reduce_lights};
-use crate::radius::{RadiusRule, progressive_radius_scale, radii};
 use crate::vpl_integrator::{
     ClampMode, LightShape, PointLights, SphereLights, VplEmission, VplIntegrator,
 };
+use crate::vsl::radius::{RadiusRule, progressive_radius_scale, radii};
+use render::integrator::Integrator;
 use render::integrator::driver::{PassResult, PassSource, PixelSums, SamplePasses, Stop};
 use render::integrator::params::{ParamError, Params};
 use render::sampling::rng::mix64;
@@ -365,45 +366,39 @@ impl PassSource for VplPasses<'_> {
         let pass_seed = mix64(self.seed ^ mix64(t as u64));
         let mut pass = PixelSums::new(width, height);
         let mut counters = render::integrator::RayCounters::default();
-        let result = match config.gather {
-            Gather::Brute => SamplePasses {
+        // With MRCS the pass gathers only the scaled representatives of this set.
+        let reduced = match config.gather {
+            Gather::Brute => None,
+            Gather::Mrcs(mrcs_config) => Some(reduce_lights(
                 scene,
-                integrator: &integrator,
-                seed: pass_seed,
-                pass_spp: self.spp,
-                spp: self.spp,
-                spp_limit: None,
-            }
-            .render_pass(1, &mut pass, progress, stop),
-            Gather::Mrcs(mrcs_config) => {
-                let reduced = reduce_lights(
-                    scene,
-                    &integrator,
-                    &radius,
-                    &mrcs_config,
-                    (width, height),
-                    pass_seed,
-                );
-                let columns = reduced.integrator(&integrator);
-                let t0 = Instant::now();
-                let result = SamplePasses {
-                    scene,
-                    integrator: &columns,
-                    seed: pass_seed,
-                    pass_spp: self.spp,
-                    spp: self.spp,
-                    spp_limit: None,
-                }
-                .render_pass(1, &mut pass, progress, stop);
-                if result.is_some() {
-                    let mut stats = reduced.stats;
-                    stats.columns_s = t0.elapsed().as_secs_f64();
-                    counters.add(&stats.row_counters);
-                    self.mrcs.add(&stats);
-                }
-                result
-            }
-        }?;
+                &integrator,
+                &radius,
+                &mrcs_config,
+                (width, height),
+                pass_seed,
+            )),
+        };
+        let columns = reduced.as_ref().map(|r| r.integrator(&integrator));
+        let gathered: &dyn Integrator = match &columns {
+            Some(c) => c,
+            None => &integrator,
+        };
+        let t0 = Instant::now();
+        let result = SamplePasses {
+            scene,
+            integrator: gathered,
+            seed: pass_seed,
+            pass_spp: self.spp,
+            spp: self.spp,
+            spp_limit: None,
+        }
+        .render_pass(1, &mut pass, progress, stop)?;
+        if let Some(reduced) = reduced {
+            let mut stats = reduced.stats;
+            stats.columns_s = t0.elapsed().as_secs_f64();
+            counters.add(&stats.row_counters);
+            self.mrcs.add(&stats);
+        }
         counters.add(&result.counters);
         sums.add_image(&pass.image());
         Some(PassResult {

@@ -23,12 +23,12 @@
 pub use crate::gather::VplEmission;
 use crate::gather::pair_terms;
 use crate::vpl::VplSet;
+use crate::vsl::ends::{LightEnd, ReceiverEnd};
 use crate::vsl::{self, ConeGeometry, Strategies};
-use crate::vsl_ends::{LightEnd, ReceiverEnd};
 use render::bsdf::{ShadingContext, TransportMode};
 use render::integrator::direct::{emitted, escaped, next_event};
 use render::integrator::path::UNBOUNDED_DEPTH_CAP;
-use render::integrator::{Integrator, RayCounters};
+use render::integrator::{Integrator, PixelSample, RayCounters};
 use render::math::{Ray, Rgb, luminance, spawn_ray, spawn_segment};
 use render::sampling::Pcg32;
 use render::scene::Scene;
@@ -158,9 +158,7 @@ impl VplIntegrator<'_> {
         let ctx = ShadingContext::from(sp);
         // Direct light: next-event estimation plus BSDF sampling towards emitters (MIS).
         let mut radiance = next_event(scene, sp, bsdf, wo, rng, counters);
-        let u_lobe = rng.next_f32();
-        let u = rng.next_2d();
-        if let Some(bs) = bsdf.sample(&ctx, wo, u_lobe, u, TransportMode::Radiance)
+        if let Some(bs) = bsdf.sample_rng(&ctx, wo, rng, TransportMode::Radiance)
             && bs.weight != Rgb::ZERO
         {
             let r = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
@@ -193,53 +191,69 @@ impl VplIntegrator<'_> {
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let max_depth = self.depth_cap();
-        let (sp, bsdf, wo) = (&x.sp, x.bsdf, x.wo);
-        let ctx = ShadingContext::from(sp);
-        let mut radiance = self.gather(scene, x, terms.pair_seed, counters);
-        // The energy the geometry clamp removed.
-        if let LightShape::Points(PointLights {
-            clamp: ClampMode::Geometry(b),
-            compensate: true,
-            ..
-        }) = self.lights
-            && x.segments + 2 <= max_depth
-            && terms.level < MAX_COMPENSATION_LEVEL
-        {
-            let u_lobe = rng.next_f32();
-            let u = rng.next_2d();
-            if let Some(bs) = bsdf.sample(&ctx, wo, u_lobe, u, TransportMode::Radiance)
-                && !bs.is_delta
-                && bs.weight != Rgb::ZERO
-            {
-                let dir = sp.shading.to_world(bs.wi);
-                let r = spawn_ray(sp.p, sp.ng, dir);
-                counters.closest += 1;
-                if let Some(hit) = scene.accel.closest_hit(&r, 1.0 / b.sqrt()) {
-                    let y = scene.surface_point(&hit);
-                    let g = bs.wi.z.abs() * y.ng.dot(dir).abs() / (hit.t * hit.t);
-                    let removed = 1.0 - b / g;
-                    let bsdf_y = scene.bsdf_of(hit.shape);
-                    if removed > 0.0 && !bsdf_y.is_delta() {
-                        let y_vertex = GatherVertex {
-                            wo: y.shading.to_local(-dir),
-                            sp: y,
-                            bsdf: bsdf_y,
-                            throughput: Rgb::ONE,
-                            segments: x.segments + 1,
-                        };
-                        let y_terms = GatherTerms {
-                            pair_seed: self.pair_seed(rng),
-                            weight: 1.0,
-                            level: terms.level + 1,
-                        };
-                        let l_y = self.reflected(scene, &y_vertex, y_terms, rng, counters);
-                        radiance += bs.weight * removed * l_y;
-                    }
-                }
+        let radiance = self.gather(scene, x, terms.pair_seed, counters);
+        match self.lights {
+            LightShape::Points(PointLights {
+                clamp: ClampMode::Geometry(b),
+                compensate: true,
+                ..
+            }) if x.segments + 2 <= self.depth_cap() && terms.level < MAX_COMPENSATION_LEVEL => {
+                radiance + self.compensation(scene, x, b, terms, rng, counters)
             }
+            _ => radiance,
         }
-        radiance
+    }
+
+    /// The energy a geometry clamp of bound `b` removed at `x`: one BSDF-sampled gather ray no
+    /// longer than 1/√b, and (1 − b/G) times the radiance reflected at the surface it reaches.
+    fn compensation(
+        &self,
+        scene: &Scene,
+        x: &GatherVertex,
+        b: f32,
+        terms: GatherTerms,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let sp = &x.sp;
+        let Some(bs) = x
+            .bsdf
+            .sample_rng(
+                &ShadingContext::from(sp),
+                x.wo,
+                rng,
+                TransportMode::Radiance,
+            )
+            .filter(|bs| !bs.is_delta && bs.weight != Rgb::ZERO)
+        else {
+            return Rgb::ZERO;
+        };
+        let dir = sp.shading.to_world(bs.wi);
+        let r = spawn_ray(sp.p, sp.ng, dir);
+        counters.closest += 1;
+        let Some(hit) = scene.accel.closest_hit(&r, 1.0 / b.sqrt()) else {
+            return Rgb::ZERO;
+        };
+        let y = scene.surface_point(&hit);
+        let g = bs.wi.z.abs() * y.ng.dot(dir).abs() / (hit.t * hit.t);
+        let removed = 1.0 - b / g;
+        let bsdf_y = scene.bsdf_of(hit.shape);
+        if !(removed > 0.0) || bsdf_y.is_delta() {
+            return Rgb::ZERO;
+        }
+        let y_vertex = GatherVertex {
+            wo: y.shading.to_local(-dir),
+            sp: y,
+            bsdf: bsdf_y,
+            throughput: Rgb::ONE,
+            segments: x.segments + 1,
+        };
+        let y_terms = GatherTerms {
+            pair_seed: self.pair_seed(rng),
+            weight: 1.0,
+            level: terms.level + 1,
+        };
+        bs.weight * removed * self.reflected(scene, &y_vertex, y_terms, rng, counters)
     }
 
     /// Seed of the random numbers of the light contributions at one gather vertex, drawn from
@@ -379,15 +393,9 @@ impl VplIntegrator<'_> {
             if depth >= MAX_DELTA_CHAIN {
                 return (radiance, None);
             }
-            let u_lobe = rng.next_f32();
-            let u = rng.next_2d();
-            let Some(bs) = bsdf.sample(
-                &ShadingContext::from(&sp),
-                wo,
-                u_lobe,
-                u,
-                TransportMode::Radiance,
-            ) else {
+            let Some(bs) =
+                bsdf.sample_rng(&ShadingContext::from(&sp), wo, rng, TransportMode::Radiance)
+            else {
                 return (radiance, None);
             };
             throughput *= bs.weight;
@@ -520,12 +528,11 @@ impl Integrator for VplIntegrator<'_> {
         scene: &Scene,
         camera_ray: &Ray,
         t_max: f32,
-        sample: u32,
-        spp: u32,
+        sample: PixelSample,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let w = self.gather_weight(sample, spp);
+        let w = self.gather_weight(sample.index, sample.spp);
         self.estimate(scene, camera_ray, t_max, w, rng, counters)
     }
 }

@@ -3,7 +3,7 @@
 //! `mrcs_images.rs`).
 
 use render::sampling::Pcg32;
-use virtual_lights::mrcs_cluster::{ReducedColumns, cluster_columns, dot, pick_representatives};
+use virtual_lights::mrcs::cluster::{ReducedColumns, cluster_columns, dot, pick_representatives};
 
 /// `n` columns of length `dim` with entries from `entry(light, k)`.
 fn columns(n: usize, dim: usize, mut entry: impl FnMut(usize, usize) -> f32) -> ReducedColumns {

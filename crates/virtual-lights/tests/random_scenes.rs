@@ -21,7 +21,7 @@ use virtual_lights::passes::{
     Clamp, Gather, LightModel, PointOptions, SphereOptions, VplRenderConfig, max_bounce_for_depth,
     render_passes,
 };
-use virtual_lights::radius::RadiusRule;
+use virtual_lights::vsl::radius::RadiusRule;
 
 fn scene_count() -> u64 {
     std::env::var("RANDOM_SCENES")

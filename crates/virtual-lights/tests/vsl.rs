@@ -11,8 +11,8 @@ use render::sampling::Pcg32;
 use render::sampling::warp::square_to_cosine_hemisphere;
 use std::f32::consts::PI;
 use virtual_lights::vpl::Vpl;
+use virtual_lights::vsl::ends::{LightEnd, ReceiverEnd};
 use virtual_lights::vsl::{ConeEnd, ConeGeometry, Strategies, estimate};
-use virtual_lights::vsl_ends::{LightEnd, ReceiverEnd};
 
 /// Test lobe: f = `scale` (constant) times cos⁺ about `n`, cosine-sampled when `sampled`.
 struct Lobe {

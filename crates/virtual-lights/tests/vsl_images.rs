@@ -14,7 +14,7 @@ use std::sync::atomic::AtomicBool;
 use virtual_lights::passes::{
     Gather, LightModel, SphereOptions, VplRenderConfig, max_bounce_for_depth, render_passes,
 };
-use virtual_lights::radius::RadiusRule;
+use virtual_lights::vsl::radius::RadiusRule;
 use virtual_lights::{
     ClampMode, LightShape, LightTracer, PointLights, SphereLights, VplEmission, VplIntegrator,
     trace_vpls,

@@ -271,6 +271,20 @@ impl Bsdf {
     }
 
     /// Samples `wi` given `wo` from uniform numbers (`u_lobe` picks a lobe, `u` the direction).
+    /// [`Self::sample`] with the lobe choice and the direction drawn from `rng`, in that order:
+    /// the one way every estimator samples a BSDF, so they all consume the same numbers.
+    pub fn sample_rng(
+        &self,
+        ctx: &ShadingContext,
+        wo: Vec3,
+        rng: &mut crate::sampling::Pcg32,
+        mode: TransportMode,
+    ) -> Option<BsdfSample> {
+        let u_lobe = rng.next_f32();
+        let u = rng.next_2d();
+        self.sample(ctx, wo, u_lobe, u, mode)
+    }
+
     pub fn sample(
         &self,
         ctx: &ShadingContext,

@@ -13,7 +13,7 @@
 //! if, at the mean pass time so far, it ends within the budget; the first pass always runs whole,
 //! so a budget shorter than one pass is overrun (and the output says how long it took).
 
-use super::{Integrator, RayCounters, RenderSettings, camera_sample};
+use super::{Integrator, PixelSample, RayCounters, RenderSettings, camera_sample};
 use crate::film::Image;
 use crate::math::Rgb;
 use crate::scene::Scene;
@@ -304,9 +304,13 @@ impl SamplePasses<'_> {
         for sample in samples {
             let (ray, t_max, mut rng) =
                 camera_sample(self.scene, camera, (x, y, w, h), self.seed, sample);
-            let l = self.integrator.sample_radiance(
-                self.scene, &ray, t_max, sample, self.spp, &mut rng, counters,
-            );
+            let index = PixelSample {
+                index: sample,
+                spp: self.spp,
+            };
+            let l = self
+                .integrator
+                .sample_radiance(self.scene, &ray, t_max, index, &mut rng, counters);
             if !l.is_finite() {
                 counters.dropped_nonfinite += 1;
                 continue;

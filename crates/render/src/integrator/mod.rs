@@ -57,22 +57,30 @@ pub trait Integrator: Sync {
         counters: &mut RayCounters,
     ) -> Rgb;
 
-    /// The estimate for camera sample `sample` of the `spp` that its pixel gets in this render.
-    /// Integrators that spend their work unevenly over a pixel's samples (the many-light gather
-    /// at a stratified subset of them) override it; by default every sample is alike.
-    #[allow(clippy::too_many_arguments)]
+    /// The estimate for camera sample `sample.index` of the `sample.spp` that its pixel gets in
+    /// this render. Integrators that spend their work unevenly over a pixel's samples (the
+    /// many-light gather at a stratified subset of them) override it; by default every sample is
+    /// alike.
     fn sample_radiance(
         &self,
         scene: &Scene,
         ray: &Ray,
         t_max: f32,
-        _sample: u32,
-        _spp: u32,
+        _sample: PixelSample,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
         self.radiance(scene, ray, t_max, rng, counters)
     }
+}
+
+/// Which of a pixel's camera samples an estimate is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelSample {
+    /// Index of the sample in the pixel's sequence.
+    pub index: u32,
+    /// Samples the pixel gets in this render (or pass).
+    pub spp: u32,
 }
 
 /// Film-level settings of one render.

@@ -87,15 +87,9 @@ impl Integrator for PathTracer {
             let wo = sp.shading.to_local(wo_world);
             radiance += throughput * next_event(scene, &sp, bsdf, wo, rng, counters);
 
-            let u_lobe = rng.next_f32();
-            let u = rng.next_2d();
-            let Some(bs) = bsdf.sample(
-                &ShadingContext::from(&sp),
-                wo,
-                u_lobe,
-                u,
-                TransportMode::Radiance,
-            ) else {
+            let Some(bs) =
+                bsdf.sample_rng(&ShadingContext::from(&sp), wo, rng, TransportMode::Radiance)
+            else {
                 break;
             };
             if bs.weight == Rgb::ZERO {

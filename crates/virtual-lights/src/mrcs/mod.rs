@@ -1,7 +1,7 @@
 //! Matrix row-column sampling (Hašan, Pellacini, Bala, SIGGRAPH 2007; docs/algorithms.md §6): the
 //! many-light part of the image is the sum of the columns of a pixels × lights matrix; a few
 //! sampled rows tell which lights look alike, the lights are clustered
-//! ([`crate::mrcs_cluster`]), and one scaled representative per cluster is gathered at every
+//! ([`crate::mrcs::cluster`]), and one scaled representative per cluster is gathered at every
 //! pixel.
 //!
 //! - **Rows**: the image is cut into a grid of about `rows` blocks and one random pixel of each
@@ -16,9 +16,11 @@
 //! The reduced matrix takes 12 bytes per light and row (f32 RGB); at 10⁵ lights and 256 rows,
 //! 307 MB.
 
-use crate::mrcs_cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
+pub mod cluster;
+
 use crate::vpl::VplSet;
 use crate::vpl_integrator::{LightShape, SphereLights, VplIntegrator};
+use cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
 use rayon::prelude::*;
 use render::integrator::{RayCounters, camera_sample};
 use render::math::Rgb;

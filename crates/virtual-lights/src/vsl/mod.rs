@@ -32,6 +32,9 @@
 //! The two ends are abstract ([`ConeEnd`]): a surface with its BSDF in a renderer, or the
 //! constant and analytic lobes the tests use.
 
+pub mod ends;
+pub mod radius;
+
 use render::math::{Frame, Rgb, Vec2, Vec3};
 use render::sampling::Pcg32;
 use render::sampling::sobol::sobol_2d;
