@@ -251,6 +251,9 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     for (m, plan) in methods.iter().zip(&plans) {
         eprintln!("{}: rendering for {} s", m.label, args.time);
         let outcome = run_method(&scene, plan, &reference, args.seed, args.time);
+        if let Some(w) = crate::output::overrun_warning(&m.label, outcome.seconds, args.time) {
+            eprintln!("{w}");
+        }
         if let Some(dir) = &args.images {
             let name: String = m
                 .label

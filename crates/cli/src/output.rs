@@ -6,6 +6,16 @@ use anyhow::{Context, Result, bail};
 use render::image_io::ImageFormat;
 use std::path::{Path, PathBuf};
 
+/// A warning when a render took over 10% longer than its time budget: its first pass, which
+/// always runs whole, was longer than the budget.
+pub fn overrun_warning(what: &str, seconds: f64, budget: f64) -> Option<String> {
+    (seconds > 1.1 * budget).then(|| {
+        format!(
+            "warning: {what}: rendered {seconds:.1} s for a budget of {budget} s (its first pass alone is longer; fewer light paths per pass or a longer budget keep to it)"
+        )
+    })
+}
+
 /// `out.exr` → `out.var.exr`.
 pub fn variance_path(output: &Path) -> PathBuf {
     let stem = output
@@ -108,6 +118,14 @@ mod tests {
             msg.starts_with(&std::env::temp_dir().display().to_string()),
             "{msg}"
         );
+    }
+
+    /// Within 10% of the budget is on time; beyond, the warning gives both figures.
+    #[test]
+    fn an_overrun_of_more_than_ten_percent_is_reported() {
+        assert_eq!(overrun_warning("vsl", 5.4, 5.0), None);
+        let w = overrun_warning("vsl", 23.07, 5.0).unwrap();
+        assert!(w.starts_with("warning: vsl: rendered 23.1 s for a budget of 5 s"), "{w}");
     }
 
     /// The bound holds for the worst case: incompressible (random) pixels, EXR and PNG.

@@ -48,6 +48,12 @@ pub fn summary(s: &Summary) -> Result<()> {
             ""
         }
     );
+    if let Some(budget) = s.time
+        && let Some(w) =
+            crate::output::overrun_warning(&s.output.display().to_string(), render_s, budget)
+    {
+        eprintln!("{w}");
+    }
     if out.counters.dropped_nonfinite > 0 {
         eprintln!(
             "warning: dropped {} non-finite samples",
