@@ -132,7 +132,7 @@ const PATH_PASS_SPP: u32 = 16;
 /// samples), with one it stops when the time is spent or after the N or P asked for.
 ///
 /// - `path`: N defaults to the scene's sample count (no limit with a budget), P to ⌈N/16⌉; a
-///   pass is a batch of the pixel's sample sequence, so P never changes the image.
+///   pass is a batch of the pixel's sample sequence, so P changes the image only by rounding.
 /// - `vpl`, `vsl`: each pass is a fresh light set; N and P default to each other (1 sample per
 ///   pass), and N must be a multiple of P.
 pub fn pass_size(

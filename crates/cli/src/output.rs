@@ -125,7 +125,10 @@ mod tests {
     fn an_overrun_of_more_than_ten_percent_is_reported() {
         assert_eq!(overrun_warning("vsl", 5.4, 5.0), None);
         let w = overrun_warning("vsl", 23.07, 5.0).unwrap();
-        assert!(w.starts_with("warning: vsl: rendered 23.1 s for a budget of 5 s"), "{w}");
+        assert!(
+            w.starts_with("warning: vsl: rendered 23.1 s for a budget of 5 s"),
+            "{w}"
+        );
     }
 
     /// The bound holds for the worst case: incompressible (random) pixels, EXR and PNG.

@@ -210,7 +210,8 @@ pub fn run_passes(
 
 /// Passes that are batches of `pass_spp` samples of one sample sequence per pixel (samples
 /// (t − 1)·pass_spp … t·pass_spp − 1 in pass t), each sample a unit of the pixel's mean: the
-/// image depends on the total sample count, not on the batch size. `spp` is the count
+/// image depends on the total sample count, and on the batch size only through the rounding
+/// of the per-pass sums. `spp` is the count
 /// [`Integrator::sample_radiance`] is told a pixel gets (the integrator may spread work over it).
 pub struct SamplePasses<'a> {
     pub scene: &'a Scene,
@@ -270,8 +271,8 @@ impl PassSource for SamplePasses<'_> {
                 Some((out, local))
             })
             .collect();
-        if stop.is_set() {
-            return None; // a tile may have been skipped: drop the whole pass
+        if results.iter().any(Option::is_none) {
+            return None; // a tile was skipped: drop the whole pass
         }
         // Merge in tile order (fixed), so floating-point sums do not depend on scheduling.
         let mut counters = RayCounters::default();

@@ -4,7 +4,8 @@
 //! everything else: pixel and filter sampling, parallelism, progress, cancellation and the
 //! per-pixel mean and variance. Each sample uses its own generator seeded from
 //! (seed, pixel, sample index), and per-pixel sums run in sample order, so an image depends only
-//! on (scene, settings, seed) — not on the thread count or on how the work is split into passes.
+//! on (scene, settings, seed) — not on the thread count (and on how the samples are split into
+//! passes only through floating-point rounding).
 
 pub mod direct;
 pub mod driver;
