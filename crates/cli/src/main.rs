@@ -3,12 +3,12 @@
 mod compare_cmd;
 mod experiment_cmd;
 mod info_cmd;
-mod integrators;
 mod output;
 mod render_cmd;
 mod report_cmd;
 
 use clap::{Parser, Subcommand};
+use manylight::integrators;
 use std::process::ExitCode;
 
 #[derive(Parser)]

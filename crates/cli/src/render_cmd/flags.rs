@@ -4,6 +4,7 @@
 //! not take is an error naming the ones it does.
 
 use clap::Args;
+pub use manylight::session::flag;
 use render::integrator::params::Param;
 
 /// Options of the integrators (also readable from `<integrator>` properties of the same names
@@ -96,14 +97,5 @@ impl IntegratorFlags {
                     .map(|(name, _)| flag(name, "true")),
             )
             .collect()
-    }
-}
-
-/// Property `name` set by its flag.
-pub fn flag(name: &str, value: &str) -> Param {
-    Param {
-        name: name.to_string(),
-        value: value.to_string(),
-        origin: format!("--{}", name.replace('_', "-")),
     }
 }

@@ -4,15 +4,15 @@
 mod flags;
 mod report;
 
-use crate::integrators::{self, Common, Configured, Source};
+use crate::integrators;
 use crate::output::{check_free_space, check_writable, largest_image_bytes, variance_path};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use clap::builder::{PossibleValue, PossibleValuesParser};
-use flags::{IntegratorFlags, flag};
+use flags::IntegratorFlags;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use manylight::session::{self, RenderRequest};
 use render::image_io::{self, ImageFormat};
-use render::integrator::driver::{PassPlan, run_passes};
 use render::scene::Scene;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -82,14 +82,20 @@ pub struct RenderArgs {
     /// Do not draw the progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Render on a Ray cluster (at ADDRESS; without one, a local cluster of all cores): runs
+    /// `python3 -m manylight.distributed` with the same arguments, so it needs the Python
+    /// package (`pip install ./python ray`). Writes the image only (no --checkpoint, --stats,
+    /// --variance).
+    #[arg(long, value_name = "ADDRESS", num_args = 0..=1, default_missing_value = "")]
+    ray: Option<String>,
     #[command(flatten)]
     integrator_flags: IntegratorFlags,
 }
 
-/// Largest film accepted (pixels), far above any real use; guards against absurd input.
-const MAX_PIXELS: u64 = 1 << 28;
-
 pub fn run(args: RenderArgs) -> Result<()> {
+    if let Some(address) = &args.ray {
+        return run_on_ray(address);
+    }
     let output = args.output.clone().unwrap_or_else(|| {
         let stem = args
             .scene
@@ -104,11 +110,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
             output.display()
         );
     }
-    if let Some(t) = args.time
-        && !(t > 0.0 && t.is_finite())
-    {
-        bail!("--time must be a positive number of seconds, got {t}");
-    }
+    session::check_time(args.time)?;
     if args.checkpoint == Some(0) {
         bail!("--checkpoint must be at least 1 (every K passes)");
     }
@@ -129,46 +131,25 @@ pub fn run(args: RenderArgs) -> Result<()> {
     for w in &desc.warnings {
         eprintln!("{w}");
     }
-    if let Some(w) = args.width {
-        desc.film.width = w;
-    }
-    if let Some(h) = args.height {
-        desc.film.height = h;
-    }
-    let (width, height) = (desc.film.width, desc.film.height);
-    if width == 0 || height == 0 || width as u64 * height as u64 > MAX_PIXELS {
-        bail!("film size {width}×{height} is out of range (1 to {MAX_PIXELS} pixels)");
-    }
+    // `--passes` is read with the integrator's parameters.
+    let request = RenderRequest {
+        integrator: args.integrator.clone(),
+        spp: args.spp,
+        passes: args.passes.clone(),
+        time: args.time,
+        seed: args.seed,
+        width: args.width,
+        height: args.height,
+        max_depth: args.max_depth,
+        overrides: args.integrator_flags.overrides(),
+    };
+    let (width, height) = session::apply_film(&mut desc, &request)?;
     let files = if args.variance { 2 } else { 1 };
     check_free_space(&output, files * largest_image_bytes(&output, width, height))?;
 
     // The integrator and its parameters, all checked before the scene is built.
-    let kind = match &args.integrator {
-        Some(k) => k.clone(),
-        None if integrators::is_known(&desc.integrator.kind) => desc.integrator.kind.clone(),
-        None => {
-            eprintln!(
-                "warning: {}: integrator '{}' is not supported; rendering with 'path' (supported: {})",
-                located(&desc.integrator.location, &args.scene),
-                desc.integrator.kind,
-                integrators::names()
-            );
-            "path".into()
-        }
-    };
-    let mut overrides = args.integrator_flags.overrides();
-    if let Some(p) = &args.passes {
-        overrides.push(flag("passes", p));
-    }
-    let params = integrators::params_for(&kind, &desc.integrator, overrides);
-    let passes = params.get::<u32>("passes", "an integer ≥ 1")?;
-    let mut common = Common::of(&desc.integrator);
-    if let Some(d) = args.max_depth {
-        common.max_depth = d;
-    }
-    let configured = integrators::configure(&kind, &params, common)?;
-    let size = integrators::pass_size(&configured, args.spp, passes, desc.spp, args.time.is_some())
-        .map_err(anyhow::Error::msg)?;
+    let plan = session::plan(&desc, &args.scene, &request, &mut |w| eprintln!("{w}"))?;
+    let (kind, configured, size) = (&plan.kind, &plan.configured, plan.size);
 
     let t1 = Instant::now();
     let scene = Scene::build(desc);
@@ -205,19 +186,14 @@ pub fn run(args: RenderArgs) -> Result<()> {
         image_io::write_image_with_metadata(&output, image, &metadata)
     };
 
-    let mut source = Source::new(&configured, &scene, args.seed, size);
     let checkpoint = args.checkpoint.unwrap_or(0);
-    let out = run_passes(
-        source.as_dyn(),
-        (width, height),
-        PassPlan {
-            passes: size.passes,
-            time: args.time,
-        },
+    let (out, mrcs) = session::render(
+        &plan,
+        &scene,
         &cancel,
         &|f| bar.set_position((f * 1000.0) as u64),
         &mut |t, sums| {
-            let spp = sums_spp(&configured, sums.count, size.pass_spp);
+            let spp = session::sums_spp(configured, sums.count, size.pass_spp);
             if checkpoint > 0
                 && t.is_multiple_of(checkpoint)
                 && size.passes.is_none_or(|p| t < p)
@@ -241,34 +217,58 @@ pub fn run(args: RenderArgs) -> Result<()> {
     report::summary(&report::Summary {
         output: &output,
         scene: &args.scene,
-        kind: &kind,
+        kind,
         seed: args.seed,
         out: &out,
         size,
         time: args.time,
         load_s,
         build_s,
-        mrcs: source.mrcs(),
+        mrcs,
         stats: args.stats.as_deref(),
     })
 }
 
-/// Samples per pixel in sums of `count` units: samples for `path`, passes of `pass_spp` for the
-/// virtual-light integrators.
-fn sums_spp(configured: &Configured, count: u64, pass_spp: u32) -> u32 {
-    match configured {
-        Configured::Path(_) => count as u32,
-        Configured::VirtualLights(_) => count as u32 * pass_spp,
+/// `manylight render … --ray [ADDRESS]`: the same arguments, less `--ray`, to
+/// `python3 -m manylight.distributed` (with `--address ADDRESS` when one is given).
+fn run_on_ray(address: &str) -> Result<()> {
+    let mut forwarded = Vec::new();
+    let mut args = std::env::args_os().skip_while(|a| a != "render").skip(1);
+    while let Some(a) = args.next() {
+        let text = a.to_string_lossy();
+        if text == "--ray" {
+            if !address.is_empty() {
+                args.next(); // the address, given as its own argument
+            }
+        } else if !text.starts_with("--ray=") {
+            forwarded.push(a);
+        }
     }
-}
-
-/// `location` (file:line:col), or the scene file when the element has none.
-fn located(location: &str, scene: &std::path::Path) -> String {
-    if location.is_empty() {
-        scene.display().to_string()
-    } else {
-        location.to_string()
+    for unsupported in ["--checkpoint", "--stats", "--variance", "--threads"] {
+        if forwarded
+            .iter()
+            .any(|a| a.to_string_lossy().split('=').next() == Some(unsupported))
+        {
+            bail!("{unsupported} is not available with --ray");
+        }
     }
+    let python = std::env::var_os("MANYLIGHT_PYTHON").unwrap_or_else(|| "python3".into());
+    let mut cmd = std::process::Command::new(&python);
+    cmd.args(["-m", "manylight.distributed"]).args(&forwarded);
+    if !address.is_empty() {
+        cmd.args(["--address", address]);
+    }
+    let status = cmd.status().with_context(|| {
+        format!(
+            "--ray runs `{} -m manylight.distributed` (install the Python package: pip install ./python ray)",
+            python.to_string_lossy()
+        )
+    })?;
+    if !status.success() {
+        // It has said why; its status is ours.
+        std::process::exit(status.code().unwrap_or(1));
+    }
+    Ok(())
 }
 
 /// A bar of 1000 steps (the driver reports the fraction done), or none with `--quiet`.

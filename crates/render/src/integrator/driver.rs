@@ -62,6 +62,16 @@ impl PixelSums {
         self.count += 1;
     }
 
+    /// Σ L of each pixel (row-major RGB).
+    pub fn sum(&self) -> &[[f64; 3]] {
+        &self.sum
+    }
+
+    /// Σ L² of each pixel (row-major RGB).
+    pub fn sum_sq(&self) -> &[[f64; 3]] {
+        &self.sum_sq
+    }
+
     /// Per-pixel mean and variance of the mean (all zero before the first unit).
     pub fn image(&self) -> Image {
         let mut image = Image::new(self.width, self.height);
