@@ -111,7 +111,7 @@ def render(
     """
     args = _native_args(integrator, spp, seed, width, height, time, passes, max_depth, options,
                         "render")
-    data, w, h, _info = _native.render(_scene(scene), progress=bool(progress), **args)
+    data, w, h, _info = _native.render(_scene(scene), args, bool(progress))
     return _array(data, w, h)
 
 
@@ -122,7 +122,7 @@ def plan(scene: Union[Scene, PathLike], integrator=None, spp=None, seed=0, width
     ``height``. Raises like ``render`` on a bad argument."""
     args = _native_args(integrator, spp, seed, width, height, time, passes, max_depth, options,
                         "plan")
-    return _native.plan_render(_scene(scene), **args)
+    return _native.plan_render(_scene(scene), args)
 
 
 def render_sums(scene: Union[Scene, PathLike], pass_indices, integrator=None, spp=None, seed=0,
@@ -136,7 +136,7 @@ def render_sums(scene: Union[Scene, PathLike], pass_indices, integrator=None, sp
     args = _native_args(integrator, spp, seed, width, height, time, passes, max_depth, options,
                         "render_sums")
     s, s2, count, w, h, done, spp_done = _native.render_sums(
-        _scene(scene), [int(t) for t in pass_indices], **args)
+        _scene(scene), [int(t) for t in pass_indices], args)
     shape = (h, w, 3)
     return {
         "sum": np.frombuffer(s, dtype="<f8").reshape(shape).copy(),

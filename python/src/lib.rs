@@ -146,10 +146,11 @@ fn progress_bar(show: bool) -> indicatif::ProgressBar {
     b
 }
 
-/// The request from `render`'s arguments; `options` are (property, value) pairs whose origin is
-/// the CLI flag of the same name.
-#[allow(clippy::too_many_arguments)]
-fn request(
+/// `render`'s arguments, a dict from the Python side; `options` are (property, value) pairs
+/// whose origin is the CLI flag of the same name.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct Args {
     integrator: Option<String>,
     spp: Option<u32>,
     seed: u64,
@@ -159,8 +160,11 @@ fn request(
     passes: Option<String>,
     max_depth: Option<i32>,
     options: Vec<(String, String)>,
-) -> PyResult<RenderRequest> {
-    if let Some(k) = &integrator
+}
+
+/// The session's request from `render`'s arguments.
+fn request(args: Args) -> PyResult<RenderRequest> {
+    if let Some(k) = &args.integrator
         && !manylight::integrators::is_known(k)
     {
         return Err(Error::new_err(format!(
@@ -168,19 +172,20 @@ fn request(
             manylight::integrators::names()
         )));
     }
-    let overrides: Vec<Param> = options
+    let overrides: Vec<Param> = args
+        .options
         .iter()
         .map(|(name, value)| session::flag(name, value))
         .collect();
     Ok(RenderRequest {
-        integrator,
-        spp,
-        passes,
-        time,
-        seed,
-        width,
-        height,
-        max_depth,
+        integrator: args.integrator,
+        spp: args.spp,
+        passes: args.passes,
+        time: args.time,
+        seed: args.seed,
+        width: args.width,
+        height: args.height,
+        max_depth: args.max_depth,
         overrides,
     })
 }
@@ -219,30 +224,18 @@ fn f64_bytes(values: &[[f64; 3]]) -> Vec<u8> {
 /// Renders `scene`; returns (pixels as little-endian float32 RGB rows, width, height, a dict of
 /// what was done).
 #[pyfunction(name = "render")]
-#[pyo3(signature = (scene, integrator, spp, seed, width, height, time, passes, max_depth, progress, options))]
-#[allow(clippy::too_many_arguments)]
 fn render_image<'py>(
     py: Python<'py>,
     scene: &Scene,
-    integrator: Option<String>,
-    spp: Option<u32>,
-    seed: u64,
-    width: Option<u32>,
-    height: Option<u32>,
-    time: Option<f64>,
-    passes: Option<String>,
-    max_depth: Option<i32>,
+    args: Args,
     progress: bool,
-    options: Vec<(String, String)>,
 ) -> PyResult<(
     Bound<'py, PyBytes>,
     u32,
     u32,
     Bound<'py, pyo3::types::PyDict>,
 )> {
-    let req = request(
-        integrator, spp, seed, width, height, time, passes, max_depth, options,
-    )?;
+    let req = request(args)?;
     let (desc, plan) = plan(scene, &req)?;
     let cancel = AtomicBool::new(false);
     let bar = progress_bar(progress);
@@ -280,24 +273,12 @@ fn render_image<'py>(
 /// The render's plan without rendering: a dict with `integrator`, `passes` (None: unbounded,
 /// by time), `pass_spp`, `width`, `height`.
 #[pyfunction]
-#[pyo3(signature = (scene, integrator, spp, seed, width, height, time, passes, max_depth, options))]
-#[allow(clippy::too_many_arguments)]
 fn plan_render<'py>(
     py: Python<'py>,
     scene: &Scene,
-    integrator: Option<String>,
-    spp: Option<u32>,
-    seed: u64,
-    width: Option<u32>,
-    height: Option<u32>,
-    time: Option<f64>,
-    passes: Option<String>,
-    max_depth: Option<i32>,
-    options: Vec<(String, String)>,
+    args: Args,
 ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-    let req = request(
-        integrator, spp, seed, width, height, time, passes, max_depth, options,
-    )?;
+    let req = request(args)?;
     let mut desc = scene.desc.clone();
     let plan = session::prepare(&mut desc, &scene.path, &req, &mut |_| {}).map_err(error)?;
     let d = pyo3::types::PyDict::new(py);
@@ -309,26 +290,8 @@ fn plan_render<'py>(
     Ok(d)
 }
 
-/// Renders passes `pass_indices` (1-based) of the render the arguments describe and returns
-/// their raw sums: (Σ L as little-endian float64 RGB, Σ L², units counted, width, height,
-/// passes done, spp done).
-#[pyfunction]
-#[pyo3(signature = (scene, pass_indices, integrator, spp, seed, width, height, time, passes, max_depth, options))]
-#[allow(clippy::too_many_arguments)]
-fn render_sums<'py>(
-    py: Python<'py>,
-    scene: &Scene,
-    pass_indices: Vec<u32>,
-    integrator: Option<String>,
-    spp: Option<u32>,
-    seed: u64,
-    width: Option<u32>,
-    height: Option<u32>,
-    time: Option<f64>,
-    passes: Option<String>,
-    max_depth: Option<i32>,
-    options: Vec<(String, String)>,
-) -> PyResult<(
+/// Raw sums: (Σ L, Σ L², units counted, width, height, passes done, spp done).
+type Sums<'py> = (
     Bound<'py, PyBytes>,
     Bound<'py, PyBytes>,
     u64,
@@ -336,10 +299,19 @@ fn render_sums<'py>(
     u32,
     Vec<u32>,
     u32,
-)> {
-    let req = request(
-        integrator, spp, seed, width, height, time, passes, max_depth, options,
-    )?;
+);
+
+/// Renders passes `pass_indices` (1-based) of the render the arguments describe and returns
+/// their raw sums: (Σ L as little-endian float64 RGB, Σ L², units counted, width, height,
+/// passes done, spp done).
+#[pyfunction]
+fn render_sums<'py>(
+    py: Python<'py>,
+    scene: &Scene,
+    pass_indices: Vec<u32>,
+    args: Args,
+) -> PyResult<Sums<'py>> {
+    let req = request(args)?;
     let mut desc = scene.desc.clone();
     let plan = session::prepare(&mut desc, &scene.path, &req, &mut |_| {}).map_err(error)?;
     let cancel = AtomicBool::new(false);
