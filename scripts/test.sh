@@ -16,6 +16,5 @@ target_dir=$(cargo metadata --format-version 1 --no-deps |
 
 venv=${MANYLIGHT_VENV:-.venv-test}
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet ./python numpy ray pytest
 MANYLIGHT_CLI="$target_dir/release/manylight" "$venv/bin/python" -m pytest -q python/tests
