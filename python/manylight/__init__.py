@@ -71,11 +71,25 @@ def _options(function: str, options: Dict[str, Any]) -> list:
     return pairs
 
 
+def _count(name: str, value: Any, low: int = 0, high: int = 2**32 - 1) -> Optional[int]:
+    """An integer option, refused as the CLI refuses a bad ``--name`` value."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not (
+            low <= value <= high):
+        raise Error(f"invalid value '{value}' for --{name.replace('_', '-')}: "
+                    f"expected an integer from {low} to {high}")
+    return int(value)
+
+
 def _native_args(integrator, spp, seed, width, height, time, passes, max_depth, options, function):
+    spp, width, height = _count("spp", spp), _count("width", width), _count("height", height)
+    seed = _count("seed", seed, high=2**64 - 1)
+    max_depth = _count("max_depth", max_depth, low=-2**31, high=2**31 - 1)
     return dict(
         integrator=integrator,
         spp=spp,
-        seed=int(seed),
+        seed=seed,
         width=width,
         height=height,
         time=None if time is None else float(time),

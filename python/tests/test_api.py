@@ -95,6 +95,8 @@ def test_bad_parameter_names_its_keyword_like_the_cli_flag(cornell):
         ml.render(scene, width=8, height=8, radius_fraction=0.1)  # a vsl option
     with pytest.raises(ml.Error, match="--time"):
         ml.render(scene, width=8, height=8, time=-1)
+    with pytest.raises(ml.Error, match="--spp"):
+        ml.render(scene, width=8, height=8, spp=-1)
 
 
 def test_wrong_keyword_is_a_type_error_naming_the_accepted_ones(cornell):
