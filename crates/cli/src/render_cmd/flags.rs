@@ -99,3 +99,31 @@ impl IntegratorFlags {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::{ArgAction, Command};
+
+    /// The Python package takes the integrator options from `session::INTEGRATOR_OPTIONS`: it
+    /// must list exactly these flags, switches as switches, or one side would accept what the
+    /// other refuses.
+    #[test]
+    fn session_lists_every_integrator_flag() {
+        let cmd = IntegratorFlags::augment_args(Command::new("render"));
+        let mut flags: Vec<(String, bool)> = cmd
+            .get_arguments()
+            .map(|a| {
+                let switch = matches!(a.get_action(), ArgAction::SetTrue);
+                (a.get_id().as_str().to_string(), switch)
+            })
+            .collect();
+        let mut listed: Vec<(String, bool)> = manylight::session::INTEGRATOR_OPTIONS
+            .iter()
+            .map(|(n, s)| (n.to_string(), *s))
+            .collect();
+        flags.sort();
+        listed.sort();
+        assert_eq!(flags, listed);
+    }
+}
