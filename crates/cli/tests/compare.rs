@@ -72,6 +72,11 @@ fn table_json_and_single_metric() {
     let o = run(&[s(&t), s(&r), "--metric", "relmse"]);
     let alone: f64 = stdout(&o).trim().parse().unwrap();
     assert_eq!(alone, j["relmse"].as_f64().unwrap());
+    // The 99.9th percentile of relative error, which `--metric` advertises, prints alone too.
+    let o = run(&[s(&t), s(&r), "--metric", "relerr-p999"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p999: f64 = stdout(&o).trim().parse().unwrap();
+    assert_eq!(p999, j["rel_error_p999"].as_f64().unwrap());
     let o = run(&[s(&t), s(&r), "--metric", "psnr"]);
     assert!(
         (stdout(&o).trim().parse::<f64>().unwrap() - j["psnr"].as_f64().unwrap()).abs() < 1e-12

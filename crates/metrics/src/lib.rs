@@ -140,12 +140,13 @@ pub struct Metrics {
 }
 
 /// Names accepted by [`Metrics::get`], in display order.
-pub const METRIC_NAMES: [&str; 8] = [
+pub const METRIC_NAMES: [&str; 9] = [
     "mse",
     "rmse",
     "relmse",
     "smape",
     "psnr",
+    "relerr-p999",
     "flip",
     "bias-block",
     "bias-mean",
