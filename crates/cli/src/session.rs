@@ -230,7 +230,6 @@ pub fn render_passes(
         inner: source.as_dyn(),
         passes,
     };
-    let mut last = PixelSums::new(plan.width, plan.height);
     let out = run_passes(
         &mut chosen,
         (plan.width, plan.height),
@@ -240,10 +239,10 @@ pub fn render_passes(
         },
         cancel,
         progress,
-        &mut |_, sums| last = sums.clone(),
+        &mut |_, _| {},
     );
     Ok(PartialSums {
-        sums: last,
+        sums: out.sums,
         passes: passes[..out.passes_done as usize].to_vec(),
         spp_done: out.spp_done,
         counters: out.counters,

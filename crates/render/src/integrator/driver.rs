@@ -145,6 +145,8 @@ pub struct PassPlan {
 pub struct DriverOutput {
     /// Mean per pixel, and variance of the mean.
     pub image: Image,
+    /// The sums the image is the mean of (for adding renders of disjoint passes).
+    pub sums: PixelSums,
     pub counters: RayCounters,
     pub passes_done: u32,
     /// Samples per pixel in the image.
@@ -210,6 +212,7 @@ pub fn run_passes(
     }
     DriverOutput {
         image: sums.image(),
+        sums,
         counters,
         passes_done: done,
         spp_done,
