@@ -11,6 +11,7 @@
 //! distance lies beyond the closest hit so far; occlusion stops at the first hit.
 
 use glam::{Vec3, Vec4};
+use std::mem::MaybeUninit;
 
 /// Child slot that holds nothing.
 pub const EMPTY: u32 = u32::MAX;
@@ -126,8 +127,10 @@ impl Bvh4 {
         if self.root == EMPTY {
             return;
         }
-        let mut stack_node = [0u32; STACK];
-        let mut stack_t = [0f32; STACK];
+        // Uninitialised: zeroing 2 KB per query cost about 6% of a path-traced render (a memset
+        // in every closest-hit query), and only entries below `sp` are ever read.
+        let mut stack_node = [MaybeUninit::<u32>::uninit(); STACK];
+        let mut stack_t = [MaybeUninit::<f32>::uninit(); STACK];
         let mut sp = 0usize;
         let mut cur = self.root;
         loop {
@@ -155,8 +158,8 @@ impl Bvh4 {
                     keys.sort_unstable();
                     for &key in keys[1..].iter().rev() {
                         let i = (key & 3) as usize;
-                        stack_node[sp] = node.child[i];
-                        stack_t[sp] = tn[i];
+                        stack_node[sp] = MaybeUninit::new(node.child[i]);
+                        stack_t[sp] = MaybeUninit::new(tn[i]);
                         sp += 1;
                     }
                     cur = node.child[(keys[0] & 3) as usize];
@@ -171,8 +174,11 @@ impl Bvh4 {
                     return;
                 }
                 sp -= 1;
-                if stack_t[sp] <= *t {
-                    cur = stack_node[sp];
+                // SAFETY: entries 0..sp were all written by the push above before `sp` passed them.
+                let (t_entry, node) =
+                    unsafe { (stack_t[sp].assume_init(), stack_node[sp].assume_init()) };
+                if t_entry <= *t {
+                    cur = node;
                     break;
                 }
             }
@@ -185,7 +191,7 @@ impl Bvh4 {
         if self.root == EMPTY {
             return false;
         }
-        let mut stack = [0u32; STACK];
+        let mut stack = [MaybeUninit::<u32>::uninit(); STACK];
         let mut sp = 0usize;
         let mut cur = self.root;
         loop {
@@ -196,7 +202,7 @@ impl Bvh4 {
                     let first = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
                     while mask != 0 {
-                        stack[sp] = node.child[mask.trailing_zeros() as usize];
+                        stack[sp] = MaybeUninit::new(node.child[mask.trailing_zeros() as usize]);
                         sp += 1;
                         mask &= mask - 1;
                     }
@@ -213,7 +219,8 @@ impl Bvh4 {
                 return false;
             }
             sp -= 1;
-            cur = stack[sp];
+            // SAFETY: entries 0..sp were all written by the push above before `sp` passed them.
+            cur = unsafe { stack[sp].assume_init() };
         }
     }
 }
