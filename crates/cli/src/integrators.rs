@@ -12,6 +12,7 @@ use render::integrator::driver::{PassSource, SamplePasses};
 use render::integrator::params::{Param, ParamError, Params};
 use render::integrator::{Integrator, PathTracer};
 use render::scene::{IntegratorDesc, Scene};
+use virtual_lights::mis::{MisConfig, MisPasses, MisStats};
 use virtual_lights::mrcs::MrcsStats;
 use virtual_lights::passes::{VplPasses, VplRenderConfig};
 
@@ -35,6 +36,10 @@ pub const INTEGRATORS: &[IntegratorInfo] = &[
         name: "vsl",
         about: "virtual spherical lights (Hašan et al. 2009): the VPLs spread over spheres, never clamped",
     },
+    IntegratorInfo {
+        name: "mis",
+        about: "path tracing with light-vertex-cache connections as extra strategies, weighted by MIS; the mix chosen by a pilot",
+    },
 ];
 
 /// The names of [`INTEGRATORS`], comma-separated.
@@ -56,6 +61,7 @@ pub enum Configured {
     Path(PathTracer),
     /// `vpl` and `vsl` (the config's light model says which).
     VirtualLights(VplRenderConfig),
+    Mis(MisConfig),
 }
 
 /// The Monte Carlo settings every integrator shares (the scene's, or the command line's).
@@ -101,6 +107,12 @@ pub fn configure(kind: &str, p: &Params, common: Common) -> Result<Configured, P
             common.max_depth,
             common.hide_emitters,
         )?),
+        "mis" => Configured::Mis(MisConfig::from_params(
+            p,
+            common.max_depth,
+            common.rr_depth,
+            common.hide_emitters,
+        )?),
         other => {
             return Err(ParamError(format!(
                 "unknown integrator '{other}' (supported: {})",
@@ -133,8 +145,8 @@ const PATH_PASS_SPP: u32 = 16;
 ///
 /// - `path`: N defaults to the scene's sample count (no limit with a budget), P to ⌈N/16⌉; a
 ///   pass is a batch of the pixel's sample sequence, so P changes the image only by rounding.
-/// - `vpl`, `vsl`: each pass is a fresh light set; N and P default to each other (1 sample per
-///   pass), and N must be a multiple of P.
+/// - `vpl`, `vsl`, `mis`: each pass is a fresh light set; N and P default to each other (1
+///   sample per pass), and N must be a multiple of P.
 pub fn pass_size(
     configured: &Configured,
     spp: Option<u32>,
@@ -162,7 +174,7 @@ pub fn pass_size(
                 passes: limit.map(|n| n.div_ceil(pass_spp)).or(passes),
             })
         }
-        Configured::VirtualLights(_) => {
+        Configured::VirtualLights(_) | Configured::Mis(_) => {
             let (pass_spp, count) = match (spp, passes) {
                 (Some(n), Some(p)) if n % p != 0 => {
                     return Err(format!(
@@ -187,6 +199,7 @@ pub fn pass_size(
 pub enum Source<'a> {
     Samples(SamplePasses<'a>),
     VirtualLights(VplPasses<'a>),
+    Mis(MisPasses<'a>),
 }
 
 impl<'a> Source<'a> {
@@ -203,6 +216,9 @@ impl<'a> Source<'a> {
             Configured::VirtualLights(config) => {
                 Source::VirtualLights(VplPasses::new(scene, config, seed, size.pass_spp))
             }
+            Configured::Mis(config) => {
+                Source::Mis(MisPasses::new(scene, config, seed, size.pass_spp))
+            }
         }
     }
 
@@ -210,6 +226,7 @@ impl<'a> Source<'a> {
         match self {
             Source::Samples(s) => s,
             Source::VirtualLights(v) => v,
+            Source::Mis(m) => m,
         }
     }
 
@@ -220,4 +237,27 @@ impl<'a> Source<'a> {
             _ => None,
         }
     }
+
+    /// What the `mis` integrator chose and did.
+    pub fn mis(&self) -> Option<MisStats> {
+        match self {
+            Source::Mis(m) => Some(m.stats.clone()),
+            _ => None,
+        }
+    }
+
+    /// Both of the above.
+    pub fn extras(&self) -> Extras {
+        Extras {
+            mrcs: self.mrcs(),
+            mis: self.mis(),
+        }
+    }
+}
+
+/// What an integrator reports beyond the image and the ray counts.
+#[derive(Clone, Debug, Default)]
+pub struct Extras {
+    pub mrcs: Option<MrcsStats>,
+    pub mis: Option<MisStats>,
 }

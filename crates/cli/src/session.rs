@@ -5,7 +5,7 @@
 //! [`render_passes`] renders a chosen subset of the passes and returns their raw per-pixel sums,
 //! so that sums of disjoint subsets (distributed workers) add up to the whole render's sums.
 
-use crate::integrators::{self, Common, Configured, PassSize, Source};
+use crate::integrators::{self, Common, Configured, Extras, PassSize, Source};
 use anyhow::{Result, bail};
 use render::integrator::RayCounters;
 use render::integrator::driver::{
@@ -15,7 +15,6 @@ use render::integrator::params::Param;
 use render::scene::{Scene, SceneDescription};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use virtual_lights::mrcs::MrcsStats;
 
 /// Largest film accepted (pixels), far above any real use; guards against absurd input.
 pub const MAX_PIXELS: u64 = 1 << 28;
@@ -39,6 +38,8 @@ pub const INTEGRATOR_OPTIONS: &[(&str, bool)] = &[
     ("radius_scale", false),
     ("radius_fraction", false),
     ("vsl_samples", false),
+    ("connections", false),
+    ("light_paths", false),
 ];
 
 /// What to render, as `manylight render`'s options say it.
@@ -170,14 +171,15 @@ pub fn prepare(
 }
 
 /// Renders the passes of `plan` through the driver. `progress(fraction)` as tiles finish,
-/// `on_pass(t, sums)` after each pass. Returns the driver's output and what MRCS did, if used.
+/// `on_pass(t, sums)` after each pass. Returns the driver's output and what the integrator
+/// reports beyond it (MRCS's and `mis`'s statistics).
 pub fn render(
     plan: &Plan,
     scene: &Scene,
     cancel: &AtomicBool,
     progress: &(dyn Fn(f64) + Sync),
     on_pass: &mut dyn FnMut(u32, &PixelSums),
-) -> (DriverOutput, Option<MrcsStats>) {
+) -> (DriverOutput, Extras) {
     let mut source = Source::new(&plan.configured, scene, plan.seed, plan.size);
     let out = run_passes(
         source.as_dyn(),
@@ -190,7 +192,7 @@ pub fn render(
         progress,
         on_pass,
     );
-    (out, source.mrcs())
+    (out, source.extras())
 }
 
 /// The raw sums of some passes of a render.
@@ -273,11 +275,11 @@ impl PassSource for Chosen<'_, '_> {
     }
 }
 
-/// Samples per pixel in sums of `count` units: samples for `path`, passes of `pass_spp` for the
+/// Samples per pixel in sums of `count` units: samples for `path` and `mis`, passes of `pass_spp` for the
 /// virtual-light integrators.
 pub fn sums_spp(configured: &Configured, count: u64, pass_spp: u32) -> u32 {
     match configured {
-        Configured::Path(_) => count as u32,
+        Configured::Path(_) | Configured::Mis(_) => count as u32,
         Configured::VirtualLights(_) => count as u32 * pass_spp,
     }
 }

@@ -11,6 +11,7 @@
 
 pub mod gather;
 pub mod light_tracer;
+pub mod mis;
 pub mod mrcs;
 pub mod passes;
 pub mod vpl;

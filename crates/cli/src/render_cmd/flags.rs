@@ -63,6 +63,13 @@ pub struct IntegratorFlags {
     /// Most cone-integral samples per strategy and light (default 64).
     #[arg(long, help_heading = "vsl")]
     vsl_samples: Option<String>,
+    /// Light-cache vertices connected to each camera vertex, 0 for path tracing only (default:
+    /// chosen by a pilot, with --light-paths).
+    #[arg(long, help_heading = "mis")]
+    connections: Option<String>,
+    /// Light paths per camera sample of a pass, for --connections (default 1).
+    #[arg(long, help_heading = "mis")]
+    light_paths: Option<String>,
 }
 
 impl IntegratorFlags {
@@ -83,6 +90,8 @@ impl IntegratorFlags {
             ("radius_scale", &self.radius_scale),
             ("radius_fraction", &self.radius_fraction),
             ("vsl_samples", &self.vsl_samples),
+            ("connections", &self.connections),
+            ("light_paths", &self.light_paths),
         ];
         let switches = [
             ("progressive", self.progressive),

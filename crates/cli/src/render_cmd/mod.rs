@@ -187,7 +187,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
     };
 
     let checkpoint = args.checkpoint.unwrap_or(0);
-    let (out, mrcs) = session::render(
+    let (out, extras) = session::render(
         &plan,
         &scene,
         &cancel,
@@ -224,7 +224,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         time: args.time,
         load_s,
         build_s,
-        mrcs,
+        extras,
         stats: args.stats.as_deref(),
     })
 }

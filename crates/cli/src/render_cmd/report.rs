@@ -1,10 +1,10 @@
 //! What `render` prints when it is done, and the `--stats` JSON.
 
-use crate::integrators::PassSize;
 use anyhow::{Context, Result};
+use manylight::integrators::{Extras, PassSize};
 use render::integrator::driver::DriverOutput;
 use std::path::Path;
-use virtual_lights::mrcs::MrcsStats;
+use virtual_lights::mis::MisStats;
 
 /// One finished render.
 pub struct Summary<'a> {
@@ -17,7 +17,7 @@ pub struct Summary<'a> {
     pub time: Option<f64>,
     pub load_s: f64,
     pub build_s: f64,
-    pub mrcs: Option<MrcsStats>,
+    pub extras: Extras,
     pub stats: Option<&'a Path>,
 }
 
@@ -60,7 +60,10 @@ pub fn summary(s: &Summary) -> Result<()> {
             out.counters.dropped_nonfinite
         );
     }
-    if let Some(m) = &s.mrcs {
+    if let Some(m) = &s.extras.mis {
+        eprintln!("{}", mis_line(m));
+    }
+    if let Some(m) = &s.extras.mrcs {
         eprintln!(
             "mrcs: {} rows and {} columns per pass, {} pass(es); {} of {} lights seen by no row (left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
             m.rows,
@@ -101,7 +104,10 @@ pub fn summary(s: &Summary) -> Result<()> {
         "samples_per_s": samples as f64 / render_s,
         "dropped_nonfinite": out.counters.dropped_nonfinite,
     });
-    if let Some(m) = &s.mrcs {
+    if let Some(m) = &s.extras.mis {
+        stats["mis"] = mis_json(m);
+    }
+    if let Some(m) = &s.extras.mrcs {
         stats["mrcs"] = serde_json::json!({
             "passes": m.passes,
             "rows": m.rows,
@@ -117,4 +123,82 @@ pub fn summary(s: &Summary) -> Result<()> {
     }
     std::fs::write(path, serde_json::to_string_pretty(&stats)? + "\n")
         .with_context(|| format!("{}: writing stats", path.display()))
+}
+
+/// The mix `mis` used and why, and each strategy's share, in one line.
+fn mis_line(m: &MisStats) -> String {
+    let mix = match m.mix {
+        Some(mix) if mix.connections == 0 => "path tracing only (no connections)".to_string(),
+        Some(mix) => format!(
+            "{} connection(s) per camera vertex, {} light path(s) per camera sample",
+            mix.connections, mix.light_paths
+        ),
+        None => "none (no pass completed)".to_string(),
+    };
+    let pilot = if m.pilot.is_empty() {
+        String::new()
+    } else {
+        let best = m
+            .pilot
+            .iter()
+            .map(|p| p.efficiency())
+            .fold(0.0f64, f64::max);
+        let each: Vec<String> = m
+            .pilot
+            .iter()
+            .map(|p| {
+                format!(
+                    "K={} {:.2}",
+                    p.mix.connections,
+                    p.efficiency() / best.max(1e-300)
+                )
+            })
+            .collect();
+        format!(
+            "; pilot {:.2} s, relative efficiency {}",
+            m.pilot_seconds,
+            each.join(", ")
+        )
+    };
+    format!(
+        "mis: {mix}{pilot}; {} light paths ({:.2} s), camera paths {:.2} s; estimates: {} emitter hits, {} next-event, {} connections",
+        m.light_paths,
+        m.light_seconds,
+        m.camera_seconds,
+        m.emitter_hits,
+        m.next_event,
+        m.connections
+    )
+}
+
+/// `--stats`' `mis` object.
+fn mis_json(m: &MisStats) -> serde_json::Value {
+    let pilot: Vec<serde_json::Value> = m
+        .pilot
+        .iter()
+        .map(|p| {
+            serde_json::json!({
+                "connections": p.mix.connections,
+                "light_paths": p.mix.light_paths,
+                "relative_variance": p.relative_variance,
+                "rays_per_sample": p.rays_per_sample,
+                "efficiency": p.efficiency(),
+                "seconds": p.seconds,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "connections": m.mix.map(|x| x.connections),
+        "light_paths_per_sample": m.mix.map(|x| x.light_paths),
+        "pilot": pilot,
+        "pilot_s": m.pilot_seconds,
+        "light_paths": m.light_paths,
+        "light_rays": m.light_rays,
+        "light_s": m.light_seconds,
+        "camera_s": m.camera_seconds,
+        "emitter_hits": m.emitter_hits,
+        "next_event": m.next_event,
+        "connections_tried": m.connections,
+        "connection_shadow_rays": m.connection_shadow_rays,
+    })
 }

@@ -1,0 +1,646 @@
+//! The camera side of the `mis` integrator: a camera path traced as the path tracer traces it,
+//! with three kinds of strategies at its vertices — emitters hit by BSDF sampling (s = 0),
+//! next-event estimation (s = 1), and connections to vertices of the pass's light cache
+//! (s ≥ 2) — each weighted by the power heuristic over all of them ([`super::weights`]).
+//!
+//! Every vertex keeps its area densities from both sides, so each strategy assembles the
+//! densities of the full path it produced: the stored ones, plus the four that depend on the new
+//! connection (Veach 1997, §10.2; pbrt-v3's `MISWeight` keeps the same bookkeeping). With
+//! `connections` = K, each non-delta camera vertex connects to K light vertices drawn uniformly
+//! from the cache's N connectable ones, and the estimate is scaled by N / (K · paths): an
+//! unbiased estimate of connecting to every vertex of every light path, divided by the path count.
+
+use super::emitter_end::{
+    LightPathEmitters, emission_pdf_direction, origin_pdf, solid_angle_to_area,
+};
+use super::light_paths::{LightCache, LightVertex};
+use super::weights::{Strategies, VertexPdfs, weight};
+use crate::gather::{VplEmission, pair_terms};
+use crate::vpl::Vpl;
+use render::bsdf::{Bsdf, ShadingContext, TransportMode};
+use render::emitter::{DirectTarget, Emitter};
+use render::geometry::SurfacePoint;
+use render::integrator::path::UNBOUNDED_DEPTH_CAP;
+use render::integrator::{Integrator, RayCounters};
+use render::math::{Ray, Rgb, Vec3, offset_ray_origin, spawn_ray, spawn_segment};
+use render::sampling::Pcg32;
+use render::scene::Scene;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Longest camera path of an unbounded `max_depth` (Russian roulette ends paths long before).
+pub const MIS_DEPTH_CAP: i32 = 64;
+
+/// How many estimates each strategy made (summed over threads).
+#[derive(Debug, Default)]
+pub struct StrategyCounts {
+    /// Emitters reached by BSDF sampling (s = 0) with non-zero radiance.
+    pub emitter_hits: AtomicU64,
+    /// Next-event estimates (s = 1) that reached an emitter.
+    pub next_event: AtomicU64,
+    /// Light-cache connections tried (s ≥ 2), and their shadow rays.
+    pub connections: AtomicU64,
+    pub connection_shadow_rays: AtomicU64,
+}
+
+impl StrategyCounts {
+    pub fn snapshot(&self) -> [u64; 4] {
+        [
+            self.emitter_hits.load(Ordering::Relaxed),
+            self.next_event.load(Ordering::Relaxed),
+            self.connections.load(Ordering::Relaxed),
+            self.connection_shadow_rays.load(Ordering::Relaxed),
+        ]
+    }
+}
+
+/// One weighted estimate, as the tests observe it: the strategy, the densities it assembled, and
+/// the full path's vertices z_0 … z_n (z_0's `p` is the direction to it for an environment).
+#[derive(Clone, Debug)]
+pub struct Observed {
+    pub s: usize,
+    pub pdfs: Vec<VertexPdfs>,
+    pub strategies: Strategies,
+    pub vertices: Vec<PathPoint>,
+    /// Emitter index of z_0.
+    pub emitter: usize,
+    /// The camera ray's origin (beyond z_n).
+    pub camera: Vec3,
+    pub weight: f32,
+}
+
+/// A vertex of a full path, enough to recompute its densities.
+#[derive(Clone, Copy, Debug)]
+pub struct PathPoint {
+    pub p: Vec3,
+    pub ng: Vec3,
+    pub shading: render::math::Frame,
+    pub uv: render::math::Vec2,
+    /// Shape index (for the BSDF); `u32::MAX` for the emitter end.
+    pub shape: u32,
+    /// At infinity: `p` is the unit direction towards it.
+    pub at_infinity: bool,
+}
+
+impl PathPoint {
+    /// The emitter end z_0: a point (`at_infinity` false) or a direction towards it.
+    fn emitter_end(p: Vec3, ng: Vec3, at_infinity: bool) -> Self {
+        Self {
+            p,
+            ng,
+            shading: render::math::Frame::from_normal(Vec3::Z),
+            uv: Default::default(),
+            shape: u32::MAX,
+            at_infinity,
+        }
+    }
+}
+
+/// A camera path vertex.
+#[derive(Clone, Copy, Debug)]
+struct CameraVertex {
+    sp: SurfacePoint,
+    shape: u32,
+    /// Towards the previous vertex (or the camera), world space.
+    wo: Vec3,
+    /// Throughput of the path up to this vertex (before its scattering).
+    beta: Rgb,
+    /// Area density from the camera side (1 for the first hit: the camera's own cancels).
+    from_camera: f32,
+    /// Area density from the light side (set when the path goes on two vertices further).
+    from_light: f32,
+    delta: bool,
+}
+
+impl CameraVertex {
+    fn pdfs(&self) -> VertexPdfs {
+        VertexPdfs {
+            from_light: self.from_light,
+            from_camera: self.from_camera,
+            delta: self.delta,
+        }
+    }
+    fn point(&self) -> PathPoint {
+        PathPoint {
+            p: self.sp.p,
+            ng: self.sp.ng,
+            shading: self.sp.shading,
+            uv: self.sp.uv,
+            shape: self.shape,
+            at_infinity: false,
+        }
+    }
+}
+
+/// The last vertex of a camera path, where a strategy connects: the path so far (that vertex
+/// last), its BSDF, and the camera ray's origin (for the observer).
+#[derive(Clone, Copy)]
+struct PathEnd<'c> {
+    cam: &'c [CameraVertex],
+    bsdf: &'c Bsdf,
+    camera: Vec3,
+}
+
+/// The camera-side estimator of one pass.
+pub struct MisCamera<'a> {
+    pub cache: &'a LightCache,
+    pub emitters: &'a LightPathEmitters,
+    /// K: light vertices connected to each non-delta camera vertex (0: path tracing only).
+    pub connections: u32,
+    /// n_s of the weights: K · paths / (expected connectable vertices).
+    pub connection_count: f32,
+    pub max_depth: i32,
+    pub rr_depth: i32,
+    pub hide_emitters: bool,
+    pub counts: &'a StrategyCounts,
+    /// Receives every weighted estimate (tests only).
+    pub observer: Option<&'a (dyn Fn(Observed) + Sync)>,
+}
+
+/// Density at a BSDF of scattering from `from` towards `to` (world directions), as its
+/// importance or radiance sampler would produce `to` given `from`.
+#[inline]
+fn bsdf_pdf(
+    bsdf: &Bsdf,
+    sp_shading: &render::math::Frame,
+    ctx: &ShadingContext,
+    from: Vec3,
+    to: Vec3,
+) -> f32 {
+    bsdf.pdf_solid_angle(ctx, sp_shading.to_local(from), sp_shading.to_local(to))
+}
+
+impl MisCamera<'_> {
+    /// Hands an estimate to the observer, if there is one (`make` runs only then).
+    fn observe(&self, make: impl FnOnce() -> Observed) {
+        if let Some(obs) = self.observer {
+            obs(make());
+        }
+    }
+
+    /// The camera vertices z_1 … z_n of a path whose light end is below `cam[last]`, in light
+    /// order, as path points (tests only).
+    fn points(cam: &[CameraVertex], last: usize) -> Vec<PathPoint> {
+        (0..=last).rev().map(|k| cam[k].point()).collect()
+    }
+
+    /// Weight of an emitter reached by BSDF sampling at `cam[j]` (j ≥ 1), on area emitter `e`.
+    fn emitter_hit_weight(
+        &self,
+        scene: &Scene,
+        cam: &[CameraVertex],
+        e: usize,
+        camera: Vec3,
+    ) -> f32 {
+        let j = cam.len() - 1;
+        let z0 = &cam[j];
+        let emitter = &scene.emitters.emitters[e];
+        let lp = self.emitters.pmf(e);
+        let mut pdfs: Vec<VertexPdfs> = (0..=j).rev().map(|k| cam[k].pdfs()).collect();
+        pdfs[0] = VertexPdfs {
+            from_light: lp * origin_pdf(emitter),
+            from_camera: z0.from_camera,
+            delta: false,
+        };
+        let z1 = &cam[j - 1];
+        let dir = (z1.sp.p - z0.sp.p).normalize_or_zero();
+        pdfs[1].from_light = solid_angle_to_area(
+            emission_pdf_direction(emitter, z0.sp.ng, dir),
+            z0.sp.p,
+            z1.sp.p,
+            z1.sp.ng,
+        );
+        let nee = super::emitter_end::nee_pdf(scene, emitter, z1.sp.p, -dir, z0.sp.p, z0.sp.ng);
+        let strategies = Strategies {
+            nee_origin: scene.emitters.pmf(e) * nee,
+            emitter_hittable: true,
+            connections: if lp > 0.0 { self.connection_count } else { 0.0 },
+        };
+        let w = weight(&pdfs, &strategies, 0);
+        self.observe(|| Observed {
+            s: 0,
+            pdfs: pdfs.clone(),
+            strategies,
+            vertices: Self::points(cam, j),
+            emitter: e,
+            camera,
+            weight: w,
+        });
+        w
+    }
+
+    /// Radiance of the environments seen along `dir` after `cam[last]`, each weighted.
+    fn escaped(
+        &self,
+        scene: &Scene,
+        cam: &[CameraVertex],
+        dir: Vec3,
+        prev_pdf: f32,
+        camera: Vec3,
+    ) -> Rgb {
+        let emitters = &scene.emitters;
+        let mut sum = Rgb::ZERO;
+        for &i in &emitters.environments {
+            let e = &emitters.emitters[i as usize];
+            let l = e.eval_infinite(dir);
+            if l == Rgb::ZERO {
+                continue;
+            }
+            if cam.is_empty() {
+                sum += l;
+                continue;
+            }
+            let mut pdfs = Vec::with_capacity(cam.len() + 1);
+            pdfs.push(VertexPdfs {
+                from_light: 0.0,
+                from_camera: prev_pdf,
+                delta: false,
+            });
+            pdfs.extend(cam.iter().rev().map(CameraVertex::pdfs));
+            let strategies = Strategies {
+                nee_origin: emitters.pmf(i as usize)
+                    * e.pdf_direct(&scene.shapes, Vec3::ZERO, dir, Vec3::ZERO, Vec3::ZERO),
+                emitter_hittable: true,
+                connections: 0.0,
+            };
+            let w = weight(&pdfs, &strategies, 0);
+            self.observe(|| {
+                let mut vertices = vec![PathPoint::emitter_end(dir, Vec3::ZERO, true)];
+                vertices.extend(Self::points(cam, cam.len() - 1));
+                Observed {
+                    s: 0,
+                    pdfs: pdfs.clone(),
+                    strategies,
+                    vertices,
+                    emitter: i as usize,
+                    camera,
+                    weight: w,
+                }
+            });
+            sum += l * w;
+        }
+        sum
+    }
+
+    /// Next-event estimate at `cam[j]` (the last vertex), weighted (s = 1).
+    fn next_event(
+        &self,
+        scene: &Scene,
+        end: &PathEnd,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let PathEnd { cam, bsdf, camera } = *end;
+        let emitters = &scene.emitters;
+        let Some(sel) = &emitters.selection else {
+            return Rgb::ZERO;
+        };
+        let (e, pmf, _) = sel.sample(rng.next_f32());
+        let u = rng.next_2d();
+        let u_prim = rng.next_f32();
+        let j = cam.len() - 1;
+        let x = &cam[j];
+        let sp = &x.sp;
+        let emitter = &emitters.emitters[e];
+        let Some(ds) = emitter.sample_direct(&scene.shapes, sp.p, u, u_prim) else {
+            return Rgb::ZERO;
+        };
+        let ctx = ShadingContext::from(sp);
+        let wo = sp.shading.to_local(x.wo);
+        let wi = sp.shading.to_local(ds.dir);
+        let f = bsdf.eval(&ctx, wo, wi, TransportMode::Radiance);
+        if f == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        let (shadow, dist) = match ds.target {
+            DirectTarget::Surface => spawn_segment(sp.p, sp.ng, ds.p, ds.n),
+            DirectTarget::Point => {
+                let o = offset_ray_origin(sp.p, sp.ng, ds.dir);
+                let d = ds.p - o;
+                let len = d.length();
+                (Ray::new(o, d / len), len * (1.0 - 1e-4))
+            }
+            DirectTarget::Infinite => (spawn_ray(sp.p, sp.ng, ds.dir), f32::INFINITY),
+        };
+        counters.shadow += 1;
+        if scene.accel.occluded(&shadow, dist) {
+            return Rgb::ZERO;
+        }
+        self.counts.next_event.fetch_add(1, Ordering::Relaxed);
+        // The densities of the full path z_0 (light point) … z_n = cam[0].
+        let lp = self.emitters.pmf(e);
+        let pdf_bsdf = bsdf.pdf_solid_angle(&ctx, wo, wi);
+        let infinite = ds.target == DirectTarget::Infinite;
+        let mut pdfs = Vec::with_capacity(j + 2);
+        pdfs.push(VertexPdfs {
+            from_light: lp * origin_pdf(emitter),
+            from_camera: if infinite {
+                pdf_bsdf
+            } else {
+                solid_angle_to_area(pdf_bsdf, sp.p, ds.p, ds.n)
+            },
+            delta: false,
+        });
+        pdfs.extend(cam.iter().rev().map(CameraVertex::pdfs));
+        pdfs[1].delta = false;
+        pdfs[1].from_light = if lp > 0.0 {
+            solid_angle_to_area(
+                emission_pdf_direction(emitter, ds.n, -ds.dir),
+                ds.p,
+                sp.p,
+                sp.ng,
+            )
+        } else {
+            0.0
+        };
+        if j >= 1 {
+            let next = &cam[j - 1];
+            pdfs[2].from_light = solid_angle_to_area(
+                bsdf_pdf(bsdf, &sp.shading, &ctx, ds.dir, x.wo),
+                sp.p,
+                next.sp.p,
+                next.sp.ng,
+            );
+        }
+        let nee_origin = pmf
+            * match ds.target {
+                _ if ds.is_delta => 1.0,
+                DirectTarget::Infinite => ds.pdf,
+                _ => solid_angle_to_area(ds.pdf, sp.p, ds.p, ds.n),
+            };
+        let strategies = Strategies {
+            nee_origin,
+            emitter_hittable: !emitter.is_delta(),
+            connections: if lp > 0.0 { self.connection_count } else { 0.0 },
+        };
+        let w = weight(&pdfs, &strategies, 1);
+        self.observe(|| {
+            let end = if infinite { ds.dir } else { ds.p };
+            let mut vertices = vec![PathPoint::emitter_end(end, ds.n, infinite)];
+            vertices.extend(Self::points(cam, j));
+            Observed {
+                s: 1,
+                pdfs: pdfs.clone(),
+                strategies,
+                vertices,
+                emitter: e,
+                camera,
+                weight: w,
+            }
+        });
+        x.beta * f * wi.z.abs() * ds.weight * (w / pmf)
+    }
+
+    /// Connects `cam[j]` (the last vertex) to the light vertex `v` of the cache (s ≥ 2), weighted;
+    /// `max_s` is the longest light subpath the depth limit allows here.
+    fn connect(
+        &self,
+        scene: &Scene,
+        end: &PathEnd,
+        v_index: u32,
+        max_s: usize,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let PathEnd { cam, bsdf, camera } = *end;
+        let light = self.cache.subpath(v_index);
+        let s = light.len();
+        if s > max_s {
+            return Rgb::ZERO;
+        }
+        let v: &LightVertex = &light[s - 1];
+        let j = cam.len() - 1;
+        let x = &cam[j];
+        let sp = &x.sp;
+        let wo = sp.shading.to_local(x.wo);
+        let bsdf_v = scene.bsdf_of(v.shape);
+        let vpl = Vpl {
+            position: v.p,
+            normal_geometric: v.ng,
+            normal_shading: v.shading.n,
+            tangent_shading: v.shading.s,
+            uv: v.uv,
+            w_in: v.w_in,
+            power: v.beta,
+            shape: v.shape,
+            bounce: (s - 1) as u16,
+            path: 0,
+        };
+        self.counts.connections.fetch_add(1, Ordering::Relaxed);
+        let Some(terms) = pair_terms(sp, bsdf, wo, &vpl, bsdf_v, VplEmission::Full) else {
+            return Rgb::ZERO;
+        };
+        let (shadow, dist) = spawn_segment(sp.p, sp.ng, v.p, v.ng);
+        counters.shadow += 1;
+        self.counts
+            .connection_shadow_rays
+            .fetch_add(1, Ordering::Relaxed);
+        if scene.accel.occluded(&shadow, dist) {
+            return Rgb::ZERO;
+        }
+        let to_v = terms.dir;
+        let ctx = ShadingContext::from(sp);
+        let ctx_v = ShadingContext::new(v.uv);
+        let mut pdfs: Vec<VertexPdfs> = light
+            .iter()
+            .map(|l| VertexPdfs {
+                from_light: l.from_light,
+                from_camera: l.from_camera,
+                delta: l.delta,
+            })
+            .collect();
+        pdfs.extend(cam.iter().rev().map(CameraVertex::pdfs));
+        pdfs[s - 1].delta = false;
+        pdfs[s].delta = false;
+        pdfs[s - 1].from_camera = solid_angle_to_area(
+            bsdf_pdf(bsdf, &sp.shading, &ctx, x.wo, to_v),
+            sp.p,
+            v.p,
+            v.ng,
+        );
+        let before_v = &light[s - 2];
+        pdfs[s - 2].from_camera = solid_angle_to_area(
+            bsdf_pdf(bsdf_v, &v.shading, &ctx_v, -to_v, v.w_in),
+            v.p,
+            before_v.p,
+            before_v.ng,
+        );
+        pdfs[s].from_light = solid_angle_to_area(
+            bsdf_pdf(bsdf_v, &v.shading, &ctx_v, v.w_in, -to_v),
+            v.p,
+            sp.p,
+            sp.ng,
+        );
+        if j >= 1 {
+            let next = &cam[j - 1];
+            pdfs[s + 1].from_light = solid_angle_to_area(
+                bsdf_pdf(bsdf, &sp.shading, &ctx, to_v, x.wo),
+                sp.p,
+                next.sp.p,
+                next.sp.ng,
+            );
+        }
+        let emitter = light[0].shape as usize;
+        let strategies = Strategies {
+            nee_origin: light[0].nee_origin,
+            emitter_hittable: !scene.emitters.emitters[emitter].is_delta(),
+            connections: self.connection_count,
+        };
+        let w = weight(&pdfs, &strategies, s);
+        self.observe(|| {
+            let mut vertices = vec![PathPoint::emitter_end(light[0].p, light[0].ng, false)];
+            vertices.extend(light[1..].iter().map(|l| PathPoint {
+                p: l.p,
+                ng: l.ng,
+                shading: l.shading,
+                uv: l.uv,
+                shape: l.shape,
+                at_infinity: false,
+            }));
+            vertices.extend(Self::points(cam, j));
+            Observed {
+                s,
+                pdfs: pdfs.clone(),
+                strategies,
+                vertices,
+                emitter,
+                camera,
+                weight: w,
+            }
+        });
+        x.beta * terms.power_bsdfs * (terms.g * w)
+    }
+}
+
+impl Integrator for MisCamera<'_> {
+    fn radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let max_depth = if self.max_depth < 0 {
+            MIS_DEPTH_CAP.min(UNBOUNDED_DEPTH_CAP)
+        } else {
+            self.max_depth
+        };
+        if max_depth == 0 {
+            return Rgb::ZERO;
+        }
+        let pool = self.cache.connectable.len();
+        let connect = self.connections > 0 && pool > 0 && self.cache.n_paths > 0;
+        let connection_scale =
+            pool as f32 / (self.connections.max(1) as f32 * self.cache.n_paths.max(1) as f32);
+        let camera = camera_ray.origin;
+        let mut cam: Vec<CameraVertex> = Vec::with_capacity(8);
+        let mut radiance = Rgb::ZERO;
+        let mut beta = Rgb::ONE;
+        let mut ray = *camera_ray;
+        let mut ray_t_max = t_max;
+        // Solid-angle density of the last BSDF sample (1 after a delta lobe).
+        let mut prev_pdf = 1.0f32;
+        let mut prev_delta = false;
+        let mut eta_scale = 1.0f32;
+        loop {
+            counters.closest += 1;
+            let depth = cam.len() as i32;
+            let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
+                if !(depth == 0 && self.hide_emitters) {
+                    radiance += beta * self.escaped(scene, &cam, ray.dir, prev_pdf, camera);
+                }
+                break;
+            };
+            let sp = scene.surface_point(&hit);
+            let from_camera = match cam.last() {
+                None => 1.0,
+                Some(_) if prev_delta => 1.0,
+                Some(prev) => solid_angle_to_area(prev_pdf, prev.sp.p, sp.p, sp.ng),
+            };
+            cam.push(CameraVertex {
+                sp,
+                shape: hit.shape,
+                wo: -ray.dir,
+                beta,
+                from_camera,
+                from_light: 0.0,
+                delta: false,
+            });
+            let j = cam.len() - 1;
+            if let Some(e) = scene.shape_emitter[hit.shape as usize]
+                && !(depth == 0 && self.hide_emitters)
+                && let Some(Emitter::Area(area)) = scene.emitters.emitters.get(e as usize)
+                && sp.ng.dot(-ray.dir) > 0.0
+            {
+                let l = area.radiance_at(sp.uv);
+                if l != Rgb::ZERO {
+                    let w = if j == 0 {
+                        1.0
+                    } else {
+                        self.emitter_hit_weight(scene, &cam, e as usize, camera)
+                    };
+                    self.counts.emitter_hits.fetch_add(1, Ordering::Relaxed);
+                    radiance += beta * l * w;
+                }
+            }
+            if depth + 1 >= max_depth {
+                break;
+            }
+            let bsdf = scene.bsdf_of(hit.shape);
+            if !bsdf.is_delta() {
+                let end = PathEnd {
+                    cam: &cam,
+                    bsdf,
+                    camera,
+                };
+                radiance += self.next_event(scene, &end, rng, counters);
+                if connect {
+                    // Light subpaths of s vertices make paths of j + s + 1 segments.
+                    let max_s = (max_depth - 1 - j as i32).max(0) as usize;
+                    let mut sum = Rgb::ZERO;
+                    for _ in 0..self.connections {
+                        let k = ((rng.next_f32() * pool as f32) as usize).min(pool - 1);
+                        let v = self.cache.connectable[k];
+                        sum += self.connect(scene, &end, v, max_s, counters);
+                    }
+                    radiance += sum * connection_scale;
+                }
+            }
+            let ctx = ShadingContext::from(&sp);
+            let wo = sp.shading.to_local(-ray.dir);
+            let Some(bs) = bsdf.sample_rng(&ctx, wo, rng, TransportMode::Radiance) else {
+                break;
+            };
+            if bs.weight == Rgb::ZERO {
+                break;
+            }
+            if j >= 1 {
+                let prev_p = cam[j - 1].sp;
+                cam[j - 1].from_light = if bs.is_delta {
+                    1.0
+                } else {
+                    solid_angle_to_area(
+                        bsdf.pdf_solid_angle(&ctx, bs.wi, wo),
+                        sp.p,
+                        prev_p.p,
+                        prev_p.ng,
+                    )
+                };
+            }
+            cam[j].delta = bs.is_delta;
+            beta *= bs.weight;
+            eta_scale *= bs.eta * bs.eta;
+            prev_pdf = if bs.is_delta { 1.0 } else { bs.pdf };
+            prev_delta = bs.is_delta;
+            ray = spawn_ray(sp.p, sp.ng, sp.shading.to_world(bs.wi));
+            ray_t_max = f32::INFINITY;
+            if depth + 1 >= self.rr_depth {
+                let q = (beta.max_element() * eta_scale).min(0.95);
+                if !(rng.next_f32() < q) {
+                    break;
+                }
+                beta /= q;
+            }
+        }
+        radiance
+    }
+}

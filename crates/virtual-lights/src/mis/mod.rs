@@ -1,0 +1,394 @@
+//! The `mis` integrator: virtual lights as extra strategies beside path tracing, combined by
+//! multiple importance sampling (docs/algorithms.md §7).
+//!
+//! Each pass traces a light-vertex cache ([`light_paths`]: every light-path vertex is a VPL that
+//! keeps its densities) and renders one batch of camera samples ([`camera`]): at every non-delta
+//! camera vertex, next-event estimation and K connections to cached vertices, and at every
+//! emitter hit, the BSDF-sampled strategy — every full path weighted by the power heuristic over
+//! all strategies that could have produced it ([`weights`]). This is bidirectional path tracing
+//! with a light-vertex cache (Veach 1997, ch. 10; Davidovič et al. 2014), without the light-tracing
+//! strategy (light paths do not splat onto the film). Near a VPL, where the geometry term of a
+//! connection is large, BSDF sampling has the higher density and takes over: no clamp is needed,
+//! and the estimate is unbiased.
+//!
+//! **Choosing the mix.** Unless `connections` is given, a pilot renders a small film (a quarter of
+//! the resolution) with each candidate mix — path tracing only (K = 0) and K = 1, 4 connections
+//! per vertex with one light path per camera sample — and keeps the one of highest efficiency
+//! 1 / (relative variance × rays traced), the relative variance measured as the image's relMSE
+//! would see it (variance / (mean² + 0.01)). Rays, not seconds, measure the cost so that the
+//! choice, and the image, depend only on the scene, the settings and the seed.
+
+pub mod camera;
+pub mod emitter_end;
+pub mod light_paths;
+pub mod weights;
+
+use camera::{MisCamera, StrategyCounts};
+use emitter_end::LightPathEmitters;
+use light_paths::{LightCache, trace_light_cache};
+use render::integrator::driver::{PassResult, PassSource, PixelSums, SamplePasses, Stop};
+use render::integrator::params::{ParamError, Params};
+use render::scene::Scene;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+/// Settings of the `mis` integrator.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MisConfig {
+    pub max_depth: i32,
+    pub rr_depth: i32,
+    pub hide_emitters: bool,
+    /// The mix; `None`: chosen by the pilot.
+    pub mix: Option<Mix>,
+}
+
+/// How much of each strategy a pass has.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mix {
+    /// Light-cache connections per non-delta camera vertex (0: path tracing only).
+    pub connections: u32,
+    /// Light paths per camera sample of a pass.
+    pub light_paths: f32,
+}
+
+/// The mixes the pilot compares.
+pub const PILOT_MIXES: [Mix; 3] = [
+    Mix {
+        connections: 0,
+        light_paths: 0.0,
+    },
+    Mix {
+        connections: 1,
+        light_paths: 1.0,
+    },
+    Mix {
+        connections: 4,
+        light_paths: 1.0,
+    },
+];
+
+impl MisConfig {
+    /// Reads `mis`'s parameters: `connections` (K) and `light_paths` (per camera sample); with
+    /// neither, the pilot chooses.
+    pub fn from_params(
+        p: &Params,
+        max_depth: i32,
+        rr_depth: i32,
+        hide_emitters: bool,
+    ) -> Result<Self, ParamError> {
+        let connections = p.get::<u32>("connections", "an integer ≥ 0")?;
+        let light_paths = p.number_in("light_paths", (0.0, 64.0), true)?;
+        let mix = match (connections, light_paths) {
+            (None, None) => None,
+            (Some(k), ratio) => Some(Mix {
+                connections: k,
+                light_paths: if k == 0 { 0.0 } else { ratio.unwrap_or(1.0) },
+            }),
+            (None, Some(_)) => {
+                return Err(p.error_at(
+                    "light_paths",
+                    "light_paths sets the cache of the connections; give connections too (or neither, for the pilot's choice)",
+                ));
+            }
+        };
+        Ok(Self {
+            max_depth,
+            rr_depth,
+            hide_emitters,
+            mix,
+        })
+    }
+
+    /// Most light-path vertices (emitter vertex included) any full path can use.
+    fn max_light_vertices(&self) -> usize {
+        let depth = if self.max_depth < 0 {
+            camera::MIS_DEPTH_CAP
+        } else {
+            self.max_depth
+        };
+        (depth - 1).max(0) as usize
+    }
+}
+
+/// What the pilot measured of one mix.
+#[derive(Clone, Copy, Debug)]
+pub struct PilotResult {
+    pub mix: Mix,
+    /// Mean relative variance of one sample per pixel.
+    pub relative_variance: f64,
+    /// Rays traced per pixel sample.
+    pub rays_per_sample: f64,
+    pub seconds: f64,
+}
+
+impl PilotResult {
+    /// 1 / (relative variance × cost).
+    pub fn efficiency(&self) -> f64 {
+        1.0 / (self.relative_variance * self.rays_per_sample).max(1e-300)
+    }
+}
+
+/// What a `mis` render did, for the report and `--stats`.
+#[derive(Clone, Debug, Default)]
+pub struct MisStats {
+    /// The mix used.
+    pub mix: Option<Mix>,
+    /// The pilot's measurements (empty when the mix was given).
+    pub pilot: Vec<PilotResult>,
+    pub pilot_seconds: f64,
+    /// Light paths traced and their closest-hit rays, over all passes.
+    pub light_paths: u64,
+    pub light_rays: u64,
+    pub light_seconds: f64,
+    pub camera_seconds: f64,
+    /// Estimates per strategy: emitter hits, next-event estimates, connections tried, and the
+    /// connections' shadow rays.
+    pub emitter_hits: u64,
+    pub next_event: u64,
+    pub connections: u64,
+    pub connection_shadow_rays: u64,
+}
+
+/// The passes of a `mis` render.
+pub struct MisPasses<'a> {
+    scene: &'a Scene,
+    config: MisConfig,
+    seed: u64,
+    pass_spp: u32,
+    emitters: LightPathEmitters,
+    /// Connectable light vertices per light path, measured once on a cache of its own: the
+    /// weights must not depend on a pass's own light paths (that would bias them), nor on which
+    /// passes came before (passes rendered apart must add up to the whole render).
+    connectable_per_path: Option<f32>,
+    counts: StrategyCounts,
+    pub stats: MisStats,
+}
+
+/// Salt of the pilot's seed, so that its samples are not the render's.
+const PILOT_SALT: u64 = 0x7069_6c6f_7421;
+
+/// Passes of the pilot per mix (each one sample per pixel).
+const PILOT_PASSES: u32 = 4;
+
+impl<'a> MisPasses<'a> {
+    pub fn new(scene: &'a Scene, config: &MisConfig, seed: u64, pass_spp: u32) -> Self {
+        let emitters = LightPathEmitters::new(scene);
+        let mut stats = MisStats::default();
+        // Without finite emitters there is nothing to connect to.
+        let mix = if emitters.selection.is_none() {
+            Some(PILOT_MIXES[0])
+        } else {
+            config.mix
+        };
+        stats.mix = mix;
+        Self {
+            scene,
+            config: config.clone(),
+            seed,
+            pass_spp: pass_spp.max(1),
+            emitters,
+            connectable_per_path: None,
+            counts: StrategyCounts::default(),
+            stats,
+        }
+    }
+
+    /// Expected light-cache samples per camera vertex for the weights: K · paths / E[pool].
+    fn connection_count(&self, mix: Mix) -> f32 {
+        match self.connectable_per_path {
+            Some(m) if m > 0.0 && mix.connections > 0 => mix.connections as f32 / m,
+            _ => 0.0,
+        }
+    }
+
+    fn light_cache(&self, mix: Mix, samples: u64, seed: u64, pass: u64) -> LightCache {
+        let n_paths = if mix.connections == 0 {
+            0
+        } else {
+            ((samples as f64 * mix.light_paths as f64).round() as u64).clamp(1, u32::MAX as u64)
+                as u32
+        };
+        trace_light_cache(
+            self.scene,
+            &self.emitters,
+            n_paths,
+            self.config.max_light_vertices(),
+            seed,
+            pass,
+        )
+    }
+
+    /// Renders pass `pass` of `mix` into `sums` (a film of sums.width × sums.height).
+    fn render_mix_pass(
+        &mut self,
+        mix: Mix,
+        seed: u64,
+        pass: u32,
+        sums: &mut PixelSums,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: Stop,
+    ) -> Option<(PassResult, LightCache)> {
+        let samples = sums.width as u64 * sums.height as u64 * self.pass_spp as u64;
+        let t0 = Instant::now();
+        let cache = self.light_cache(mix, samples, seed, pass as u64);
+        self.stats.light_seconds += t0.elapsed().as_secs_f64();
+        if self.connectable_per_path.is_none() && cache.n_paths > 0 {
+            let probe = self.light_cache(mix, samples, seed ^ PILOT_SALT, u64::MAX);
+            self.connectable_per_path =
+                Some(probe.connectable.len() as f32 / probe.n_paths.max(1) as f32);
+        }
+        let connection_count = self.connection_count(mix);
+        let t1 = Instant::now();
+        let estimator = MisCamera {
+            cache: &cache,
+            emitters: &self.emitters,
+            connections: mix.connections,
+            connection_count,
+            max_depth: self.config.max_depth,
+            rr_depth: self.config.rr_depth,
+            hide_emitters: self.config.hide_emitters,
+            counts: &self.counts,
+            observer: None,
+        };
+        let mut source = SamplePasses {
+            scene: self.scene,
+            integrator: &estimator,
+            seed,
+            pass_spp: self.pass_spp,
+            spp: u32::MAX,
+            spp_limit: None,
+        };
+        let result = source.render_pass(pass, sums, progress, stop);
+        self.stats.camera_seconds += t1.elapsed().as_secs_f64();
+        let mut result = result?;
+        result.counters.closest += cache.rays;
+        Some((result, cache))
+    }
+
+    /// Runs the pilot and returns the chosen mix.
+    fn pilot(&mut self, width: u32, height: u32, stop: Stop) -> Option<Mix> {
+        let t0 = Instant::now();
+        let f = (width.min(height) / 32).clamp(1, 4);
+        let (pw, ph) = ((width / f).max(1), (height / f).max(1));
+        let pilot_spp = self.pass_spp;
+        self.pass_spp = 1;
+        let seed = self.seed ^ PILOT_SALT;
+        let mut results: Vec<(Mix, PixelSums, u64, f64)> = Vec::new();
+        for mix in PILOT_MIXES {
+            let started = Instant::now();
+            self.connectable_per_path = None;
+            let mut sums = PixelSums::new(pw, ph);
+            let mut rays = 0u64;
+            for pass in 1..=PILOT_PASSES {
+                let (r, _) = self.render_mix_pass(mix, seed, pass, &mut sums, &|_| {}, stop)?;
+                rays += r.counters.rays();
+            }
+            results.push((mix, sums, rays, started.elapsed().as_secs_f64()));
+        }
+        self.pass_spp = pilot_spp;
+        self.connectable_per_path = None;
+        // The reference of the relative variance: the mean of every mix's pilot.
+        let n = (pw * ph) as usize;
+        let mut reference = vec![[0.0f64; 3]; n];
+        for (_, sums, _, _) in &results {
+            let weight = 1.0 / (sums.count as f64 * results.len() as f64);
+            for (r, s) in reference.iter_mut().zip(sums.sum()) {
+                for c in 0..3 {
+                    r[c] += s[c] * weight;
+                }
+            }
+        }
+        for (mix, sums, rays, seconds) in &results {
+            let k = sums.count as f64;
+            let mut total = 0.0f64;
+            for ((s, s2), r) in sums.sum().iter().zip(sums.sum_sq()).zip(&reference) {
+                for c in 0..3 {
+                    let mean = s[c] / k;
+                    let var = ((s2[c] / k - mean * mean) * k / (k - 1.0)).max(0.0);
+                    total += var / (r[c] * r[c] + RELMSE_EPSILON);
+                }
+            }
+            self.stats.pilot.push(PilotResult {
+                mix: *mix,
+                relative_variance: total / (3 * n) as f64,
+                rays_per_sample: *rays as f64 / (k * n as f64),
+                seconds: *seconds,
+            });
+        }
+        self.stats.pilot_seconds = t0.elapsed().as_secs_f64();
+        self.stats.light_seconds = 0.0;
+        self.stats.camera_seconds = 0.0;
+        self.stats
+            .pilot
+            .iter()
+            .max_by(|a, b| a.efficiency().total_cmp(&b.efficiency()))
+            .map(|r| r.mix)
+    }
+
+    /// Copies the strategy counts into the stats.
+    fn update_counts(&mut self) {
+        let [hits, nee, conn, shadow] = self.counts.snapshot();
+        self.stats.emitter_hits = hits;
+        self.stats.next_event = nee;
+        self.stats.connections = conn;
+        self.stats.connection_shadow_rays = shadow;
+    }
+}
+
+/// The ε of the relMSE metric (metrics' `RELMSE_EPSILON`), so the pilot weighs pixels as the
+/// error of the image will.
+const RELMSE_EPSILON: f64 = 0.01;
+
+impl PassSource for MisPasses<'_> {
+    fn pass_spp(&self) -> u32 {
+        self.pass_spp
+    }
+
+    fn render_pass(
+        &mut self,
+        t: u32,
+        sums: &mut PixelSums,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: Stop,
+    ) -> Option<PassResult> {
+        let mix = match self.stats.mix {
+            Some(m) => m,
+            None => {
+                let m = self.pilot(sums.width, sums.height, stop)?;
+                // The pilot's strategy counts are not the render's.
+                self.counts = StrategyCounts::default();
+                self.stats.mix = Some(m);
+                m
+            }
+        };
+        let (result, cache) = self.render_mix_pass(mix, self.seed, t, sums, progress, stop)?;
+        self.stats.light_paths += cache.n_paths as u64;
+        self.stats.light_rays += cache.rays;
+        self.update_counts();
+        Some(result)
+    }
+}
+
+/// Renders `passes` passes of `mis` (tests and benchmarks; the CLI goes through the driver).
+pub fn render_mis(
+    scene: &Scene,
+    config: &MisConfig,
+    (width, height): (u32, u32),
+    seed: u64,
+    passes: u32,
+) -> (render::integrator::driver::DriverOutput, MisStats) {
+    let mut source = MisPasses::new(scene, config, seed, 1);
+    let cancel = AtomicBool::new(false);
+    let out = render::integrator::driver::run_passes(
+        &mut source,
+        (width, height),
+        render::integrator::driver::PassPlan {
+            passes: Some(passes),
+            time: None,
+        },
+        &cancel,
+        &|_| {},
+        &mut |_, _| {},
+    );
+    (out, source.stats)
+}

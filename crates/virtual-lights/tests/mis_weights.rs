@@ -1,0 +1,298 @@
+//! The `mis` integrator's weights (docs/algorithms.md §7): every estimate it makes is observed
+//! with the densities its strategy assembled incrementally (stored on the vertices as the
+//! subpaths were traced, four of them recomputed at the connection), and those are recomputed
+//! here from the full path's vertices alone, from scratch. When they agree for every strategy,
+//! the strategies that can produce one path all weigh it with the same densities, so their
+//! weights sum to one (the sum itself is checked in `mis::weights`' unit tests). Scenes:
+//! every bundled one, so that area, sphere, spot, directional and environment emitters, smooth
+//! and rough conductors and dielectrics, and anisotropic lobes all occur.
+
+mod common;
+
+use render::bsdf::ShadingContext;
+use render::integrator::{self, RenderSettings};
+use render::scene::Scene;
+use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
+use virtual_lights::mis::camera::{MisCamera, Observed, PathPoint, StrategyCounts};
+use virtual_lights::mis::emitter_end::{
+    LightPathEmitters, emission_pdf_direction, nee_pdf, origin_pdf, solid_angle_to_area,
+};
+use virtual_lights::mis::light_paths::trace_light_cache;
+use virtual_lights::mis::weights::{Strategies, VertexPdfs, weight};
+
+/// Unit direction from vertex `a` towards `b` (or towards the direction of `b` at infinity).
+fn towards(a: &PathPoint, b: &PathPoint) -> render::math::Vec3 {
+    if b.at_infinity {
+        b.p
+    } else {
+        (b.p - a.p).normalize()
+    }
+}
+
+/// Density at `at` of scattering towards `to` given the path arrived from `from` (world space,
+/// importance or radiance sampling alike).
+fn pdf_at(scene: &Scene, at: &PathPoint, from: render::math::Vec3, to: render::math::Vec3) -> f32 {
+    let bsdf = scene.bsdf_of(at.shape);
+    bsdf.pdf_solid_angle(
+        &ShadingContext::new(at.uv),
+        at.shading.to_local(from),
+        at.shading.to_local(to),
+    )
+}
+
+/// The densities of the observed full path, from its vertices only (delta flags taken from the
+/// observation: which lobe a path took is not a function of its vertices).
+fn reference(scene: &Scene, lp: &LightPathEmitters, o: &Observed) -> (Vec<VertexPdfs>, Strategies) {
+    let z = &o.vertices;
+    let n = z.len() - 1;
+    let emitter = &scene.emitters.emitters[o.emitter];
+    let camera = PathPoint {
+        p: o.camera,
+        ..z[n]
+    };
+    let after = |i: usize| if i < n { z[i + 1] } else { camera };
+    let mut pdfs: Vec<VertexPdfs> = o
+        .pdfs
+        .iter()
+        .map(|p| VertexPdfs {
+            delta: p.delta,
+            ..VertexPdfs::default()
+        })
+        .collect();
+    // From the camera side: z_i sampled at z_{i+1}, which was reached from z_{i+2} (or the camera).
+    for i in 0..n {
+        let at = &z[i + 1];
+        pdfs[i].from_camera = if pdfs[i + 1].delta {
+            1.0
+        } else {
+            let p = pdf_at(scene, at, towards(at, &after(i + 1)), towards(at, &z[i]));
+            if z[i].at_infinity {
+                p
+            } else {
+                solid_angle_to_area(p, at.p, z[i].p, z[i].ng)
+            }
+        };
+    }
+    // From the light side: z_1 emitted from z_0, z_i scattered at z_{i−1} from z_{i−2}.
+    pdfs[0].from_light = lp.pmf(o.emitter) * origin_pdf(emitter);
+    if !z[0].at_infinity {
+        for i in 1..=n {
+            pdfs[i].from_light = if i == 1 {
+                let d = towards(&z[0], &z[1]);
+                solid_angle_to_area(
+                    emission_pdf_direction(emitter, z[0].ng, d),
+                    z[0].p,
+                    z[1].p,
+                    z[1].ng,
+                )
+            } else if pdfs[i - 1].delta {
+                1.0
+            } else {
+                let at = &z[i - 1];
+                let p = pdf_at(scene, at, towards(at, &z[i - 2]), towards(at, &z[i]));
+                solid_angle_to_area(p, at.p, z[i].p, z[i].ng)
+            };
+        }
+    }
+    let to_light = towards(&z[1], &z[0]);
+    let nee = nee_pdf(scene, emitter, z[1].p, to_light, z[0].p, z[0].ng);
+    let strategies = Strategies {
+        nee_origin: scene.emitters.pmf(o.emitter) * nee,
+        emitter_hittable: !emitter.is_delta(),
+        connections: if pdfs[0].from_light > 0.0 {
+            o.strategies.connections
+        } else {
+            0.0
+        },
+    };
+    (pdfs, strategies)
+}
+
+/// Relative difference of a density as observed and as recomputed.
+fn deviation(observed: f32, recomputed: f32) -> f32 {
+    (observed - recomputed).abs() / (observed.abs().max(recomputed.abs()) + 1e-12)
+}
+
+/// Densities agree to this relative difference in all but a few estimates: hit points carry
+/// f32 rounding and rays start from offset origins, so directions recomputed from vertex
+/// positions differ from the sampled ones by up to ~10⁻⁴ rad, and a GGX lobe of roughness α
+/// changes by up to 2/α per radian (0.7% for textured-light's α = 0.03).
+const PRECISION: f32 = 1e-2;
+
+/// Share of estimates allowed beyond [`PRECISION`] (the grazing and near-contact few).
+const IMPRECISE_SHARE: f64 = 0.01;
+
+/// No estimate may differ by more than this: a bookkeeping error (a density from the wrong
+/// vertex, direction or measure) is off by cosines, squared distances or whole lobes, factors
+/// far from 1, and in a large share of the estimates. The few near-contact corners (vertices
+/// 10⁻² apart at grazing angles) reach 0.1 from the ray-origin offsets alone.
+const GROSS: f32 = 0.25;
+
+/// Whether the full path is away from the configurations where densities are ill-conditioned
+/// in f32 and contributions vanish: every segment longer than 10⁻³ of the scene's radius and
+/// more than 0.5° off the tangent planes at its ends (a segment along a surface, say between
+/// two points of one floor, has a zero geometry term, but its densities flip with the last bit
+/// of a direction).
+fn well_conditioned(scene: &Scene, o: &Observed) -> bool {
+    let z = &o.vertices;
+    let radius = scene.bounding_sphere.1;
+    let min_cos = 0.5f32.to_radians().sin();
+    let camera = PathPoint {
+        p: o.camera,
+        ng: render::math::Vec3::ZERO,
+        ..z[z.len() - 1]
+    };
+    let mut points: Vec<&PathPoint> = z.iter().collect();
+    points.push(&camera);
+    points.windows(2).all(|w| {
+        let (a, b) = (w[0], w[1]);
+        if a.at_infinity {
+            return b.ng.dot(a.p).abs() > min_cos;
+        }
+        let d = b.p - a.p;
+        let len = d.length();
+        let dir = d / len;
+        let ends_ok =
+            |ng: render::math::Vec3| ng == render::math::Vec3::ZERO || ng.dot(dir).abs() > min_cos;
+        len > 1e-3 * radius && ends_ok(a.ng) && ends_ok(b.ng)
+    })
+}
+
+/// Renders `size`² pixels at `spp` with K = 2 connections and checks every estimate.
+fn check_scene(name: &str, size: u32, spp: u32) {
+    let scene = common::load(name, size);
+    let lp = LightPathEmitters::new(&scene);
+    let max_depth = scene.integrator.max_depth;
+    let max_vertices = if max_depth < 0 {
+        64
+    } else {
+        (max_depth - 1).max(0) as usize
+    };
+    let cache = trace_light_cache(&scene, &lp, size * size * spp, max_vertices, 3, 1);
+    let seen: Mutex<Vec<Observed>> = Mutex::new(Vec::new());
+    let observer = |o: Observed| seen.lock().unwrap().push(o);
+    let counts = StrategyCounts::default();
+    let estimator = MisCamera {
+        cache: &cache,
+        emitters: &lp,
+        connections: 2,
+        connection_count: 0.7,
+        max_depth,
+        rr_depth: scene.integrator.rr_depth,
+        hide_emitters: false,
+        counts: &counts,
+        observer: Some(&observer),
+    };
+    let settings = RenderSettings {
+        width: size,
+        height: size,
+        spp,
+        seed: 5,
+        spp_per_pass: spp,
+    };
+    integrator::render(
+        &scene,
+        &estimator,
+        &settings,
+        &|_, _| {},
+        &AtomicBool::new(false),
+    );
+    let seen = seen.into_inner().unwrap();
+    let mut by_strategy = [0usize; 3];
+    let mut imprecise = 0usize;
+    let mut worst = (0.0f32, String::new());
+    let mut skipped = 0usize;
+    for o in &seen {
+        by_strategy[o.s.min(2)] += 1;
+        if !well_conditioned(&scene, o) {
+            skipped += 1;
+            continue;
+        }
+        let (pdfs, strategies) = reference(&scene, &lp, o);
+        let n = pdfs.len() - 1;
+        let mut pairs = vec![
+            (o.strategies.nee_origin, strategies.nee_origin),
+            (o.weight, weight(&pdfs, &strategies, o.s)),
+        ];
+        for (i, (seen, recomputed)) in o.pdfs.iter().zip(&pdfs).take(n).enumerate() {
+            if i > 0 || strategies.emitter_hittable {
+                pairs.push((seen.from_camera, recomputed.from_camera));
+            }
+            if strategies.connections > 0.0 {
+                pairs.push((seen.from_light, recomputed.from_light));
+            }
+        }
+        let d = pairs
+            .iter()
+            .map(|&(a, b)| deviation(a, b))
+            .fold(0.0f32, f32::max);
+        let flags_agree = strategies.emitter_hittable == o.strategies.emitter_hittable
+            && strategies.connections == o.strategies.connections;
+        let d = if flags_agree { d } else { f32::INFINITY };
+        if d > PRECISION {
+            imprecise += 1;
+        }
+        if d > worst.0 {
+            worst = (
+                d,
+                format!(
+                    "s = {}, n = {n}: observed {:?} {:?} w {}, recomputed {:?} {:?}",
+                    o.s, o.pdfs, o.strategies, o.weight, pdfs, strategies
+                ),
+            );
+        }
+    }
+    println!(
+        "{name}: {} estimates by strategy s = 0, 1, ≥ 2: {by_strategy:?}; {skipped} ill-conditioned left out; {imprecise} beyond {PRECISION}, largest relative difference {:.2e}",
+        seen.len(),
+        worst.0
+    );
+    assert!(
+        worst.0 <= GROSS,
+        "{name}: an estimate assembled other densities than its path's ({:.3}): {}",
+        worst.0,
+        worst.1
+    );
+    assert!(
+        imprecise as f64 <= IMPRECISE_SHARE * seen.len() as f64,
+        "{name}: {imprecise} of {} estimates differ by more than {PRECISION}; worst: {}",
+        seen.len(),
+        worst.1
+    );
+    assert!(
+        skipped * 10 < seen.len(),
+        "{name}: {skipped} of {} estimates left out as ill-conditioned",
+        seen.len()
+    );
+    // Every strategy the scene allows was exercised.
+    assert!(by_strategy[1] > 0, "{name}: no next-event estimate");
+    if lp.selection.is_some() {
+        assert!(by_strategy[2] > 0, "{name}: no connection");
+    }
+}
+
+#[test]
+fn cornell_box_strategies_weigh_their_paths_alike() {
+    check_scene("cornell-box", 16, 4);
+}
+
+#[test]
+fn spot_reflector_strategies_weigh_their_paths_alike() {
+    check_scene("spot-reflector", 16, 4);
+}
+
+#[test]
+fn veach_mis_strategies_weigh_their_paths_alike() {
+    check_scene("veach-mis", 16, 4);
+}
+
+#[test]
+fn brushed_metal_strategies_weigh_their_paths_alike() {
+    check_scene("brushed-metal", 16, 4);
+}
+
+#[test]
+fn textured_light_strategies_weigh_their_paths_alike() {
+    check_scene("textured-light", 16, 4);
+}
