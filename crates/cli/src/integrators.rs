@@ -12,7 +12,7 @@ use render::integrator::driver::{PassSource, SamplePasses};
 use render::integrator::params::{Param, ParamError, Params};
 use render::integrator::{Integrator, PathTracer};
 use render::scene::{IntegratorDesc, Scene};
-use virtual_lights::mis::{MisConfig, MisPasses, MisStats};
+use virtual_lights::mis::{MisConfig, MisPasses, MisStats, PilotCost};
 use virtual_lights::mrcs::MrcsStats;
 use virtual_lights::passes::{VplPasses, VplRenderConfig};
 
@@ -203,7 +203,15 @@ pub enum Source<'a> {
 }
 
 impl<'a> Source<'a> {
-    pub fn new(configured: &'a Configured, scene: &'a Scene, seed: u64, size: PassSize) -> Self {
+    /// The passes of `configured`; `timed` says the render runs under a time budget (the `mis`
+    /// pilot then measures cost in seconds rather than in rays).
+    pub fn new(
+        configured: &'a Configured,
+        scene: &'a Scene,
+        seed: u64,
+        size: PassSize,
+        timed: bool,
+    ) -> Self {
         match configured {
             Configured::Path(tracer) => Source::Samples(SamplePasses {
                 scene,
@@ -217,7 +225,12 @@ impl<'a> Source<'a> {
                 Source::VirtualLights(VplPasses::new(scene, config, seed, size.pass_spp))
             }
             Configured::Mis(config) => {
-                Source::Mis(MisPasses::new(scene, config, seed, size.pass_spp))
+                let cost = if timed {
+                    PilotCost::Seconds
+                } else {
+                    PilotCost::Rays
+                };
+                Source::Mis(MisPasses::new(scene, config, seed, size.pass_spp, cost))
             }
         }
     }

@@ -180,7 +180,13 @@ pub fn render(
     progress: &(dyn Fn(f64) + Sync),
     on_pass: &mut dyn FnMut(u32, &PixelSums),
 ) -> (DriverOutput, Extras) {
-    let mut source = Source::new(&plan.configured, scene, plan.seed, plan.size);
+    let mut source = Source::new(
+        &plan.configured,
+        scene,
+        plan.seed,
+        plan.size,
+        plan.time.is_some(),
+    );
     let out = run_passes(
         source.as_dyn(),
         (plan.width, plan.height),
@@ -227,7 +233,13 @@ pub fn render_passes(
             bail!("pass {t} is not one of the render's passes ({range}, each once)");
         }
     }
-    let mut source = Source::new(&plan.configured, scene, plan.seed, plan.size);
+    let mut source = Source::new(
+        &plan.configured,
+        scene,
+        plan.seed,
+        plan.size,
+        plan.time.is_some(),
+    );
     let mut chosen = Chosen {
         inner: source.as_dyn(),
         passes,

@@ -148,8 +148,9 @@ fn mis_line(m: &MisStats) -> String {
             .iter()
             .map(|p| {
                 format!(
-                    "K={} {:.2}",
+                    "K={} r={} {:.2}",
                     p.mix.connections,
+                    p.mix.light_paths,
                     p.efficiency() / best.max(1e-300)
                 )
             })
@@ -181,7 +182,8 @@ fn mis_json(m: &MisStats) -> serde_json::Value {
                 "connections": p.mix.connections,
                 "light_paths": p.mix.light_paths,
                 "relative_variance": p.relative_variance,
-                "rays_per_sample": p.rays_per_sample,
+                "cost_per_sample": p.cost_per_sample,
+                "passes": p.passes,
                 "efficiency": p.efficiency(),
                 "seconds": p.seconds,
             })

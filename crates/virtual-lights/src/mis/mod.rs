@@ -51,21 +51,36 @@ pub struct Mix {
     pub light_paths: f32,
 }
 
-/// The mixes the pilot compares.
-pub const PILOT_MIXES: [Mix; 3] = [
-    Mix {
-        connections: 0,
-        light_paths: 0.0,
-    },
-    Mix {
-        connections: 1,
-        light_paths: 1.0,
-    },
+/// The mixes the pilot compares, the most expensive first (its cost sets every mix's share of
+/// the pilot).
+pub const PILOT_MIXES: [Mix; 4] = [
     Mix {
         connections: 4,
         light_paths: 1.0,
     },
+    Mix {
+        connections: 4,
+        light_paths: 0.25,
+    },
+    Mix {
+        connections: 1,
+        light_paths: 0.25,
+    },
+    Mix {
+        connections: 0,
+        light_paths: 0.0,
+    },
 ];
+
+/// What the pilot counts as the cost of a mix.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PilotCost {
+    /// Rays traced: the choice, and so the image, is a function of scene, settings and seed.
+    Rays,
+    /// Seconds: what a render under a time budget spends (its pass count depends on the clock
+    /// anyway).
+    Seconds,
+}
 
 impl MisConfig {
     /// Reads `mis`'s parameters: `connections` (K) and `light_paths` (per camera sample); with
@@ -116,15 +131,17 @@ pub struct PilotResult {
     pub mix: Mix,
     /// Mean relative variance of one sample per pixel.
     pub relative_variance: f64,
-    /// Rays traced per pixel sample.
-    pub rays_per_sample: f64,
+    /// Cost per pixel sample, in the pilot's unit ([`PilotCost`]).
+    pub cost_per_sample: f64,
+    /// Pilot passes rendered, and their seconds.
+    pub passes: u32,
     pub seconds: f64,
 }
 
 impl PilotResult {
     /// 1 / (relative variance × cost).
     pub fn efficiency(&self) -> f64 {
-        1.0 / (self.relative_variance * self.rays_per_sample).max(1e-300)
+        1.0 / (self.relative_variance * self.cost_per_sample).max(1e-300)
     }
 }
 
@@ -161,22 +178,41 @@ pub struct MisPasses<'a> {
     /// passes came before (passes rendered apart must add up to the whole render).
     connectable_per_path: Option<f32>,
     counts: StrategyCounts,
+    cost: PilotCost,
     pub stats: MisStats,
 }
 
 /// Salt of the pilot's seed, so that its samples are not the render's.
 const PILOT_SALT: u64 = 0x7069_6c6f_7421;
 
-/// Passes of the pilot per mix (each one sample per pixel).
-const PILOT_PASSES: u32 = 4;
+/// Pixels of the pilot's film, about (the film is the render's, scaled down by an integer).
+const PILOT_PIXELS: f64 = 4096.0;
+
+/// How much more efficient than path tracing alone a mix must measure to be chosen: the pilot's
+/// estimates are noisy (a few samples per pixel, heavy-tailed), and mistaking a mix for better
+/// costs more where path tracing is good than the margin costs where it is not.
+const PATH_MARGIN: f64 = 1.25;
+
+/// Fewest and most passes of the pilot per mix (each one sample per pixel of the pilot film):
+/// the first mix renders the fewest, the others as many as the same cost buys.
+const PILOT_PASSES: (u32, u32) = (2, 64);
 
 impl<'a> MisPasses<'a> {
-    pub fn new(scene: &'a Scene, config: &MisConfig, seed: u64, pass_spp: u32) -> Self {
+    pub fn new(
+        scene: &'a Scene,
+        config: &MisConfig,
+        seed: u64,
+        pass_spp: u32,
+        cost: PilotCost,
+    ) -> Self {
         let emitters = LightPathEmitters::new(scene);
         let mut stats = MisStats::default();
         // Without finite emitters there is nothing to connect to.
         let mix = if emitters.selection.is_none() {
-            Some(PILOT_MIXES[0])
+            Some(Mix {
+                connections: 0,
+                light_paths: 0.0,
+            })
         } else {
             config.mix
         };
@@ -189,6 +225,7 @@ impl<'a> MisPasses<'a> {
             emitters,
             connectable_per_path: None,
             counts: StrategyCounts::default(),
+            cost,
             stats,
         }
     }
@@ -265,40 +302,57 @@ impl<'a> MisPasses<'a> {
         Some((result, cache))
     }
 
-    /// Runs the pilot and returns the chosen mix.
+    /// Runs the pilot and returns the chosen mix: each mix renders passes of a small film until
+    /// it has spent what the first (most expensive) mix spent on its fewest passes, so that
+    /// cheap mixes are measured with more samples, not fewer.
     fn pilot(&mut self, width: u32, height: u32, stop: Stop) -> Option<Mix> {
         let t0 = Instant::now();
-        let f = (width.min(height) / 32).clamp(1, 4);
+        let f = ((width as f64 * height as f64 / PILOT_PIXELS).sqrt().round() as u32).max(1);
         let (pw, ph) = ((width / f).max(1), (height / f).max(1));
         let pilot_spp = self.pass_spp;
         self.pass_spp = 1;
         let seed = self.seed ^ PILOT_SALT;
-        let mut results: Vec<(Mix, PixelSums, u64, f64)> = Vec::new();
+        let mut budget: Option<f64> = None;
+        let mut results: Vec<(Mix, PixelSums, f64, f64)> = Vec::new();
         for mix in PILOT_MIXES {
             let started = Instant::now();
             self.connectable_per_path = None;
             let mut sums = PixelSums::new(pw, ph);
-            let mut rays = 0u64;
-            for pass in 1..=PILOT_PASSES {
+            let mut cost = 0.0f64;
+            let mut pass = 0;
+            loop {
+                let pass_start = Instant::now();
+                pass += 1;
                 let (r, _) = self.render_mix_pass(mix, seed, pass, &mut sums, &|_| {}, stop)?;
-                rays += r.counters.rays();
+                cost += match self.cost {
+                    PilotCost::Rays => r.counters.rays() as f64,
+                    PilotCost::Seconds => pass_start.elapsed().as_secs_f64(),
+                };
+                let enough = match budget {
+                    None => pass >= PILOT_PASSES.0,
+                    Some(b) => pass >= PILOT_PASSES.0 && cost >= b,
+                };
+                if enough || pass >= PILOT_PASSES.1 {
+                    break;
+                }
             }
-            results.push((mix, sums, rays, started.elapsed().as_secs_f64()));
+            budget.get_or_insert(cost);
+            results.push((mix, sums, cost, started.elapsed().as_secs_f64()));
         }
         self.pass_spp = pilot_spp;
         self.connectable_per_path = None;
         // The reference of the relative variance: the mean of every mix's pilot.
         let n = (pw * ph) as usize;
         let mut reference = vec![[0.0f64; 3]; n];
+        let total_units: u64 = results.iter().map(|(_, sums, _, _)| sums.count).sum();
         for (_, sums, _, _) in &results {
-            let weight = 1.0 / (sums.count as f64 * results.len() as f64);
             for (r, s) in reference.iter_mut().zip(sums.sum()) {
                 for c in 0..3 {
-                    r[c] += s[c] * weight;
+                    r[c] += s[c] / total_units as f64;
                 }
             }
         }
-        for (mix, sums, rays, seconds) in &results {
+        for (mix, sums, cost, seconds) in &results {
             let k = sums.count as f64;
             let mut total = 0.0f64;
             for ((s, s2), r) in sums.sum().iter().zip(sums.sum_sq()).zip(&reference) {
@@ -311,17 +365,25 @@ impl<'a> MisPasses<'a> {
             self.stats.pilot.push(PilotResult {
                 mix: *mix,
                 relative_variance: total / (3 * n) as f64,
-                rays_per_sample: *rays as f64 / (k * n as f64),
+                cost_per_sample: cost / (k * n as f64),
+                passes: sums.count as u32,
                 seconds: *seconds,
             });
         }
         self.stats.pilot_seconds = t0.elapsed().as_secs_f64();
         self.stats.light_seconds = 0.0;
         self.stats.camera_seconds = 0.0;
+        let margin = |r: &PilotResult| {
+            if r.mix.connections == 0 {
+                r.efficiency() * PATH_MARGIN
+            } else {
+                r.efficiency()
+            }
+        };
         self.stats
             .pilot
             .iter()
-            .max_by(|a, b| a.efficiency().total_cmp(&b.efficiency()))
+            .max_by(|a, b| margin(a).total_cmp(&margin(b)))
             .map(|r| r.mix)
     }
 
@@ -377,7 +439,7 @@ pub fn render_mis(
     seed: u64,
     passes: u32,
 ) -> (render::integrator::driver::DriverOutput, MisStats) {
-    let mut source = MisPasses::new(scene, config, seed, 1);
+    let mut source = MisPasses::new(scene, config, seed, 1, PilotCost::Rays);
     let cancel = AtomicBool::new(false);
     let out = render::integrator::driver::run_passes(
         &mut source,
