@@ -1,4 +1,4 @@
-//! Unclamped full-BSDF virtual point lights converge to the path tracer (docs/algorithms.md §7.5):
+//! Unclamped full-BSDF virtual point lights converge to the path tracer (docs/algorithms.md §8.5):
 //! the mean of many independent VPL passes must agree, block by block, with a path-traced
 //! render of the same scene at the same size (itself checked against Mitsuba 3 in
 //! `agreement.rs`). One VPL set lights every pixel of a pass, so the errors of a pass are

@@ -1,5 +1,5 @@
 //! χ² goodness of fit of every non-delta BSDF sampler against its `pdf_solid_angle`
-//! (docs/algorithms.md §7.1).
+//! (docs/algorithms.md §8.1).
 //!
 //! Every test draws 10⁶ samples with a fixed-seed `Pcg32`, histograms them on a 100 θ × 200 φ grid
 //! over the whole sphere, integrates the pdf per cell by adaptive Gauss–Legendre quadrature

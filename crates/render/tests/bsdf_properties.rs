@@ -1,4 +1,4 @@
-//! Deterministic property tests of the BSDFs (docs/algorithms.md §7.1): sample/eval/pdf consistency,
+//! Deterministic property tests of the BSDFs (docs/algorithms.md §8.1): sample/eval/pdf consistency,
 //! white-furnace energy, reciprocity, the smooth conductor and dielectric lobes, two-sidedness
 //! and degenerate inputs. Monte Carlo checks use fixed-seed `Pcg32` streams and state their sample
 //! counts; tolerances are 5 standard errors unless a bound is exact.

@@ -1,5 +1,5 @@
 //! Closed-form checks of VPL generation and gathering inside a closed, uniformly emitting
-//! diffuse sphere (docs/algorithms.md §7.3): radius R, albedo a, emitted radiance L_e, normals
+//! diffuse sphere (docs/algorithms.md §8.3): radius R, albedo a, emitted radiance L_e, normals
 //! inwards. Total power Φ = π · 4πR² · L_e; every light path stays inside, so the expected VPL
 //! power at bounce k is Φ a^{k−1}; the radiance everywhere is L_e/(1 − a). On a sphere
 //! cos θ_x = cos θ_y = d/2R, so G = 1/(4R²) for every pair: no singularity, and a geometry clamp
@@ -14,6 +14,7 @@ use render::math::{Rgb, Vec3};
 use render::scene::{Scene, SceneDescription, ShapeDesc};
 use virtual_lights::VplEmission;
 use virtual_lights::light_tracer::{LightTracer, trace_vpls};
+use virtual_lights::mis::{MisConfig, Mix, render_mis};
 use virtual_lights::passes::{
     Clamp, Gather, LightModel, PointOptions, VplRenderConfig, render_passes,
 };
@@ -269,5 +270,71 @@ fn gathering_at_a_fraction_of_the_samples_is_unbiased_and_skips_the_rest() {
     assert!(
         (ratio - f as f64).abs() < 0.02,
         "VPL shadow rays per sample: {ratio} of all, expected {f}"
+    );
+}
+
+/// `mis` with connections (K = 2, one light path per camera sample) converges to L_e/(1 − a):
+/// 24 passes of 8² pixels, 5 standard errors of the per-pass image means (a pass's pixels share
+/// one light cache).
+#[test]
+fn mis_converges_to_furnace_radiance() {
+    let scene = furnace(0.5, 1.0);
+    let config = MisConfig {
+        max_depth: -1,
+        rr_depth: 5,
+        hide_emitters: false,
+        mix: Some(Mix {
+            connections: 2,
+            light_paths: 1.0,
+        }),
+    };
+    let mut pass_means = Vec::new();
+    let mut previous = 0.0f64;
+    let (out, stats) = render_mis(&scene, &config, (8, 8), 23, 24, &mut |t, sums| {
+        let m = sums.image().mean();
+        pass_means.push(t as f64 * m - (t as f64 - 1.0) * previous);
+        previous = m;
+    });
+    let n = pass_means.len() as f64;
+    let mean = pass_means.iter().sum::<f64>() / n;
+    let var = pass_means.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    let se = (var / n).sqrt();
+    assert!(stats.connections > 0, "no connection was made");
+    assert!(
+        (out.image.mean() - 2.0).abs() < 5.0 * se + 1e-4,
+        "mean {} expected 2 (se {se})",
+        out.image.mean()
+    );
+}
+
+/// The pilot, the light caches and the camera passes of `mis` give bit-identical images on 1
+/// and 2 threads.
+#[test]
+fn mis_render_is_identical_for_one_and_two_threads() {
+    let scene = furnace(0.5, 1.0);
+    let config = MisConfig {
+        max_depth: 6,
+        rr_depth: 3,
+        hide_emitters: false,
+        mix: None,
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (out, stats) = render_mis(&scene, &config, (16, 16), 4, 3, &mut |_, _| {});
+            (out.image.pixels, stats.mix)
+        })
+    };
+    let (one, mix_one) = run(1);
+    let (two, mix_two) = run(2);
+    assert_eq!(mix_one, mix_two, "the pilot chose differently");
+    assert!(
+        one.iter()
+            .zip(&two)
+            .all(|(a, b)| a.to_array() == b.to_array()),
+        "images differ between 1 and 2 threads"
     );
 }

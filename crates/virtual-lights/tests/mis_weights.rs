@@ -14,7 +14,7 @@ use render::integrator::{self, RenderSettings};
 use render::scene::Scene;
 use std::sync::Mutex;
 use std::sync::atomic::AtomicBool;
-use virtual_lights::mis::camera::{MisCamera, Observed, PathPoint, StrategyCounts};
+use virtual_lights::mis::camera::{MisCamera, Observed, PathPoint};
 use virtual_lights::mis::emitter_end::{
     LightPathEmitters, emission_pdf_direction, nee_pdf, origin_pdf, solid_angle_to_area,
 };
@@ -172,7 +172,6 @@ fn check_scene(name: &str, size: u32, spp: u32) {
     let cache = trace_light_cache(&scene, &lp, size * size * spp, max_vertices, 3, 1);
     let seen: Mutex<Vec<Observed>> = Mutex::new(Vec::new());
     let observer = |o: Observed| seen.lock().unwrap().push(o);
-    let counts = StrategyCounts::default();
     let estimator = MisCamera {
         cache: &cache,
         emitters: &lp,
@@ -181,7 +180,6 @@ fn check_scene(name: &str, size: u32, spp: u32) {
         max_depth,
         rr_depth: scene.integrator.rr_depth,
         hide_emitters: false,
-        counts: &counts,
         observer: Some(&observer),
     };
     let settings = RenderSettings {
@@ -295,4 +293,49 @@ fn brushed_metal_strategies_weigh_their_paths_alike() {
 #[test]
 fn textured_light_strategies_weigh_their_paths_alike() {
     check_scene("textured-light", 16, 4);
+}
+
+/// With no connections the weights are the path tracer's, and so is every sample: the camera
+/// estimator with K = 0 draws the same random numbers as `path` and renders its image up to the
+/// rounding of the weights (f64 here, f32 in `path`), which is why `mis` renders a mix without
+/// connections with `path` itself. A different sample (another random number consumed, another
+/// weight) would differ by far more than 10⁻⁴.
+#[test]
+fn without_connections_mis_is_the_path_tracer() {
+    let scene = common::load("veach-mis", 24);
+    let lp = LightPathEmitters::new(&scene);
+    let cache = trace_light_cache(&scene, &lp, 0, 8, 3, 1);
+    let estimator = MisCamera {
+        cache: &cache,
+        emitters: &lp,
+        connections: 0,
+        connection_count: 0.0,
+        max_depth: scene.integrator.max_depth,
+        rr_depth: scene.integrator.rr_depth,
+        hide_emitters: false,
+        observer: None,
+    };
+    let tracer = render::integrator::PathTracer {
+        max_depth: scene.integrator.max_depth,
+        rr_depth: scene.integrator.rr_depth,
+        hide_emitters: false,
+    };
+    let settings = RenderSettings {
+        width: 24,
+        height: 24,
+        spp: 4,
+        seed: 9,
+        spp_per_pass: 1,
+    };
+    let cancel = AtomicBool::new(false);
+    let mis = integrator::render(&scene, &estimator, &settings, &|_, _| {}, &cancel);
+    let path = integrator::render(&scene, &tracer, &settings, &|_, _| {}, &cancel);
+    let worst = mis
+        .image
+        .pixels
+        .iter()
+        .zip(&path.image.pixels)
+        .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs() / (b[c].abs() + 1e-3)))
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "mis with K = 0 differs from path by {worst}");
 }

@@ -161,14 +161,19 @@ fn mis_line(m: &MisStats) -> String {
             each.join(", ")
         )
     };
+    let share = |x: u64| {
+        let all = m.light_rays + m.camera_rays + m.next_event_rays + m.connections;
+        100.0 * x as f64 / all.max(1) as f64
+    };
     format!(
-        "mis: {mix}{pilot}; {} light paths ({:.2} s), camera paths {:.2} s; estimates: {} emitter hits, {} next-event, {} connections",
+        "mis: {mix}{pilot}; {} light paths ({:.2} s), camera paths {:.2} s; rays: light paths {:.0}%, camera paths {:.0}%, next-event {:.0}%, connections {:.0}%",
         m.light_paths,
         m.light_seconds,
         m.camera_seconds,
-        m.emitter_hits,
-        m.next_event,
-        m.connections
+        share(m.light_rays),
+        share(m.camera_rays),
+        share(m.next_event_rays),
+        share(m.connections)
     )
 }
 
@@ -198,9 +203,8 @@ fn mis_json(m: &MisStats) -> serde_json::Value {
         "light_rays": m.light_rays,
         "light_s": m.light_seconds,
         "camera_s": m.camera_seconds,
-        "emitter_hits": m.emitter_hits,
-        "next_event": m.next_event,
-        "connections_tried": m.connections,
-        "connection_shadow_rays": m.connection_shadow_rays,
+        "camera_rays": m.camera_rays,
+        "next_event_rays": m.next_event_rays,
+        "connection_rays": m.connections,
     })
 }

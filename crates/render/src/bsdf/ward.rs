@@ -1,5 +1,5 @@
 //! Ward's anisotropic model (Ward 1992, "Measuring and Modeling Anisotropic Reflection"), as used
-//! in many-light papers (tests: docs/algorithms.md §7.1). Not a Mitsuba 3 plugin.
+//! in many-light papers (tests: docs/algorithms.md §8.1). Not a Mitsuba 3 plugin.
 //!
 //! With h = normalize(wo + wi) and roughnesses α_x (tangent) and α_y (bitangent), for wo and wi
 //! above the surface:

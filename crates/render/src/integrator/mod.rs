@@ -33,6 +33,9 @@ pub struct RayCounters {
     pub shadow: u64,
     /// Samples whose radiance was NaN or infinite and was dropped.
     pub dropped_nonfinite: u64,
+    /// Connections of camera vertices to cached light vertices (`mis`); their shadow rays are
+    /// counted in `shadow` too.
+    pub connections: u64,
 }
 
 impl RayCounters {
@@ -40,6 +43,7 @@ impl RayCounters {
         self.closest += o.closest;
         self.shadow += o.shadow;
         self.dropped_nonfinite += o.dropped_nonfinite;
+        self.connections += o.connections;
     }
     pub fn rays(&self) -> u64 {
         self.closest + self.shadow

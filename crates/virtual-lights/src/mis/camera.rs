@@ -25,33 +25,52 @@ use render::integrator::{Integrator, RayCounters};
 use render::math::{Ray, Rgb, Vec3, offset_ray_origin, spawn_ray, spawn_segment};
 use render::sampling::Pcg32;
 use render::scene::Scene;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::cell::Cell;
+use std::thread::LocalKey;
+
+thread_local! {
+    static PDFS: Cell<Vec<VertexPdfs>> = const { Cell::new(Vec::new()) };
+    static CAMERA_PATH: Cell<Vec<CameraVertex>> = const { Cell::new(Vec::new()) };
+}
+
+/// A vector borrowed from a per-thread slot and handed back when dropped: the per-sample
+/// buffers (camera path, densities of a full path) are allocated once per thread, not once per
+/// sample or strategy.
+struct Scratch<T: 'static> {
+    slot: &'static LocalKey<Cell<Vec<T>>>,
+    items: Vec<T>,
+}
+
+impl<T> Scratch<T> {
+    fn take(slot: &'static LocalKey<Cell<Vec<T>>>) -> Self {
+        let mut items = slot.with(Cell::take);
+        items.clear();
+        Self { slot, items }
+    }
+}
+
+impl<T> Drop for Scratch<T> {
+    fn drop(&mut self) {
+        let items = std::mem::take(&mut self.items);
+        self.slot.with(|c| c.set(items));
+    }
+}
+
+impl<T> std::ops::Deref for Scratch<T> {
+    type Target = Vec<T>;
+    fn deref(&self) -> &Vec<T> {
+        &self.items
+    }
+}
+
+impl<T> std::ops::DerefMut for Scratch<T> {
+    fn deref_mut(&mut self) -> &mut Vec<T> {
+        &mut self.items
+    }
+}
 
 /// Longest camera path of an unbounded `max_depth` (Russian roulette ends paths long before).
 pub const MIS_DEPTH_CAP: i32 = 64;
-
-/// How many estimates each strategy made (summed over threads).
-#[derive(Debug, Default)]
-pub struct StrategyCounts {
-    /// Emitters reached by BSDF sampling (s = 0) with non-zero radiance.
-    pub emitter_hits: AtomicU64,
-    /// Next-event estimates (s = 1) that reached an emitter.
-    pub next_event: AtomicU64,
-    /// Light-cache connections tried (s ≥ 2), and their shadow rays.
-    pub connections: AtomicU64,
-    pub connection_shadow_rays: AtomicU64,
-}
-
-impl StrategyCounts {
-    pub fn snapshot(&self) -> [u64; 4] {
-        [
-            self.emitter_hits.load(Ordering::Relaxed),
-            self.next_event.load(Ordering::Relaxed),
-            self.connections.load(Ordering::Relaxed),
-            self.connection_shadow_rays.load(Ordering::Relaxed),
-        ]
-    }
-}
 
 /// One weighted estimate, as the tests observe it: the strategy, the densities it assembled, and
 /// the full path's vertices z_0 … z_n (z_0's `p` is the direction to it for an environment).
@@ -151,7 +170,6 @@ pub struct MisCamera<'a> {
     pub max_depth: i32,
     pub rr_depth: i32,
     pub hide_emitters: bool,
-    pub counts: &'a StrategyCounts,
     /// Receives every weighted estimate (tests only).
     pub observer: Option<&'a (dyn Fn(Observed) + Sync)>,
 }
@@ -170,6 +188,14 @@ fn bsdf_pdf(
 }
 
 impl MisCamera<'_> {
+    /// Whether connections are a strategy at all: without them, no weight reads a density from
+    /// the light side past z_0, and the camera path skips computing them (a BSDF density per
+    /// vertex, the most expensive part of the bookkeeping).
+    #[inline]
+    fn connects(&self) -> bool {
+        self.connection_count > 0.0
+    }
+
     /// Hands an estimate to the observer, if there is one (`make` runs only then).
     fn observe(&self, make: impl FnOnce() -> Observed) {
         if let Some(obs) = self.observer {
@@ -195,7 +221,8 @@ impl MisCamera<'_> {
         let z0 = &cam[j];
         let emitter = &scene.emitters.emitters[e];
         let lp = self.emitters.pmf(e);
-        let mut pdfs: Vec<VertexPdfs> = (0..=j).rev().map(|k| cam[k].pdfs()).collect();
+        let mut pdfs = Scratch::take(&PDFS);
+        pdfs.extend((0..=j).rev().map(|k| cam[k].pdfs()));
         pdfs[0] = VertexPdfs {
             from_light: lp * origin_pdf(emitter),
             from_camera: z0.from_camera,
@@ -203,12 +230,14 @@ impl MisCamera<'_> {
         };
         let z1 = &cam[j - 1];
         let dir = (z1.sp.p - z0.sp.p).normalize_or_zero();
-        pdfs[1].from_light = solid_angle_to_area(
-            emission_pdf_direction(emitter, z0.sp.ng, dir),
-            z0.sp.p,
-            z1.sp.p,
-            z1.sp.ng,
-        );
+        if self.connects() {
+            pdfs[1].from_light = solid_angle_to_area(
+                emission_pdf_direction(emitter, z0.sp.ng, dir),
+                z0.sp.p,
+                z1.sp.p,
+                z1.sp.ng,
+            );
+        }
         let nee = super::emitter_end::nee_pdf(scene, emitter, z1.sp.p, -dir, z0.sp.p, z0.sp.ng);
         let strategies = Strategies {
             nee_origin: scene.emitters.pmf(e) * nee,
@@ -218,7 +247,7 @@ impl MisCamera<'_> {
         let w = weight(&pdfs, &strategies, 0);
         self.observe(|| Observed {
             s: 0,
-            pdfs: pdfs.clone(),
+            pdfs: pdfs.to_vec(),
             strategies,
             vertices: Self::points(cam, j),
             emitter: e,
@@ -249,7 +278,7 @@ impl MisCamera<'_> {
                 sum += l;
                 continue;
             }
-            let mut pdfs = Vec::with_capacity(cam.len() + 1);
+            let mut pdfs = Scratch::take(&PDFS);
             pdfs.push(VertexPdfs {
                 from_light: 0.0,
                 from_camera: prev_pdf,
@@ -268,7 +297,7 @@ impl MisCamera<'_> {
                 vertices.extend(Self::points(cam, cam.len() - 1));
                 Observed {
                     s: 0,
-                    pdfs: pdfs.clone(),
+                    pdfs: pdfs.to_vec(),
                     strategies,
                     vertices,
                     emitter: i as usize,
@@ -325,12 +354,11 @@ impl MisCamera<'_> {
         if scene.accel.occluded(&shadow, dist) {
             return Rgb::ZERO;
         }
-        self.counts.next_event.fetch_add(1, Ordering::Relaxed);
         // The densities of the full path z_0 (light point) … z_n = cam[0].
         let lp = self.emitters.pmf(e);
         let pdf_bsdf = bsdf.pdf_solid_angle(&ctx, wo, wi);
         let infinite = ds.target == DirectTarget::Infinite;
-        let mut pdfs = Vec::with_capacity(j + 2);
+        let mut pdfs = Scratch::take(&PDFS);
         pdfs.push(VertexPdfs {
             from_light: lp * origin_pdf(emitter),
             from_camera: if infinite {
@@ -342,7 +370,7 @@ impl MisCamera<'_> {
         });
         pdfs.extend(cam.iter().rev().map(CameraVertex::pdfs));
         pdfs[1].delta = false;
-        pdfs[1].from_light = if lp > 0.0 {
+        pdfs[1].from_light = if lp > 0.0 && self.connects() {
             solid_angle_to_area(
                 emission_pdf_direction(emitter, ds.n, -ds.dir),
                 ds.p,
@@ -352,7 +380,7 @@ impl MisCamera<'_> {
         } else {
             0.0
         };
-        if j >= 1 {
+        if j >= 1 && self.connects() {
             let next = &cam[j - 1];
             pdfs[2].from_light = solid_angle_to_area(
                 bsdf_pdf(bsdf, &sp.shading, &ctx, ds.dir, x.wo),
@@ -379,7 +407,7 @@ impl MisCamera<'_> {
             vertices.extend(Self::points(cam, j));
             Observed {
                 s: 1,
-                pdfs: pdfs.clone(),
+                pdfs: pdfs.to_vec(),
                 strategies,
                 vertices,
                 emitter: e,
@@ -424,29 +452,24 @@ impl MisCamera<'_> {
             bounce: (s - 1) as u16,
             path: 0,
         };
-        self.counts.connections.fetch_add(1, Ordering::Relaxed);
         let Some(terms) = pair_terms(sp, bsdf, wo, &vpl, bsdf_v, VplEmission::Full) else {
             return Rgb::ZERO;
         };
         let (shadow, dist) = spawn_segment(sp.p, sp.ng, v.p, v.ng);
         counters.shadow += 1;
-        self.counts
-            .connection_shadow_rays
-            .fetch_add(1, Ordering::Relaxed);
+        counters.connections += 1;
         if scene.accel.occluded(&shadow, dist) {
             return Rgb::ZERO;
         }
         let to_v = terms.dir;
         let ctx = ShadingContext::from(sp);
         let ctx_v = ShadingContext::new(v.uv);
-        let mut pdfs: Vec<VertexPdfs> = light
-            .iter()
-            .map(|l| VertexPdfs {
-                from_light: l.from_light,
-                from_camera: l.from_camera,
-                delta: l.delta,
-            })
-            .collect();
+        let mut pdfs = Scratch::take(&PDFS);
+        pdfs.extend(light.iter().map(|l| VertexPdfs {
+            from_light: l.from_light,
+            from_camera: l.from_camera,
+            delta: l.delta,
+        }));
         pdfs.extend(cam.iter().rev().map(CameraVertex::pdfs));
         pdfs[s - 1].delta = false;
         pdfs[s].delta = false;
@@ -498,7 +521,7 @@ impl MisCamera<'_> {
             vertices.extend(Self::points(cam, j));
             Observed {
                 s,
-                pdfs: pdfs.clone(),
+                pdfs: pdfs.to_vec(),
                 strategies,
                 vertices,
                 emitter,
@@ -532,7 +555,7 @@ impl Integrator for MisCamera<'_> {
         let connection_scale =
             pool as f32 / (self.connections.max(1) as f32 * self.cache.n_paths.max(1) as f32);
         let camera = camera_ray.origin;
-        let mut cam: Vec<CameraVertex> = Vec::with_capacity(8);
+        let mut cam = Scratch::take(&CAMERA_PATH);
         let mut radiance = Rgb::ZERO;
         let mut beta = Rgb::ONE;
         let mut ray = *camera_ray;
@@ -578,7 +601,6 @@ impl Integrator for MisCamera<'_> {
                     } else {
                         self.emitter_hit_weight(scene, &cam, e as usize, camera)
                     };
-                    self.counts.emitter_hits.fetch_add(1, Ordering::Relaxed);
                     radiance += beta * l * w;
                 }
             }
@@ -613,7 +635,7 @@ impl Integrator for MisCamera<'_> {
             if bs.weight == Rgb::ZERO {
                 break;
             }
-            if j >= 1 {
+            if j >= 1 && self.connects() {
                 let prev_p = cam[j - 1].sp;
                 cam[j - 1].from_light = if bs.is_delta {
                     1.0

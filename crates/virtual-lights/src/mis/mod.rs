@@ -11,23 +11,23 @@
 //! connection is large, BSDF sampling has the higher density and takes over: no clamp is needed,
 //! and the estimate is unbiased.
 //!
-//! **Choosing the mix.** Unless `connections` is given, a pilot renders a small film (a quarter of
-//! the resolution) with each candidate mix — path tracing only (K = 0) and K = 1, 4 connections
-//! per vertex with one light path per camera sample — and keeps the one of highest efficiency
-//! 1 / (relative variance × rays traced), the relative variance measured as the image's relMSE
-//! would see it (variance / (mean² + 0.01)). Rays, not seconds, measure the cost so that the
-//! choice, and the image, depend only on the scene, the settings and the seed.
+//! **Choosing the mix** (docs/algorithms.md §7.3). Unless `connections` is given, a pilot
+//! renders a film of about 64² pixels with each of [`PILOT_MIXES`] and keeps the most efficient,
+//! 1 / (relative variance × cost), the relative variance weighted as the relMSE metric weighs
+//! pixels (variance / (mean² + 0.01)). Cost is seconds under a time budget and rays otherwise,
+//! so that without one the choice, and the image, depend only on scene, settings and seed.
 
 pub mod camera;
 pub mod emitter_end;
 pub mod light_paths;
 pub mod weights;
 
-use camera::{MisCamera, StrategyCounts};
+use camera::MisCamera;
 use emitter_end::LightPathEmitters;
 use light_paths::{LightCache, trace_light_cache};
 use render::integrator::driver::{PassResult, PassSource, PixelSums, SamplePasses, Stop};
 use render::integrator::params::{ParamError, Params};
+use render::integrator::{Integrator, PathTracer};
 use render::scene::Scene;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -158,12 +158,11 @@ pub struct MisStats {
     pub light_rays: u64,
     pub light_seconds: f64,
     pub camera_seconds: f64,
-    /// Estimates per strategy: emitter hits, next-event estimates, connections tried, and the
-    /// connections' shadow rays.
-    pub emitter_hits: u64,
-    pub next_event: u64,
+    /// Rays of the camera paths: closest hits, next-event shadow rays, and connections (one
+    /// shadow ray each), over all passes.
+    pub camera_rays: u64,
+    pub next_event_rays: u64,
     pub connections: u64,
-    pub connection_shadow_rays: u64,
 }
 
 /// The passes of a `mis` render.
@@ -173,14 +172,40 @@ pub struct MisPasses<'a> {
     seed: u64,
     pass_spp: u32,
     emitters: LightPathEmitters,
-    /// Connectable light vertices per light path, measured once on a cache of its own: the
-    /// weights must not depend on a pass's own light paths (that would bias them), nor on which
-    /// passes came before (passes rendered apart must add up to the whole render).
-    connectable_per_path: Option<f32>,
-    counts: StrategyCounts,
+    /// m̄, the connectable light vertices per light path, measured once on a cache of its own:
+    /// the weights must not depend on a pass's own light paths (that would bias them), nor on
+    /// which passes came before (passes rendered apart must add up to the whole render).
+    connectable_per_path: f32,
     cost: PilotCost,
     pub stats: MisStats,
 }
+
+/// Light paths of the cache that measures m̄ (its own seed; a few milliseconds).
+const PROBE_PATHS: u32 = 4096;
+
+/// m̄: connectable vertices per light path, on a cache of [`PROBE_PATHS`] paths of its own.
+fn connectable_per_path(
+    scene: &Scene,
+    emitters: &LightPathEmitters,
+    config: &MisConfig,
+    seed: u64,
+) -> f32 {
+    if emitters.selection.is_none() {
+        return 0.0;
+    }
+    let probe = trace_light_cache(
+        scene,
+        emitters,
+        PROBE_PATHS,
+        config.max_light_vertices(),
+        seed ^ PROBE_SALT,
+        0,
+    );
+    probe.connectable.len() as f32 / PROBE_PATHS as f32
+}
+
+/// Salt of the probe's seed.
+const PROBE_SALT: u64 = 0x7072_6f62_6521;
 
 /// Salt of the pilot's seed, so that its samples are not the render's.
 const PILOT_SALT: u64 = 0x7069_6c6f_7421;
@@ -222,9 +247,8 @@ impl<'a> MisPasses<'a> {
             config: config.clone(),
             seed,
             pass_spp: pass_spp.max(1),
+            connectable_per_path: connectable_per_path(scene, &emitters, config, seed),
             emitters,
-            connectable_per_path: None,
-            counts: StrategyCounts::default(),
             cost,
             stats,
         }
@@ -232,9 +256,10 @@ impl<'a> MisPasses<'a> {
 
     /// Expected light-cache samples per camera vertex for the weights: K · paths / E[pool].
     fn connection_count(&self, mix: Mix) -> f32 {
-        match self.connectable_per_path {
-            Some(m) if m > 0.0 && mix.connections > 0 => mix.connections as f32 / m,
-            _ => 0.0,
+        if self.connectable_per_path > 0.0 {
+            mix.connections as f32 / self.connectable_per_path
+        } else {
+            0.0
         }
     }
 
@@ -269,11 +294,6 @@ impl<'a> MisPasses<'a> {
         let t0 = Instant::now();
         let cache = self.light_cache(mix, samples, seed, pass as u64);
         self.stats.light_seconds += t0.elapsed().as_secs_f64();
-        if self.connectable_per_path.is_none() && cache.n_paths > 0 {
-            let probe = self.light_cache(mix, samples, seed ^ PILOT_SALT, u64::MAX);
-            self.connectable_per_path =
-                Some(probe.connectable.len() as f32 / probe.n_paths.max(1) as f32);
-        }
         let connection_count = self.connection_count(mix);
         let t1 = Instant::now();
         let estimator = MisCamera {
@@ -284,12 +304,24 @@ impl<'a> MisPasses<'a> {
             max_depth: self.config.max_depth,
             rr_depth: self.config.rr_depth,
             hide_emitters: self.config.hide_emitters,
-            counts: &self.counts,
             observer: None,
+        };
+        // Without connections the weights are the path tracer's power heuristic and every sample
+        // is `path`'s (tests/mis_weights.rs checks it bit for bit), so `path` renders it, without
+        // the bookkeeping.
+        let path = PathTracer {
+            max_depth: self.config.max_depth,
+            rr_depth: self.config.rr_depth,
+            hide_emitters: self.config.hide_emitters,
+        };
+        let integrator: &dyn Integrator = if mix.connections == 0 {
+            &path
+        } else {
+            &estimator
         };
         let mut source = SamplePasses {
             scene: self.scene,
-            integrator: &estimator,
+            integrator,
             seed,
             pass_spp: self.pass_spp,
             spp: u32::MAX,
@@ -298,6 +330,10 @@ impl<'a> MisPasses<'a> {
         let result = source.render_pass(pass, sums, progress, stop);
         self.stats.camera_seconds += t1.elapsed().as_secs_f64();
         let mut result = result?;
+        let c = result.counters;
+        self.stats.camera_rays += c.closest;
+        self.stats.next_event_rays += c.shadow - c.connections;
+        self.stats.connections += c.connections;
         result.counters.closest += cache.rays;
         Some((result, cache))
     }
@@ -316,7 +352,6 @@ impl<'a> MisPasses<'a> {
         let mut results: Vec<(Mix, PixelSums, f64, f64)> = Vec::new();
         for mix in PILOT_MIXES {
             let started = Instant::now();
-            self.connectable_per_path = None;
             let mut sums = PixelSums::new(pw, ph);
             let mut cost = 0.0f64;
             let mut pass = 0;
@@ -340,7 +375,6 @@ impl<'a> MisPasses<'a> {
             results.push((mix, sums, cost, started.elapsed().as_secs_f64()));
         }
         self.pass_spp = pilot_spp;
-        self.connectable_per_path = None;
         // The reference of the relative variance: the mean of every mix's pilot.
         let n = (pw * ph) as usize;
         let mut reference = vec![[0.0f64; 3]; n];
@@ -370,9 +404,13 @@ impl<'a> MisPasses<'a> {
                 seconds: *seconds,
             });
         }
-        self.stats.pilot_seconds = t0.elapsed().as_secs_f64();
-        self.stats.light_seconds = 0.0;
-        self.stats.camera_seconds = 0.0;
+        // The pilot's time and rays are not the render's.
+        let pilot = std::mem::take(&mut self.stats.pilot);
+        self.stats = MisStats {
+            pilot,
+            pilot_seconds: t0.elapsed().as_secs_f64(),
+            ..MisStats::default()
+        };
         let margin = |r: &PilotResult| {
             if r.mix.connections == 0 {
                 r.efficiency() * PATH_MARGIN
@@ -385,15 +423,6 @@ impl<'a> MisPasses<'a> {
             .iter()
             .max_by(|a, b| margin(a).total_cmp(&margin(b)))
             .map(|r| r.mix)
-    }
-
-    /// Copies the strategy counts into the stats.
-    fn update_counts(&mut self) {
-        let [hits, nee, conn, shadow] = self.counts.snapshot();
-        self.stats.emitter_hits = hits;
-        self.stats.next_event = nee;
-        self.stats.connections = conn;
-        self.stats.connection_shadow_rays = shadow;
     }
 }
 
@@ -417,8 +446,6 @@ impl PassSource for MisPasses<'_> {
             Some(m) => m,
             None => {
                 let m = self.pilot(sums.width, sums.height, stop)?;
-                // The pilot's strategy counts are not the render's.
-                self.counts = StrategyCounts::default();
                 self.stats.mix = Some(m);
                 m
             }
@@ -426,18 +453,19 @@ impl PassSource for MisPasses<'_> {
         let (result, cache) = self.render_mix_pass(mix, self.seed, t, sums, progress, stop)?;
         self.stats.light_paths += cache.n_paths as u64;
         self.stats.light_rays += cache.rays;
-        self.update_counts();
         Some(result)
     }
 }
 
-/// Renders `passes` passes of `mis` (tests and benchmarks; the CLI goes through the driver).
+/// Renders `passes` passes of `mis`, one sample per pixel each, calling `on_pass(t, sums)` after
+/// each (tests and benchmarks; the CLI goes through its pass table).
 pub fn render_mis(
     scene: &Scene,
     config: &MisConfig,
     (width, height): (u32, u32),
     seed: u64,
     passes: u32,
+    on_pass: &mut dyn FnMut(u32, &PixelSums),
 ) -> (render::integrator::driver::DriverOutput, MisStats) {
     let mut source = MisPasses::new(scene, config, seed, 1, PilotCost::Rays);
     let cancel = AtomicBool::new(false);
@@ -450,7 +478,7 @@ pub fn render_mis(
         },
         &cancel,
         &|_| {},
-        &mut |_, _| {},
+        on_pass,
     );
     (out, source.stats)
 }

@@ -47,44 +47,65 @@ pub struct Strategies {
     pub connections: f32,
 }
 
-/// One strategy's term p_s² of the power heuristic, or 0 where `s` cannot produce the path.
-fn term(vertices: &[VertexPdfs], strategies: &Strategies, s: usize) -> f64 {
+/// Largest full path the weights take (vertices z_0 … z_n, n < this).
+pub const MAX_VERTICES: usize = 66;
+
+/// Whether strategy `s` can produce the path: a connection joins z_{s−1} and z_s, and neither
+/// may scatter through a delta lobe (z_0 is an emitter point, connectable when s = 1).
+#[inline]
+fn possible(vertices: &[VertexPdfs], strategies: &Strategies, s: usize) -> bool {
     let n = vertices.len() - 1;
     let (count, origin) = match s {
         0 if strategies.emitter_hittable => (1.0, vertices[0].from_camera),
-        0 => return 0.0,
+        0 => return false,
         1 => (1.0, strategies.nee_origin),
         _ => (strategies.connections, vertices[0].from_light),
     };
-    if s > n || count <= 0.0 || origin <= 0.0 {
-        return 0.0;
-    }
-    // A connection joins z_{s−1} and z_s; neither may be a delta scattering (z_0 is an emitter
-    // point, connectable when s = 1).
-    if s >= 1 && (vertices[s].delta || (s >= 2 && vertices[s - 1].delta)) {
-        return 0.0;
-    }
-    let mut p = count as f64 * origin as f64;
-    for v in &vertices[1..s.max(1)] {
-        p *= v.from_light as f64;
-    }
-    for v in &vertices[s.max(1)..n] {
-        p *= v.from_camera as f64;
-    }
-    p * p
+    s <= n
+        && count > 0.0
+        && origin > 0.0
+        && !(s >= 1 && (vertices[s].delta || (s >= 2 && vertices[s - 1].delta)))
 }
 
-/// The power-heuristic weight of strategy `s` for the full path `vertices` (z_0 … z_n).
+/// The power-heuristic weight of strategy `s` for the full path `vertices` (z_0 … z_n), in O(n):
+/// p_s for every s from one prefix product of the L_i and one suffix product of the C_i.
 pub fn weight(vertices: &[VertexPdfs], strategies: &Strategies, s: usize) -> f32 {
-    let own = term(vertices, strategies, s);
-    if !(own > 0.0) || !own.is_finite() {
+    let n = vertices.len() - 1;
+    if n + 1 > MAX_VERTICES || !possible(vertices, strategies, s) {
         return 0.0;
     }
-    let total: f64 = (0..vertices.len())
-        .map(|k| term(vertices, strategies, k))
-        .filter(|t| t.is_finite())
-        .sum();
-    (own / total) as f32
+    // suffix[k] = ∏_{k ≤ i < n} C_i for k ≥ 1.
+    let mut suffix = [1.0f64; MAX_VERTICES];
+    for k in (1..n).rev() {
+        suffix[k] = suffix[k + 1] * vertices[k].from_camera as f64;
+    }
+    let origin = |k: usize| match k {
+        0 => vertices[0].from_camera as f64,
+        1 => strategies.nee_origin as f64,
+        _ => strategies.connections as f64 * vertices[0].from_light as f64,
+    };
+    // prefix = ∏_{1 ≤ i < k} L_i, advanced as k grows.
+    let mut prefix = 1.0f64;
+    let mut own = 0.0f64;
+    let mut total = 0.0f64;
+    for k in 0..=n {
+        if k >= 2 {
+            prefix *= vertices[k - 1].from_light as f64;
+        }
+        if !possible(vertices, strategies, k) {
+            continue;
+        }
+        let p = origin(k) * prefix * suffix[k.max(1)];
+        let t = p * p;
+        if !t.is_finite() {
+            continue;
+        }
+        total += t;
+        if k == s {
+            own = t;
+        }
+    }
+    if own > 0.0 { (own / total) as f32 } else { 0.0 }
 }
 
 #[cfg(test)]
@@ -114,7 +135,7 @@ mod tests {
                 connections: [0.0, 0.25, 2.0][case % 3],
             };
             let sum: f32 = (0..=n).map(|s| weight(&path, &strategies, s)).sum();
-            let any = (0..=n).any(|s| term(&path, &strategies, s) > 0.0);
+            let any = (0..=n).any(|s| possible(&path, &strategies, s));
             if any {
                 assert!(
                     (sum - 1.0).abs() < 1e-5,
