@@ -2,7 +2,8 @@
 """Equal-time comparison of path, mis, vsl and clamped VPLs on every scene (docs/results/mis.md).
 
     cargo build --release -p manylight
-    python3 scripts/equal_time.py --time 30 --out /tmp/eq30 [--scenes cornell-box,...] [--keep]
+    python3 scripts/equal_time.py --time 30 --out /tmp/eq30 [--scenes cornell-box,...]
+        [--methods path,mis,...] [--keep]
 
 For each scene of scenes/ and ../shared/scenes (one copy of each name, the bundled one first),
 runs `manylight experiment SCENE --reference REF --time T --methods ... --images DIR` with the
@@ -47,14 +48,14 @@ def scenes(shared):
     return found
 
 
-def run(cli, name, xml, ref, seconds, out, keep):
+def run(cli, name, xml, ref, seconds, out, keep, methods):
     text = out / f"{name}.txt"
     if keep and text.is_file():
         return text.read_text()
     images = out / name
     images.mkdir(parents=True, exist_ok=True)
     cmd = [cli, "experiment", str(xml), "--reference", str(ref), "--time", str(seconds),
-           "--methods", METHODS, "-D", "integrator=path", "--images", str(images),
+           "--methods", methods, "-D", "integrator=path", "--images", str(images),
            "-o", str(out / f"{name}.html")]
     print(" ".join(cmd), flush=True)
     done = subprocess.run(cmd, capture_output=True, text=True)
@@ -74,6 +75,22 @@ def parse(report):
     return rows
 
 
+MIS_LINE = re.compile(
+    r"^mis: (?P<mix>[^;]+)(?:; pilot (?P<pilot>[\d.]+) s, relative efficiency (?P<eff>[^;]+))?; "
+    r"(?P<paths>\d+) light paths \((?P<light_s>[\d.]+) s\), camera paths (?P<camera_s>[\d.]+) s; "
+    r"rays: light paths (?P<r_light>\d+)%, camera paths (?P<r_camera>\d+)%, "
+    r"next-event (?P<r_nee>\d+)%, connections (?P<r_conn>\d+)%")
+
+
+def mis_shares(report):
+    """What `mis` chose and each strategy's share, from the line experiment prints for it."""
+    for line in report.splitlines():
+        m = MIS_LINE.match(line)
+        if m:
+            return m.groupdict()
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--time", type=float, required=True)
@@ -82,14 +99,23 @@ def main():
     ap.add_argument("--shared", type=Path, default=ROOT.parent / "shared")
     ap.add_argument("--cli", default=str(ROOT / "target/release/manylight"))
     ap.add_argument("--keep", action="store_true")
+    ap.add_argument("--methods", default=METHODS,
+                    help=f"a subset of {METHODS} (in experiment's syntax)")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     found = scenes(args.shared)
     names = args.scenes.split(",") if args.scenes else list(found)
-    lines = [f"| scene | method | seconds | passes | relMSE | ÷ path |", "|---|---|---|---|---|---|"]
+    lines = ["| scene | method | seconds | passes | relMSE | ÷ path |", "|---|---|---|---|---|---|"]
+    shares = ["| scene | mix chosen | pilot s | light paths s | camera paths s | rays: light paths, camera paths, next-event, connections |",
+              "|---|---|---|---|---|---|"]
     for name in names:
         xml, ref = found[name]
-        rows = parse(run(args.cli, name, xml, ref, args.time, args.out, args.keep))
+        report = run(args.cli, name, xml, ref, args.time, args.out, args.keep, args.methods)
+        rows = parse(report)
+        m = mis_shares(report)
+        if m:
+            shares.append(f"| {name} | {m['mix']} | {m['pilot'] or '–'} | {m['light_s']} | {m['camera_s']} | "
+                          f"{m['r_light']}%, {m['r_camera']}%, {m['r_nee']}%, {m['r_conn']}% |")
         path_err = rows.get("path", (0, 0, float("nan")))[2]
         best = min(r[2] for r in rows.values())
         for i, method in enumerate(LABELS):
@@ -105,7 +131,7 @@ def main():
                 panels.append(f"{exr}:{label} {rows[method][2]:.4f}")
         subprocess.run([sys.executable, str(ROOT / "scripts/side_by_side.py"),
                         str(args.out / f"{name}.png"), *panels], check=True)
-    table = "\n".join(lines) + "\n"
+    table = "\n".join(lines) + "\n\n" + "\n".join(shares) + "\n"
     (args.out / "table.md").write_text(table)
     print(table)
 

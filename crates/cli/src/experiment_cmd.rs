@@ -189,6 +189,9 @@ fn run_method(scene: &Scene, plan: &Plan, reference: &Image, seed: u64, budget: 
             ));
         },
     );
+    if let Some(m) = source.mis() {
+        eprintln!("{}", crate::render_cmd::report::mis_line(&m));
+    }
     Outcome {
         image: out.image,
         seconds: out.seconds,

@@ -2,7 +2,7 @@
 //! bar ([`render::integrator::driver`]), write the image with its provenance.
 
 mod flags;
-mod report;
+pub(crate) mod report;
 
 use crate::integrators;
 use crate::output::{check_free_space, check_writable, largest_image_bytes, variance_path};

@@ -126,7 +126,7 @@ pub fn summary(s: &Summary) -> Result<()> {
 }
 
 /// The mix `mis` used and why, and each strategy's share, in one line.
-fn mis_line(m: &MisStats) -> String {
+pub(crate) fn mis_line(m: &MisStats) -> String {
     let mix = match m.mix {
         Some(mix) if mix.connections == 0 => "path tracing only (no connections)".to_string(),
         Some(mix) => format!(
