@@ -8,7 +8,9 @@
 For each scene of scenes/ and ../shared/scenes (one copy of each name, the bundled one first),
 runs `manylight experiment SCENE --reference REF --time T --methods ... --images DIR` with the
 film at the reference's size, then writes OUT/table.md (seconds, passes and relMSE of every
-method, and mis's ratio to path) and OUT/SCENE.png (reference, then each method's image,
+method, recomputed from its image at full precision, and the ratio to path's; the reference's
+own expected relMSE, which every measured one includes; mis's choice and strategy shares) and
+OUT/SCENE.png (reference, then each method's image,
 labelled, via scripts/side_by_side.py). With --keep, scenes whose experiment output already
 exists in OUT are not rendered again. Run nothing else beside it: every method gets the same
 wall-clock seconds.
@@ -65,8 +67,26 @@ def run(cli, name, xml, ref, seconds, out, keep, methods):
     return done.stderr + done.stdout
 
 
+def relmse(cli, image, ref):
+    """relMSE of an image against the reference, at full precision (`manylight compare`)."""
+    done = subprocess.run([cli, "compare", str(image), str(ref), "--metric", "relmse"],
+                          capture_output=True, text=True, check=True)
+    return float(done.stdout.split()[-1])
+
+
+def reference_floor(ref):
+    """The reference's own expected relMSE, mean(var / (ref² + 0.01)) from its variance image:
+    what every method's measured relMSE includes besides its own error."""
+    import mitsuba as mi
+    import numpy as np
+    mi.set_variant("scalar_rgb")
+    mean = np.array(mi.Bitmap(str(ref)))[:, :, :3].astype(np.float64)
+    var = np.array(mi.Bitmap(str(ref).replace(".exr", ".var.exr")))[:, :, :3].astype(np.float64)
+    return float((var / (mean * mean + 0.01)).mean())
+
+
 def parse(report):
-    """{method: (seconds, passes, relmse)} from experiment's table."""
+    """{method: (seconds, passes, relmse)} from experiment's table (relMSE rounded to 5 places)."""
     rows = {}
     for line in report.splitlines():
         m = re.match(r"^(\S+)\s+([\d.]+)\s+(\d+)\s+([\d.eE+-]+)\s*$", line)
@@ -105,30 +125,38 @@ def main():
     args.out.mkdir(parents=True, exist_ok=True)
     found = scenes(args.shared)
     names = args.scenes.split(",") if args.scenes else list(found)
-    lines = ["| scene | method | seconds | passes | relMSE | ÷ path |", "|---|---|---|---|---|---|"]
+    lines = ["| scene | reference's own relMSE | method | seconds | passes | relMSE | ÷ path |",
+             "|---|---|---|---|---|---|---|"]
     shares = ["| scene | mix chosen | pilot s | light paths s | camera paths s | rays: light paths, camera paths, next-event, connections |",
               "|---|---|---|---|---|---|"]
     for name in names:
         xml, ref = found[name]
         report = run(args.cli, name, xml, ref, args.time, args.out, args.keep, args.methods)
         rows = parse(report)
+        for method, (secs, passes, _) in list(rows.items()):
+            exr = args.out / name / image_name(method)
+            if exr.is_file():
+                rows[method] = (secs, passes, relmse(args.cli, exr, ref))
         m = mis_shares(report)
         if m:
             shares.append(f"| {name} | {m['mix']} | {m['pilot'] or '–'} | {m['light_s']} | {m['camera_s']} | "
                           f"{m['r_light']}%, {m['r_camera']}%, {m['r_nee']}%, {m['r_conn']}% |")
         path_err = rows.get("path", (0, 0, float("nan")))[2]
+        floor = reference_floor(ref)
         best = min(r[2] for r in rows.values())
         for i, method in enumerate(LABELS):
             if method not in rows:
                 continue
             s, p, e = rows[method]
-            cell = f"**{e:.4g}**" if e == best else f"{e:.4g}"
-            lines.append(f"| {name if i == 0 else ''} | {method} | {s:.1f} | {p} | {cell} | {e / path_err:.2f} |")
+            cell = f"**{e:.3g}**" if e == best else f"{e:.3g}"
+            first = i == 0
+            lines.append(f"| {name if first else ''} | {f'{floor:.2g}' if first else ''} | {method} | "
+                         f"{s:.1f} | {p} | {cell} | {e / path_err:.2f} |")
         panels = [f"{ref}:REFERENCE"]
         for method, label in LABELS.items():
             exr = args.out / name / image_name(method)
             if exr.is_file() and method in rows:
-                panels.append(f"{exr}:{label} {rows[method][2]:.4f}")
+                panels.append(f"{exr}:{label} {rows[method][2]:.2E}")
         subprocess.run([sys.executable, str(ROOT / "scripts/side_by_side.py"),
                         str(args.out / f"{name}.png"), *panels], check=True)
     table = "\n".join(lines) + "\n\n" + "\n".join(shares) + "\n"

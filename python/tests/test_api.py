@@ -25,6 +25,11 @@ def cli_render(cli, scene, out, *args):
     ("vsl", ["--passes", "2", "--vpls", "16", "--radius", "global", "--radius-fraction", "0.1",
              "--progressive"],
      dict(passes=2, vpls=16, radius="global", radius_fraction=0.1, progressive=True)),
+    ("mis", ["--spp", "4", "--passes", "4", "--connections", "2", "--light-paths", "0.5"],
+     dict(spp=4, passes=4, connections=2, light_paths=0.5)),
+    # The pilot chooses the mix; without a time budget its cost is counted in rays, so the
+    # choice, and the image, are the same in both.
+    ("mis", ["--spp", "2", "--passes", "2"], dict(spp=2, passes=2)),
 ])
 def test_render_equals_the_cli_exr_bit_for_bit(cli, cornell, tmp_path, integrator, args, kwargs):
     out = tmp_path / "cli.exr"

@@ -14,11 +14,12 @@ use render::integrator::{self, RenderSettings};
 use render::scene::Scene;
 use std::sync::Mutex;
 use std::sync::atomic::AtomicBool;
-use virtual_lights::mis::camera::{MisCamera, Observed, PathPoint};
+use virtual_lights::mis::camera::MisCamera;
 use virtual_lights::mis::emitter_end::{
     LightPathEmitters, emission_pdf_direction, nee_pdf, origin_pdf, solid_angle_to_area,
 };
 use virtual_lights::mis::light_paths::trace_light_cache;
+use virtual_lights::mis::observed::{Observed, PathPoint};
 use virtual_lights::mis::weights::{Strategies, VertexPdfs, weight};
 
 /// Unit direction from vertex `a` towards `b` (or towards the direction of `b` at infinity).

@@ -14,6 +14,8 @@ use super::emitter_end::{
     LightPathEmitters, emission_pdf_direction, origin_pdf, solid_angle_to_area,
 };
 use super::light_paths::{LightCache, LightVertex};
+use super::observed::{Observed, PathPoint};
+use super::scratch::Scratch;
 use super::weights::{Strategies, VertexPdfs, weight};
 use crate::gather::{VplEmission, pair_terms};
 use crate::vpl::Vpl;
@@ -26,93 +28,14 @@ use render::math::{Ray, Rgb, Vec3, offset_ray_origin, spawn_ray, spawn_segment};
 use render::sampling::Pcg32;
 use render::scene::Scene;
 use std::cell::Cell;
-use std::thread::LocalKey;
 
 thread_local! {
     static PDFS: Cell<Vec<VertexPdfs>> = const { Cell::new(Vec::new()) };
     static CAMERA_PATH: Cell<Vec<CameraVertex>> = const { Cell::new(Vec::new()) };
 }
 
-/// A vector borrowed from a per-thread slot and handed back when dropped: the per-sample
-/// buffers (camera path, densities of a full path) are allocated once per thread, not once per
-/// sample or strategy.
-struct Scratch<T: 'static> {
-    slot: &'static LocalKey<Cell<Vec<T>>>,
-    items: Vec<T>,
-}
-
-impl<T> Scratch<T> {
-    fn take(slot: &'static LocalKey<Cell<Vec<T>>>) -> Self {
-        let mut items = slot.with(Cell::take);
-        items.clear();
-        Self { slot, items }
-    }
-}
-
-impl<T> Drop for Scratch<T> {
-    fn drop(&mut self) {
-        let items = std::mem::take(&mut self.items);
-        self.slot.with(|c| c.set(items));
-    }
-}
-
-impl<T> std::ops::Deref for Scratch<T> {
-    type Target = Vec<T>;
-    fn deref(&self) -> &Vec<T> {
-        &self.items
-    }
-}
-
-impl<T> std::ops::DerefMut for Scratch<T> {
-    fn deref_mut(&mut self) -> &mut Vec<T> {
-        &mut self.items
-    }
-}
-
 /// Longest camera path of an unbounded `max_depth` (Russian roulette ends paths long before).
 pub const MIS_DEPTH_CAP: i32 = 64;
-
-/// One weighted estimate, as the tests observe it: the strategy, the densities it assembled, and
-/// the full path's vertices z_0 … z_n (z_0's `p` is the direction to it for an environment).
-#[derive(Clone, Debug)]
-pub struct Observed {
-    pub s: usize,
-    pub pdfs: Vec<VertexPdfs>,
-    pub strategies: Strategies,
-    pub vertices: Vec<PathPoint>,
-    /// Emitter index of z_0.
-    pub emitter: usize,
-    /// The camera ray's origin (beyond z_n).
-    pub camera: Vec3,
-    pub weight: f32,
-}
-
-/// A vertex of a full path, enough to recompute its densities.
-#[derive(Clone, Copy, Debug)]
-pub struct PathPoint {
-    pub p: Vec3,
-    pub ng: Vec3,
-    pub shading: render::math::Frame,
-    pub uv: render::math::Vec2,
-    /// Shape index (for the BSDF); `u32::MAX` for the emitter end.
-    pub shape: u32,
-    /// At infinity: `p` is the unit direction towards it.
-    pub at_infinity: bool,
-}
-
-impl PathPoint {
-    /// The emitter end z_0: a point (`at_infinity` false) or a direction towards it.
-    fn emitter_end(p: Vec3, ng: Vec3, at_infinity: bool) -> Self {
-        Self {
-            p,
-            ng,
-            shading: render::math::Frame::from_normal(Vec3::Z),
-            uv: Default::default(),
-            shape: u32::MAX,
-            at_infinity,
-        }
-    }
-}
 
 /// A camera path vertex.
 #[derive(Clone, Copy, Debug)]

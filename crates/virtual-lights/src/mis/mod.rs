@@ -20,6 +20,8 @@
 pub mod camera;
 pub mod emitter_end;
 pub mod light_paths;
+pub mod observed;
+mod scratch;
 pub mod weights;
 
 use camera::MisCamera;
