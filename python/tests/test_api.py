@@ -115,13 +115,20 @@ def test_wrong_keyword_is_a_type_error_naming_the_accepted_ones(cornell):
 
 
 def test_ctrl_c_interrupts_a_render(cornell):
-    scene = ml.load_file(cornell, integrator="path")
-    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
-    start = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        ml.render(scene, spp=1 << 20, width=64, height=64)
-    assert time.perf_counter() - start < 10
+    # Python raises KeyboardInterrupt on SIGINT only if it started with SIGINT's default
+    # disposition; a shell's background job (`cmd &`) inherits it ignored. Install the handler so
+    # the test does not depend on how it was started.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        scene = ml.load_file(cornell, integrator="path")
+        timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+        start = time.perf_counter()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            ml.render(scene, spp=1 << 20, width=64, height=64)
+        assert time.perf_counter() - start < 10
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_render_sums_of_disjoint_passes_add_up(cornell):
