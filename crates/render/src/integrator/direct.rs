@@ -74,7 +74,7 @@ pub fn next_event(
 }
 
 /// The shadow ray of a direct-light sample and the distance to test.
-fn shadow_ray(sp: &SurfacePoint, ds: &crate::emitter::DirectSample) -> (Ray, f32) {
+pub fn shadow_ray(sp: &SurfacePoint, ds: &crate::emitter::DirectSample) -> (Ray, f32) {
     match ds.target {
         DirectTarget::Surface => spawn_segment(sp.p, sp.ng, ds.p, ds.n),
         DirectTarget::Point => {

@@ -22,9 +22,10 @@ use crate::vpl::Vpl;
 use render::bsdf::{Bsdf, ShadingContext, TransportMode};
 use render::emitter::{DirectTarget, Emitter};
 use render::geometry::SurfacePoint;
+use render::integrator::direct::shadow_ray;
 use render::integrator::path::UNBOUNDED_DEPTH_CAP;
 use render::integrator::{Integrator, RayCounters};
-use render::math::{Ray, Rgb, Vec3, offset_ray_origin, spawn_ray, spawn_segment};
+use render::math::{Ray, Rgb, Vec3, spawn_ray, spawn_segment};
 use render::sampling::Pcg32;
 use render::scene::Scene;
 use std::cell::Cell;
@@ -263,16 +264,7 @@ impl MisCamera<'_> {
         if f == Rgb::ZERO {
             return Rgb::ZERO;
         }
-        let (shadow, dist) = match ds.target {
-            DirectTarget::Surface => spawn_segment(sp.p, sp.ng, ds.p, ds.n),
-            DirectTarget::Point => {
-                let o = offset_ray_origin(sp.p, sp.ng, ds.dir);
-                let d = ds.p - o;
-                let len = d.length();
-                (Ray::new(o, d / len), len * (1.0 - 1e-4))
-            }
-            DirectTarget::Infinite => (spawn_ray(sp.p, sp.ng, ds.dir), f32::INFINITY),
-        };
+        let (shadow, dist) = shadow_ray(sp, &ds);
         counters.shadow += 1;
         if scene.accel.occluded(&shadow, dist) {
             return Rgb::ZERO;
