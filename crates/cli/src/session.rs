@@ -287,12 +287,12 @@ impl PassSource for Chosen<'_, '_> {
     }
 }
 
-/// Samples per pixel in sums of `count` units: samples for `path` and `mis`, passes of `pass_spp` for the
-/// virtual-light integrators.
+/// Samples per pixel in sums of `count` units: samples for `path`, passes of `pass_spp` for the
+/// virtual-light integrators and `mis`.
 pub fn sums_spp(configured: &Configured, count: u64, pass_spp: u32) -> u32 {
     match configured {
-        Configured::Path(_) | Configured::Mis(_) => count as u32,
-        Configured::VirtualLights(_) => count as u32 * pass_spp,
+        Configured::Path(_) => count as u32,
+        Configured::VirtualLights(_) | Configured::Mis(_) => count as u32 * pass_spp,
     }
 }
 

@@ -1,20 +1,25 @@
-//! Agreement of `mis` with connections (no merging, so unbiased) with Mitsuba 3: the block z-test
-//! of `agreement.rs` (docs/algorithms.md §8.4) on cornell-box, veach-bidir and staircase2 at
-//! their references' size, one light cache per pass of one sample per pixel, K = 1 connection
-//! per camera vertex and a quarter light path per camera sample (the pilot's cheapest mix with
-//! connections). On spot-reflector `mis` is compared with `path` instead: there it is about 20
+//! Agreement of `mis` with connections and light tracing (no merging, so unbiased) with Mitsuba
+//! 3: the block z-test of `agreement.rs` (docs/algorithms.md §8.4) on cornell-box, veach-bidir
+//! and staircase2 at their references' size, one light cache per pass of one sample per pixel,
+//! K = 1 connection per camera vertex and a quarter light path per camera sample (the pilot's
+//! cheapest mix with connections); and light tracing beside path tracing alone (K = 0, one light
+//! path per camera sample) on cornell-box and veach-bidir, whose glass egg casts caustics that
+//! light tracing carries. On spot-reflector `mis` is compared with `path` instead: there it is about 20
 //! times more precise than path tracing at the same samples, and the Mitsuba reference (8192
 //! spp, path traced) is itself too noisy to hold it — two of its 8×8 blocks are 5% above both
 //! `path` at 4096 spp and `mis` at 1024 spp, which agree with each other, at 4σ of the
-//! reference's own estimated variance. The pixels of a pass share its light cache, but each camera vertex
-//! draws its own connection from thousands of light paths, so the per-pixel variance describes
-//! a block's error as it does for `path` (the test's power is shown by `agreement.rs`'
-//! controls).
+//! reference's own estimated variance. The pixels of a pass share its light cache, and one light
+//! vertex splats onto several neighbouring pixels (the filter's footprint), so a block's variance
+//! is not the sum of its pixels': it comes from the spread of the block's mean over the passes
+//! (`block_test_passes`, Student's t), as for the many-light integrators.
 
 mod common;
 
 use common::*;
+use metrics::block_test::block_test_passes;
+use render::film::Image;
 use render::image_io::read_exr;
+use render::integrator::driver::PixelSums;
 use render::scene::Scene;
 use std::path::Path;
 use virtual_lights::mis::{MisConfig, Mix, render_mis};
@@ -24,7 +29,44 @@ const MIX: Mix = Mix {
     light_paths: 0.25,
 };
 
-fn compare(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) -> BlockReport {
+/// Light tracing beside path tracing, without connections.
+const LIGHT_TRACING: Mix = Mix {
+    connections: 0,
+    light_paths: 1.0,
+};
+
+/// Renders `passes` passes of `mis` and returns each pass's own image (every pass is one unit of
+/// the sums).
+fn mis_passes(
+    scene: &Scene,
+    config: &MisConfig,
+    (w, h): (u32, u32),
+    passes: u32,
+) -> (Vec<Image>, virtual_lights::mis::MisStats) {
+    let mut images = Vec::new();
+    let mut before = PixelSums::new(w, h);
+    let (_, stats) = render_mis(scene, config, (w, h), 7, passes, &mut |_, sums| {
+        let mut image = Image::new(w, h);
+        for (p, (now, was)) in sums.sum().iter().zip(before.sum()).enumerate() {
+            image.pixels[p] = render::math::Rgb::new(
+                (now[0] - was[0]) as f32,
+                (now[1] - was[1]) as f32,
+                (now[2] - was[2]) as f32,
+            );
+        }
+        images.push(image);
+        before = sums.clone();
+    });
+    (images, stats)
+}
+
+fn compare(
+    scene: &Path,
+    reference_dir: &Path,
+    (w, h): (u32, u32),
+    spp: u32,
+    mix: Mix,
+) -> BlockReport {
     let (ws, hs) = (w.to_string(), h.to_string());
     let mut desc = load(
         scene,
@@ -36,20 +78,24 @@ fn compare(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) -> Bloc
         max_depth: desc.integrator.max_depth,
         rr_depth: desc.integrator.rr_depth,
         hide_emitters: desc.integrator.hide_emitters,
-        mix: Some(MIX),
+        mix: Some(mix),
     };
     let scene_built = Scene::build(desc);
-    let (out, stats) = render_mis(&scene_built, &config, (w, h), 7, spp, &mut |_, _| {});
-    assert!(stats.connections > 0, "{}: no connection", scene.display());
+    let (passes, stats) = mis_passes(&scene_built, &config, (w, h), spp);
+    assert!(
+        stats.splats > 0 && (mix.connections == 0 || stats.connections > 0),
+        "{}: no splat or connection",
+        scene.display()
+    );
     let reference = read_exr(&reference_dir.join(format!("ref-{w}x{h}.exr"))).unwrap();
     let ref_var = read_exr(&reference_dir.join(format!("ref-{w}x{h}.var.exr"))).unwrap();
-    let r = block_test(&out.image, &reference, &ref_var, 8).unwrap();
+    let r = block_test_passes(&passes, &reference, &ref_var, 8).unwrap();
     println!("{}: {r:?}", scene.display());
     r
 }
 
-fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
-    let r = compare(scene, reference_dir, w, h, spp);
+fn check(scene: &Path, reference_dir: &Path, spp: u32, mix: Mix) {
+    let r = compare(scene, reference_dir, (128, 128), spp, mix);
     assert!(
         r.max_abs_z < r.z_critical,
         "{}: block {:?} differs: |z| = {:.2} > {:.2}",
@@ -67,31 +113,29 @@ fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
     );
 }
 
-fn check_bundled(name: &str, spp: u32) {
+fn check_bundled(name: &str, spp: u32, mix: Mix) {
     let dir = repo_root().join("scenes").join(name);
-    check(
-        &dir.join("scene.xml"),
-        &dir.join("reference"),
-        128,
-        128,
-        spp,
-    );
+    check(&dir.join("scene.xml"), &dir.join("reference"), spp, mix);
 }
 
-fn check_shared(name: &str, spp: u32) {
+fn check_shared(name: &str, spp: u32, mix: Mix) {
     let shared = shared_dir();
     check(
         &shared.join(format!("scenes/{name}/scene.xml")),
         &shared.join(format!("references/{name}")),
-        128,
-        128,
         spp,
+        mix,
     );
 }
 
 #[test]
 fn cornell_box_mis_matches_mitsuba() {
-    check_bundled("cornell-box", 128);
+    check_bundled("cornell-box", 128, MIX);
+}
+
+#[test]
+fn cornell_box_light_tracing_matches_mitsuba() {
+    check_bundled("cornell-box", 64, LIGHT_TRACING);
 }
 
 /// `mis` (256 passes) against `path` (1024 spp) at 48², the path render's variance as the
@@ -118,8 +162,8 @@ fn spot_reflector_mis_matches_path() {
         mix: Some(MIX),
     };
     let scene = Scene::build(desc);
-    let (out, _) = render_mis(&scene, &config, (SIZE, SIZE), 7, 256, &mut |_, _| {});
-    let r = block_test(&out.image, &path, &path_var, 8).unwrap();
+    let (passes, _) = mis_passes(&scene, &config, (SIZE, SIZE), 256);
+    let r = block_test_passes(&passes, &path, &path_var, 8).unwrap();
     println!("spot-reflector, mis against path: {r:?}");
     assert!(
         r.max_abs_z < r.z_critical,
@@ -138,11 +182,17 @@ fn spot_reflector_mis_matches_path() {
 #[test]
 #[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn veach_bidir_mis_matches_mitsuba() {
-    check_shared("veach-bidir", 64);
+    check_shared("veach-bidir", 64, MIX);
+}
+
+#[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
+fn veach_bidir_light_tracing_matches_mitsuba() {
+    check_shared("veach-bidir", 64, LIGHT_TRACING);
 }
 
 #[test]
 #[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn staircase2_mis_matches_mitsuba() {
-    check_shared("staircase2", 64);
+    check_shared("staircase2", 64, MIX);
 }

@@ -43,6 +43,7 @@ impl Default for PerspectiveCamera {
 pub struct CameraRays {
     origin: Vec3,
     world_from_camera: Mat4,
+    camera_from_world: Mat4,
     /// Half extents of the image plane at distance 1 along +z.
     half_extent: Vec2,
     film_size: Vec2,
@@ -88,6 +89,7 @@ impl PerspectiveCamera {
         CameraRays {
             origin: self.world_from_camera.transform_point3(Vec3::ZERO),
             world_from_camera: self.world_from_camera,
+            camera_from_world: self.world_from_camera.inverse(),
             half_extent: self.half_extent(width, height),
             film_size: Vec2::new(width as f32, height as f32),
             near_clip: self.near_clip,
@@ -117,6 +119,63 @@ impl CameraRays {
     }
 }
 
+/// Where a world point appears on the film, for connecting a light path to the camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmProjection {
+    /// Film position in pixels (as [`CameraRays::ray`] takes it).
+    pub film_px: Vec2,
+    /// Film pixels per steradian around the direction to the point: W·H / (4 h_x h_y cos³θ),
+    /// θ the angle to the view axis (the image plane at unit distance has W·H pixels over
+    /// 4 h_x h_y, and dω = cos³θ dA there).
+    pub pixels_per_sr: f32,
+    /// Unit direction from the point towards the camera, and the distances along it from the
+    /// point to the near plane (where camera rays start) and to the pinhole.
+    pub to_camera: Vec3,
+    pub dist_near: f32,
+    pub dist: f32,
+}
+
+impl CameraRays {
+    /// The pinhole.
+    pub fn origin(&self) -> Vec3 {
+        self.origin
+    }
+
+    /// The film position of world point `p`, or `None` when it is off the film or outside the
+    /// clip range (so that no camera ray could see it).
+    pub fn project(&self, p: Vec3) -> Option<FilmProjection> {
+        let d_camera = self.camera_from_world.transform_vector3(p - self.origin);
+        if !(d_camera.z > 0.0) {
+            return None;
+        }
+        let x = d_camera.x / d_camera.z;
+        let y = d_camera.y / d_camera.z;
+        let ndc = Vec2::new(
+            0.5 * (1.0 - x / self.half_extent.x),
+            0.5 * (1.0 - y / self.half_extent.y),
+        );
+        if !(0.0..1.0).contains(&ndc.x) || !(0.0..1.0).contains(&ndc.y) {
+            return None;
+        }
+        let dist = (p - self.origin).length();
+        // The clip planes are perpendicular to the view axis (as in `ray`).
+        let cos_axis = 1.0 / Vec3::new(x, y, 1.0).length();
+        let depth = dist * cos_axis;
+        if !(depth > self.near_clip && depth < self.far_clip) {
+            return None;
+        }
+        let film_pixels = self.film_size.x * self.film_size.y;
+        Some(FilmProjection {
+            film_px: ndc * self.film_size,
+            pixels_per_sr: film_pixels
+                / (4.0 * self.half_extent.x * self.half_extent.y * cos_axis.powi(3)),
+            to_camera: (self.origin - p) / dist,
+            dist_near: dist - self.near_clip / cos_axis,
+            dist,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,5 +194,45 @@ mod tests {
         assert!((left.dir - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-5);
         let (top, _) = rays.ray(Vec2::new(50.0, 0.0));
         assert!((top.dir - Vec3::new(0.0, 0.5, 1.0).normalize()).length() < 1e-5);
+    }
+
+    /// Projection inverts `ray`, and its pixel density is the Jacobian of the ray directions
+    /// (finite differences of the solid angle of a small film square).
+    #[test]
+    fn projection_inverts_rays_and_counts_pixels_per_steradian() {
+        let cam = PerspectiveCamera {
+            fov_deg: 50.0,
+            world_from_camera: Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0))
+                * Mat4::from_rotation_y(0.7)
+                * Mat4::from_rotation_x(-0.3),
+            ..Default::default()
+        };
+        let rays = cam.prepare(64, 48);
+        for film in [
+            Vec2::new(32.0, 24.0),
+            Vec2::new(3.5, 40.25),
+            Vec2::new(60.0, 2.0),
+        ] {
+            let (ray, _) = rays.ray(film);
+            let p = ray.origin + ray.dir * 2.5;
+            let proj = rays.project(p).expect("on the film");
+            assert!((proj.film_px - film).length() < 1e-3, "{proj:?} vs {film}");
+            assert!((proj.to_camera + ray.dir).length() < 1e-5);
+            assert!((proj.dist_near - 2.5).abs() < 1e-4);
+            // Solid angle of a film square of side h around `film`, from its corner directions.
+            let h = 0.01;
+            let d = |dx: f32, dy: f32| rays.ray(film + Vec2::new(dx, dy)).0.dir;
+            let (a, b, c) = (d(-h, -h), d(h, -h), d(-h, h));
+            let sr = (b - a).cross(c - a).length();
+            let expected = (4.0 * h * h) / sr;
+            assert!(
+                (proj.pixels_per_sr / expected - 1.0).abs() < 1e-2,
+                "{} vs {expected}",
+                proj.pixels_per_sr
+            );
+        }
+        // Behind the camera.
+        let (ray, _) = rays.ray(Vec2::new(32.0, 24.0));
+        assert!(rays.project(ray.origin - ray.dir * 3.0).is_none());
     }
 }

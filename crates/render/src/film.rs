@@ -144,6 +144,45 @@ impl ReconstructionFilter {
     }
 }
 
+impl ReconstructionFilter {
+    /// ∫ [`eval_1d`](Self::eval_1d) over the support (closed forms).
+    fn integral_1d(&self) -> f64 {
+        match *self {
+            ReconstructionFilter::Box { radius } => 2.0 * radius as f64,
+            ReconstructionFilter::Tent { radius } => radius as f64,
+            ReconstructionFilter::Gaussian { stddev, radius } => {
+                let (s, r) = (stddev as f64, radius as f64);
+                let k = s * (2.0 * std::f64::consts::PI).sqrt();
+                k * erf(r / (s * std::f64::consts::SQRT_2))
+                    - 2.0 * r * (-r * r / (2.0 * s * s)).exp()
+            }
+        }
+    }
+
+    /// The density (per pixel²) with which [`sample_film_position`](Self::sample_film_position)
+    /// draws film position `pos` for pixel (`px`, `py`): the filter around the pixel centre,
+    /// normalised over the part of its footprint inside the film. Light paths that reach the
+    /// camera splat with it, so that their estimate of a pixel is the camera samples' one.
+    pub fn film_density(&self, px: u32, py: u32, width: u32, height: u32, pos: Vec2) -> f32 {
+        let x = self.eval_1d(pos.x - (px as f32 + 0.5)) as f64 * self.axis_scale(px, width);
+        let y = self.eval_1d(pos.y - (py as f32 + 0.5)) as f64 * self.axis_scale(py, height);
+        (x * y) as f32
+    }
+
+    /// 1 / ∫ of the 1D filter around pixel `index` over the film [0, `extent`): what turns
+    /// [`eval_1d`](Self::eval_1d) into the density of one axis of
+    /// [`film_density`](Self::film_density).
+    pub fn axis_scale(&self, index: u32, extent: u32) -> f64 {
+        let centre = index as f64 + 0.5;
+        let inside = self.cdf_1d(extent as f64 - centre) - self.cdf_1d(-centre);
+        if inside > 0.0 {
+            1.0 / (self.integral_1d() * inside)
+        } else {
+            0.0
+        }
+    }
+}
+
 /// The error function, by Abramowitz & Stegun 7.1.26 (absolute error below 1.5·10⁻⁷), enough
 /// for filter sampling where it is inverted numerically against itself.
 fn erf(x: f64) -> f64 {
@@ -258,6 +297,38 @@ mod tests {
                 });
             // χ² with ≤ 39 degrees of freedom: the 0.999 quantile is below 73.4.
             assert!(stat < 73.4, "{f:?}: chi2 = {stat} over {dof} bins");
+        }
+    }
+
+    /// The density of film positions integrates to one over the film for every pixel, borders
+    /// included (midpoint quadrature), for each filter.
+    #[test]
+    fn film_density_is_normalised_over_the_film() {
+        let filters = [
+            ReconstructionFilter::Box { radius: 0.5 },
+            ReconstructionFilter::Tent { radius: 1.0 },
+            ReconstructionFilter::Gaussian {
+                stddev: 0.5,
+                radius: 2.0,
+            },
+        ];
+        let (w, h) = (5u32, 4u32);
+        let steps = 400;
+        for f in filters {
+            for (px, py) in [(0, 0), (2, 1), (4, 3)] {
+                let mut total = 0.0f64;
+                for i in 0..steps * w {
+                    for k in 0..steps * h {
+                        let pos = Vec2::new(
+                            (i as f32 + 0.5) / steps as f32,
+                            (k as f32 + 0.5) / steps as f32,
+                        );
+                        total += f.film_density(px, py, w, h, pos) as f64;
+                    }
+                }
+                total /= (steps * steps) as f64;
+                assert!((total - 1.0).abs() < 2e-3, "{f:?} ({px}, {py}): {total}");
+            }
         }
     }
 

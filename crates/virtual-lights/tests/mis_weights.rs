@@ -3,7 +3,9 @@
 //! subpaths were traced, four of them recomputed at the connection), and those are recomputed
 //! here from the full path's vertices alone, from scratch. When they agree for every strategy,
 //! the strategies that can produce one path all weigh it with the same densities, so their
-//! weights sum to one (the sum itself is checked in `mis::weights`' unit tests). Scenes:
+//! weights sum to one (the sum itself is checked in `mis::weights`' unit tests). Light tracing's
+//! splats are observed too, and the camera's density of z_n, which every weight involving light
+//! tracing needs, is recomputed from the film's filter and the camera's projection. Scenes:
 //! every bundled one, so that area, sphere, spot, directional and environment emitters, smooth
 //! and rough conductors and dielectrics, and anisotropic lobes all occur.
 
@@ -19,6 +21,7 @@ use virtual_lights::mis::emitter_end::{
     LightPathEmitters, emission_pdf_direction, nee_pdf, origin_pdf, solid_angle_to_area,
 };
 use virtual_lights::mis::light_paths::trace_light_cache;
+use virtual_lights::mis::light_tracing::{CameraFilm, LightTracing, splat_light_cache};
 use virtual_lights::mis::observed::{Observed, PathPoint};
 use virtual_lights::mis::weights::{Strategies, VertexPdfs, weight};
 
@@ -42,9 +45,34 @@ fn pdf_at(scene: &Scene, at: &PathPoint, from: render::math::Vec3, to: render::m
     )
 }
 
+/// n_{n+1} / P(z_n) of the observed estimate: P from the filter's film density of its pixel and
+/// the camera's pixels per unit area at z_n, d² and the cosine from the vertex positions.
+fn light_tracing_term(scene: &Scene, film: &CameraFilm, o: &Observed) -> f32 {
+    let Some(((px, py), film_px)) = o.pixel else {
+        return 0.0;
+    };
+    let z = o.vertices.last().expect("a vertex");
+    let Some(proj) = film.rays.project(z.p) else {
+        return 0.0;
+    };
+    let origin = film.rays.origin();
+    let d2 = (origin - z.p).length_squared();
+    let cos = (origin - z.p).normalize().dot(z.ng).abs();
+    let density = scene
+        .film
+        .filter
+        .film_density(px, py, film.width, film.height, film_px);
+    film.paths_per_sample / (density * proj.pixels_per_sr * cos / d2)
+}
+
 /// The densities of the observed full path, from its vertices only (delta flags taken from the
 /// observation: which lobe a path took is not a function of its vertices).
-fn reference(scene: &Scene, lp: &LightPathEmitters, o: &Observed) -> (Vec<VertexPdfs>, Strategies) {
+fn reference(
+    scene: &Scene,
+    lp: &LightPathEmitters,
+    film: &CameraFilm,
+    o: &Observed,
+) -> (Vec<VertexPdfs>, Strategies) {
     let z = &o.vertices;
     let n = z.len() - 1;
     let emitter = &scene.emitters.emitters[o.emitter];
@@ -106,6 +134,11 @@ fn reference(scene: &Scene, lp: &LightPathEmitters, o: &Observed) -> (Vec<Vertex
         } else {
             0.0
         },
+        light_tracing: if pdfs[0].from_light > 0.0 {
+            light_tracing_term(scene, film, o)
+        } else {
+            0.0
+        },
     };
     (pdfs, strategies)
 }
@@ -160,7 +193,8 @@ fn well_conditioned(scene: &Scene, o: &Observed) -> bool {
     })
 }
 
-/// Renders `size`² pixels at `spp` with K = 2 connections and checks every estimate.
+/// Renders `size`² pixels at `spp` with K = 2 connections and light tracing, and checks every
+/// estimate and splat.
 fn check_scene(name: &str, size: u32, spp: u32) {
     let scene = common::load(name, size);
     let lp = LightPathEmitters::new(&scene);
@@ -168,16 +202,26 @@ fn check_scene(name: &str, size: u32, spp: u32) {
     let max_vertices = if max_depth < 0 {
         64
     } else {
-        (max_depth - 1).max(0) as usize
+        max_depth.max(0) as usize
     };
-    let cache = trace_light_cache(&scene, &lp, size * size * spp, max_vertices, 3, 1);
+    let n_paths = size * size * spp;
+    let cache = trace_light_cache(&scene, &lp, n_paths, max_vertices, 3, 1);
     let seen: Mutex<Vec<Observed>> = Mutex::new(Vec::new());
     let observer = |o: Observed| seen.lock().unwrap().push(o);
+    let rays = scene.camera.prepare(size, size);
+    let film = CameraFilm::new(
+        &rays,
+        scene.film.filter,
+        (size, size),
+        n_paths as f32 / spp as f32,
+    );
+    let connection_count = 0.7;
     let estimator = MisCamera {
         cache: &cache,
         emitters: &lp,
         connections: 2,
-        connection_count: 0.7,
+        connection_count,
+        light_tracing: Some(&film),
         max_depth,
         rr_depth: scene.integrator.rr_depth,
         hide_emitters: false,
@@ -197,30 +241,48 @@ fn check_scene(name: &str, size: u32, spp: u32) {
         &|_, _| {},
         &AtomicBool::new(false),
     );
+    let light_tracing = LightTracing {
+        cache: &cache,
+        film: &film,
+        connection_count,
+        max_depth,
+        observer: Some(&observer),
+    };
+    splat_light_cache(&scene, &light_tracing);
     let seen = seen.into_inner().unwrap();
-    let mut by_strategy = [0usize; 3];
+    // Strategies s = 0, 1, connections, light tracing.
+    let mut by_strategy = [0usize; 4];
     let mut imprecise = 0usize;
     let mut worst = (0.0f32, String::new());
     let mut skipped = 0usize;
     for o in &seen {
-        by_strategy[o.s.min(2)] += 1;
+        let kind = if o.s == o.vertices.len() {
+            3
+        } else {
+            o.s.min(2)
+        };
+        by_strategy[kind] += 1;
         if !well_conditioned(&scene, o) {
             skipped += 1;
             continue;
         }
-        let (pdfs, strategies) = reference(&scene, &lp, o);
+        let (pdfs, strategies) = reference(&scene, &lp, &film, o);
         let n = pdfs.len() - 1;
         let mut pairs = vec![
             (o.strategies.nee_origin, strategies.nee_origin),
+            (o.strategies.light_tracing, strategies.light_tracing),
             (o.weight, weight(&pdfs, &strategies, o.s)),
         ];
         for (i, (seen, recomputed)) in o.pdfs.iter().zip(&pdfs).take(n).enumerate() {
             if i > 0 || strategies.emitter_hittable {
                 pairs.push((seen.from_camera, recomputed.from_camera));
             }
-            if strategies.connections > 0.0 {
+            if strategies.connections > 0.0 || strategies.light_tracing > 0.0 {
                 pairs.push((seen.from_light, recomputed.from_light));
             }
+        }
+        if strategies.light_tracing > 0.0 {
+            pairs.push((o.pdfs[n].from_light, pdfs[n].from_light));
         }
         let d = pairs
             .iter()
@@ -243,7 +305,7 @@ fn check_scene(name: &str, size: u32, spp: u32) {
         }
     }
     println!(
-        "{name}: {} estimates by strategy s = 0, 1, ≥ 2: {by_strategy:?}; {skipped} ill-conditioned left out; {imprecise} beyond {PRECISION}, largest relative difference {:.2e}",
+        "{name}: {} estimates by strategy s = 0, 1, connections, light tracing: {by_strategy:?}; {skipped} ill-conditioned left out; {imprecise} beyond {PRECISION}, largest relative difference {:.2e}",
         seen.len(),
         worst.0
     );
@@ -268,6 +330,7 @@ fn check_scene(name: &str, size: u32, spp: u32) {
     assert!(by_strategy[1] > 0, "{name}: no next-event estimate");
     if lp.selection.is_some() {
         assert!(by_strategy[2] > 0, "{name}: no connection");
+        assert!(by_strategy[3] > 0, "{name}: no light-tracing splat");
     }
 }
 
@@ -311,6 +374,7 @@ fn without_connections_mis_is_the_path_tracer() {
         emitters: &lp,
         connections: 0,
         connection_count: 0.0,
+        light_tracing: None,
         max_depth: scene.integrator.max_depth,
         rr_depth: scene.integrator.rr_depth,
         hide_emitters: false,

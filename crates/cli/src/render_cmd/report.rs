@@ -128,7 +128,11 @@ pub fn summary(s: &Summary) -> Result<()> {
 /// The mix `mis` used and why, and each strategy's share, in one line.
 pub(crate) fn mis_line(m: &MisStats) -> String {
     let mix = match m.mix {
-        Some(mix) if mix.connections == 0 => "path tracing only (no connections)".to_string(),
+        Some(mix) if mix.light_paths <= 0.0 => "path tracing only (no light paths)".to_string(),
+        Some(mix) if mix.connections == 0 => format!(
+            "light tracing beside path tracing (no connections), {} light path(s) per camera sample",
+            mix.light_paths
+        ),
         Some(mix) => format!(
             "{} connection(s) per camera vertex, {} light path(s) per camera sample",
             mix.connections, mix.light_paths
@@ -162,18 +166,21 @@ pub(crate) fn mis_line(m: &MisStats) -> String {
         )
     };
     let share = |x: u64| {
-        let all = m.light_rays + m.camera_rays + m.next_event_rays + m.connections;
+        let all =
+            m.light_rays + m.camera_rays + m.next_event_rays + m.connections + m.light_tracing_rays;
         100.0 * x as f64 / all.max(1) as f64
     };
     format!(
-        "mis: {mix}{pilot}; {} light paths ({:.2} s), camera paths {:.2} s; rays: light paths {:.0}%, camera paths {:.0}%, next-event {:.0}%, connections {:.0}%",
+        "mis: {mix}{pilot}; {} light paths ({:.2} s), camera paths {:.2} s, light tracing {:.2} s; rays: light paths {:.0}%, camera paths {:.0}%, next-event {:.0}%, connections {:.0}%, light tracing {:.0}%",
         m.light_paths,
         m.light_seconds,
         m.camera_seconds,
+        m.light_tracing_seconds,
         share(m.light_rays),
         share(m.camera_rays),
         share(m.next_event_rays),
-        share(m.connections)
+        share(m.connections),
+        share(m.light_tracing_rays)
     )
 }
 
@@ -206,5 +213,8 @@ fn mis_json(m: &MisStats) -> serde_json::Value {
         "camera_rays": m.camera_rays,
         "next_event_rays": m.next_event_rays,
         "connection_rays": m.connections,
+        "light_tracing_s": m.light_tracing_seconds,
+        "light_tracing_rays": m.light_tracing_rays,
+        "splats": m.splats,
     })
 }

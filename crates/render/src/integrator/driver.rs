@@ -316,11 +316,13 @@ impl SamplePasses<'_> {
         let mut s = [0.0f64; 3];
         let mut s2 = [0.0f64; 3];
         for sample in samples {
-            let (ray, t_max, mut rng) =
+            let (ray, t_max, mut rng, film_px) =
                 camera_sample(self.scene, camera, (x, y, w, h), self.seed, sample);
             let index = PixelSample {
                 index: sample,
                 spp: self.spp,
+                pixel: (x, y),
+                film_px,
             };
             let l = self
                 .integrator

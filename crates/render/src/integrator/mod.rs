@@ -80,12 +80,15 @@ pub trait Integrator: Sync {
 }
 
 /// Which of a pixel's camera samples an estimate is for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PixelSample {
     /// Index of the sample in the pixel's sequence.
     pub index: u32,
     /// Samples the pixel gets in this render (or pass).
     pub spp: u32,
+    /// The pixel (x, y), and the film position the filter drew for this sample (pixels).
+    pub pixel: (u32, u32),
+    pub film_px: glam::Vec2,
 }
 
 /// Film-level settings of one render.
@@ -119,8 +122,8 @@ pub fn pixel_sample(seed: u64, pixel: usize, sample: u32) -> (glam::Vec2, Pcg32)
     (sobol_2d(sample, scramble), rng)
 }
 
-/// Camera sample `sample` of pixel (x, y) of a w × h film: its ray (valid for t in (0, t_max))
-/// and its generator. Every estimator that needs "the ray of this pixel's sample k" (the render,
+/// Camera sample `sample` of pixel (x, y) of a w × h film: its ray (valid for t in (0, t_max)),
+/// its generator, and its film position. Every estimator that needs "the ray of this pixel's sample k" (the render,
 /// matrix row-column sampling's rows) takes it from here, so they agree sample for sample.
 pub fn camera_sample(
     scene: &Scene,
@@ -128,11 +131,11 @@ pub fn camera_sample(
     (x, y, w, h): (u32, u32, u32, u32),
     seed: u64,
     sample: u32,
-) -> (Ray, f32, Pcg32) {
+) -> (Ray, f32, Pcg32, glam::Vec2) {
     let (u_film, rng) = pixel_sample(seed, (y * w + x) as usize, sample);
     let film = scene.film.filter.sample_film_position(x, y, w, h, u_film);
     let (ray, t_max) = camera.ray(film);
-    (ray, t_max, rng)
+    (ray, t_max, rng, film)
 }
 
 /// The mean radiance of the listed pixels exactly as [`render`] computes them for the same

@@ -1,7 +1,8 @@
 //! The camera side of the `mis` integrator: a camera path traced as the path tracer traces it,
 //! with three kinds of strategies at its vertices — emitters hit by BSDF sampling (s = 0),
 //! next-event estimation (s = 1), and connections to vertices of the pass's light cache
-//! (s ≥ 2) — each weighted by the power heuristic over all of them ([`super::weights`]).
+//! (s ≥ 2) — each weighted by the power heuristic over all of them ([`super::weights`]), light
+//! tracing ([`super::light_tracing`]) included.
 //!
 //! Every vertex keeps its area densities from both sides, so each strategy assembles the
 //! densities of the full path it produced: the stored ones, plus the four that depend on the new
@@ -14,6 +15,7 @@ use super::emitter_end::{
     LightPathEmitters, emission_pdf_direction, origin_pdf, solid_angle_to_area,
 };
 use super::light_paths::{LightCache, LightVertex};
+use super::light_tracing::CameraFilm;
 use super::observed::{Observed, PathPoint};
 use super::scratch::Scratch;
 use super::weights::{Strategies, VertexPdfs, weight};
@@ -24,8 +26,8 @@ use render::emitter::{DirectTarget, Emitter};
 use render::geometry::SurfacePoint;
 use render::integrator::direct::shadow_ray;
 use render::integrator::path::UNBOUNDED_DEPTH_CAP;
-use render::integrator::{Integrator, RayCounters};
-use render::math::{Ray, Rgb, Vec3, spawn_ray, spawn_segment};
+use render::integrator::{Integrator, PixelSample, RayCounters};
+use render::math::{Ray, Rgb, Vec2, Vec3, spawn_ray, spawn_segment};
 use render::sampling::Pcg32;
 use render::scene::Scene;
 use std::cell::Cell;
@@ -74,13 +76,23 @@ impl CameraVertex {
     }
 }
 
+/// What every strategy of one camera sample shares: the light-tracing term of the weights
+/// (n_{n+1} / P(z_n), z_n the camera path's first hit), and for the observer the camera ray's
+/// origin and the pixel sample.
+#[derive(Clone, Copy)]
+struct Eye {
+    light_tracing: f32,
+    camera: Vec3,
+    pixel: Option<((u32, u32), Vec2)>,
+}
+
 /// The last vertex of a camera path, where a strategy connects: the path so far (that vertex
-/// last), its BSDF, and the camera ray's origin (for the observer).
+/// last), its BSDF, and the sample's [`Eye`].
 #[derive(Clone, Copy)]
 struct PathEnd<'c> {
     cam: &'c [CameraVertex],
     bsdf: &'c Bsdf,
-    camera: Vec3,
+    eye: Eye,
 }
 
 /// The camera-side estimator of one pass.
@@ -91,6 +103,9 @@ pub struct MisCamera<'a> {
     pub connections: u32,
     /// n_s of the weights: K · paths / (expected connectable vertices).
     pub connection_count: f32,
+    /// Light tracing in this pass: the film the light paths splat onto, and n_{n+1}. `None`:
+    /// no light tracing.
+    pub light_tracing: Option<&'a CameraFilm<'a>>,
     pub max_depth: i32,
     pub rr_depth: i32,
     pub hide_emitters: bool,
@@ -112,12 +127,12 @@ fn bsdf_pdf(
 }
 
 impl MisCamera<'_> {
-    /// Whether connections are a strategy at all: without them, no weight reads a density from
-    /// the light side past z_0, and the camera path skips computing them (a BSDF density per
-    /// vertex, the most expensive part of the bookkeeping).
+    /// Whether any strategy takes light-side vertices past z_0: without one, no weight reads a
+    /// density from the light side past z_0, and the camera path skips computing them (a BSDF
+    /// density per vertex, the most expensive part of the bookkeeping).
     #[inline]
     fn connects(&self) -> bool {
-        self.connection_count > 0.0
+        self.connection_count > 0.0 || self.light_tracing.is_some()
     }
 
     /// Hands an estimate to the observer, if there is one (`make` runs only then).
@@ -134,13 +149,7 @@ impl MisCamera<'_> {
     }
 
     /// Weight of an emitter reached by BSDF sampling at `cam[j]` (j ≥ 1), on area emitter `e`.
-    fn emitter_hit_weight(
-        &self,
-        scene: &Scene,
-        cam: &[CameraVertex],
-        e: usize,
-        camera: Vec3,
-    ) -> f32 {
+    fn emitter_hit_weight(&self, scene: &Scene, cam: &[CameraVertex], e: usize, eye: Eye) -> f32 {
         let j = cam.len() - 1;
         let z0 = &cam[j];
         let emitter = &scene.emitters.emitters[e];
@@ -167,6 +176,7 @@ impl MisCamera<'_> {
             nee_origin: scene.emitters.pmf(e) * nee,
             emitter_hittable: true,
             connections: if lp > 0.0 { self.connection_count } else { 0.0 },
+            light_tracing: if lp > 0.0 { eye.light_tracing } else { 0.0 },
         };
         let w = weight(&pdfs, &strategies, 0);
         self.observe(|| Observed {
@@ -175,7 +185,8 @@ impl MisCamera<'_> {
             strategies,
             vertices: Self::points(cam, j),
             emitter: e,
-            camera,
+            camera: eye.camera,
+            pixel: eye.pixel,
             weight: w,
         });
         w
@@ -188,7 +199,7 @@ impl MisCamera<'_> {
         cam: &[CameraVertex],
         dir: Vec3,
         prev_pdf: f32,
-        camera: Vec3,
+        eye: Eye,
     ) -> Rgb {
         let emitters = &scene.emitters;
         let mut sum = Rgb::ZERO;
@@ -214,6 +225,7 @@ impl MisCamera<'_> {
                     * e.pdf_direct(&scene.shapes, Vec3::ZERO, dir, Vec3::ZERO, Vec3::ZERO),
                 emitter_hittable: true,
                 connections: 0.0,
+                light_tracing: 0.0,
             };
             let w = weight(&pdfs, &strategies, 0);
             self.observe(|| {
@@ -225,7 +237,8 @@ impl MisCamera<'_> {
                     strategies,
                     vertices,
                     emitter: i as usize,
-                    camera,
+                    camera: eye.camera,
+                    pixel: eye.pixel,
                     weight: w,
                 }
             });
@@ -242,7 +255,7 @@ impl MisCamera<'_> {
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let PathEnd { cam, bsdf, camera } = *end;
+        let PathEnd { cam, bsdf, eye } = *end;
         let emitters = &scene.emitters;
         let Some(sel) = &emitters.selection else {
             return Rgb::ZERO;
@@ -314,6 +327,7 @@ impl MisCamera<'_> {
             nee_origin,
             emitter_hittable: !emitter.is_delta(),
             connections: if lp > 0.0 { self.connection_count } else { 0.0 },
+            light_tracing: if lp > 0.0 { eye.light_tracing } else { 0.0 },
         };
         let w = weight(&pdfs, &strategies, 1);
         self.observe(|| {
@@ -326,7 +340,8 @@ impl MisCamera<'_> {
                 strategies,
                 vertices,
                 emitter: e,
-                camera,
+                camera: eye.camera,
+                pixel: eye.pixel,
                 weight: w,
             }
         });
@@ -343,7 +358,7 @@ impl MisCamera<'_> {
         max_s: usize,
         counters: &mut RayCounters,
     ) -> Rgb {
-        let PathEnd { cam, bsdf, camera } = *end;
+        let PathEnd { cam, bsdf, eye } = *end;
         let light = self.cache.subpath(v_index);
         let s = light.len();
         if s > max_s {
@@ -421,18 +436,12 @@ impl MisCamera<'_> {
             nee_origin: light[0].nee_origin,
             emitter_hittable: !scene.emitters.emitters[emitter].is_delta(),
             connections: self.connection_count,
+            light_tracing: eye.light_tracing,
         };
         let w = weight(&pdfs, &strategies, s);
         self.observe(|| {
             let mut vertices = vec![PathPoint::emitter_end(light[0].p, light[0].ng, false)];
-            vertices.extend(light[1..].iter().map(|l| PathPoint {
-                p: l.p,
-                ng: l.ng,
-                shading: l.shading,
-                uv: l.uv,
-                shape: l.shape,
-                at_infinity: false,
-            }));
+            vertices.extend(light[1..].iter().map(LightVertex::point));
             vertices.extend(Self::points(cam, j));
             Observed {
                 s,
@@ -440,7 +449,8 @@ impl MisCamera<'_> {
                 strategies,
                 vertices,
                 emitter,
-                camera,
+                camera: eye.camera,
+                pixel: eye.pixel,
                 weight: w,
             }
         });
@@ -449,11 +459,41 @@ impl MisCamera<'_> {
 }
 
 impl Integrator for MisCamera<'_> {
+    /// Without the pixel sample, light tracing's weight is unknown: only for estimators without it
+    /// (the driver always calls [`Integrator::sample_radiance`]).
     fn radiance(
         &self,
         scene: &Scene,
         camera_ray: &Ray,
         t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        debug_assert!(self.light_tracing.is_none());
+        self.trace(scene, camera_ray, t_max, None, rng, counters)
+    }
+
+    fn sample_radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        sample: PixelSample,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        self.trace(scene, camera_ray, t_max, Some(sample), rng, counters)
+    }
+}
+
+impl MisCamera<'_> {
+    /// The camera path of one sample and every strategy's weighted estimate along it.
+    fn trace(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        sample: Option<PixelSample>,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
@@ -469,7 +509,11 @@ impl Integrator for MisCamera<'_> {
         let connect = self.connections > 0 && pool > 0 && self.cache.n_paths > 0;
         let connection_scale =
             pool as f32 / (self.connections.max(1) as f32 * self.cache.n_paths.max(1) as f32);
-        let camera = camera_ray.origin;
+        let mut eye = Eye {
+            light_tracing: 0.0,
+            camera: camera_ray.origin,
+            pixel: sample.map(|s| (s.pixel, s.film_px)),
+        };
         let mut cam = Scratch::take(&CAMERA_PATH);
         let mut radiance = Rgb::ZERO;
         let mut beta = Rgb::ONE;
@@ -484,7 +528,7 @@ impl Integrator for MisCamera<'_> {
             let depth = cam.len() as i32;
             let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
                 if !(depth == 0 && self.hide_emitters) {
-                    radiance += beta * self.escaped(scene, &cam, ray.dir, prev_pdf, camera);
+                    radiance += beta * self.escaped(scene, &cam, ray.dir, prev_pdf, eye);
                 }
                 break;
             };
@@ -504,6 +548,11 @@ impl Integrator for MisCamera<'_> {
                 delta: false,
             });
             let j = cam.len() - 1;
+            if j == 0
+                && let (Some(film), Some(sample)) = (self.light_tracing, &sample)
+            {
+                eye.light_tracing = film.weight_term(sample, sp.p, sp.ng);
+            }
             if let Some(e) = scene.shape_emitter[hit.shape as usize]
                 && !(depth == 0 && self.hide_emitters)
                 && let Some(Emitter::Area(area)) = scene.emitters.emitters.get(e as usize)
@@ -514,7 +563,7 @@ impl Integrator for MisCamera<'_> {
                     let w = if j == 0 {
                         1.0
                     } else {
-                        self.emitter_hit_weight(scene, &cam, e as usize, camera)
+                        self.emitter_hit_weight(scene, &cam, e as usize, eye)
                     };
                     radiance += beta * l * w;
                 }
@@ -527,7 +576,7 @@ impl Integrator for MisCamera<'_> {
                 let end = PathEnd {
                     cam: &cam,
                     bsdf,
-                    camera,
+                    eye,
                 };
                 radiance += self.next_event(scene, &end, rng, counters);
                 if connect {

@@ -57,6 +57,20 @@ pub struct LightCache {
     pub rays: u64,
 }
 
+impl LightVertex {
+    /// The vertex as a path point (tests; vertex 0 is the emitter end).
+    pub fn point(&self) -> super::observed::PathPoint {
+        super::observed::PathPoint {
+            p: self.p,
+            ng: self.ng,
+            shading: self.shading,
+            uv: self.uv,
+            shape: self.shape,
+            at_infinity: false,
+        }
+    }
+}
+
 impl LightCache {
     /// The path of vertex `v`: its vertices 0 … v, in order from the emitter.
     pub fn subpath(&self, v: u32) -> &[LightVertex] {

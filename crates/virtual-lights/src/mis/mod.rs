@@ -2,14 +2,19 @@
 //! multiple importance sampling (docs/algorithms.md §7).
 //!
 //! Each pass traces a light-vertex cache ([`light_paths`]: every light-path vertex is a VPL that
-//! keeps its densities) and renders one batch of camera samples ([`camera`]): at every non-delta
-//! camera vertex, next-event estimation and K connections to cached vertices, and at every
-//! emitter hit, the BSDF-sampled strategy — every full path weighted by the power heuristic over
-//! all strategies that could have produced it ([`weights`]). This is bidirectional path tracing
-//! with a light-vertex cache (Veach 1997, ch. 10; Davidovič et al. 2014), without the light-tracing
-//! strategy (light paths do not splat onto the film). Near a VPL, where the geometry term of a
-//! connection is large, BSDF sampling has the higher density and takes over: no clamp is needed,
-//! and the estimate is unbiased.
+//! keeps its densities), connects every cached vertex to the camera ([`light_tracing`]), and
+//! renders one batch of camera samples ([`camera`]): at every non-delta camera vertex,
+//! next-event estimation and K connections to cached vertices, and at every emitter hit, the
+//! BSDF-sampled strategy — every full path weighted by the power heuristic over all strategies
+//! that could have produced it ([`weights`]). This is bidirectional path tracing with a
+//! light-vertex cache (Veach 1997, ch. 10; Davidovič et al. 2014). Near a VPL, where the
+//! geometry term of a connection is large, BSDF sampling has the higher density and takes over:
+//! no clamp is needed, and the estimate is unbiased. Light tracing carries the caustics seen
+//! directly by the camera (light → specular → diffuse → camera), which no camera-side strategy
+//! samples well.
+//!
+//! A pass of a mix with light paths is one unit of the pixel means (its camera samples'
+//! mean plus its splats); without, its camera samples are `path`'s samples.
 //!
 //! **Choosing the mix** (docs/algorithms.md §7.3). Unless `connections` is given, a pilot
 //! renders a film of about 64² pixels with each of [`PILOT_MIXES`] and keeps the most efficient,
@@ -20,6 +25,7 @@
 pub mod camera;
 pub mod emitter_end;
 pub mod light_paths;
+pub mod light_tracing;
 pub mod observed;
 mod scratch;
 pub mod weights;
@@ -27,6 +33,7 @@ pub mod weights;
 use camera::MisCamera;
 use emitter_end::LightPathEmitters;
 use light_paths::{LightCache, trace_light_cache};
+use light_tracing::{CameraFilm, LightTracing, splat_light_cache};
 use render::integrator::driver::{PassResult, PassSource, PixelSums, SamplePasses, Stop};
 use render::integrator::params::{ParamError, Params};
 use render::integrator::{Integrator, PathTracer};
@@ -47,15 +54,16 @@ pub struct MisConfig {
 /// How much of each strategy a pass has.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mix {
-    /// Light-cache connections per non-delta camera vertex (0: path tracing only).
+    /// Light-cache connections per non-delta camera vertex.
     pub connections: u32,
-    /// Light paths per camera sample of a pass.
+    /// Light paths per camera sample of a pass; every vertex of each is also connected to the
+    /// camera (light tracing). 0 with 0 connections: path tracing only.
     pub light_paths: f32,
 }
 
 /// The mixes the pilot compares, the most expensive first (its cost sets every mix's share of
 /// the pilot).
-pub const PILOT_MIXES: [Mix; 4] = [
+pub const PILOT_MIXES: [Mix; 5] = [
     Mix {
         connections: 4,
         light_paths: 1.0,
@@ -66,6 +74,10 @@ pub const PILOT_MIXES: [Mix; 4] = [
     },
     Mix {
         connections: 1,
+        light_paths: 0.25,
+    },
+    Mix {
+        connections: 0,
         light_paths: 0.25,
     },
     Mix {
@@ -85,8 +97,8 @@ pub enum PilotCost {
 }
 
 impl MisConfig {
-    /// Reads `mis`'s parameters: `connections` (K) and `light_paths` (per camera sample); with
-    /// neither, the pilot chooses.
+    /// Reads `mis`'s parameters: `connections` (K) and `light_paths` (per camera sample; default
+    /// 1 with connections, 0 without); with neither, the pilot chooses.
     pub fn from_params(
         p: &Params,
         max_depth: i32,
@@ -99,12 +111,12 @@ impl MisConfig {
             (None, None) => None,
             (Some(k), ratio) => Some(Mix {
                 connections: k,
-                light_paths: if k == 0 { 0.0 } else { ratio.unwrap_or(1.0) },
+                light_paths: ratio.unwrap_or(if k == 0 { 0.0 } else { 1.0 }),
             }),
             (None, Some(_)) => {
                 return Err(p.error_at(
                     "light_paths",
-                    "light_paths sets the cache of the connections; give connections too (or neither, for the pilot's choice)",
+                    "light_paths needs connections too (0 for light tracing beside path tracing; or neither, for the pilot's choice)",
                 ));
             }
         };
@@ -116,14 +128,15 @@ impl MisConfig {
         })
     }
 
-    /// Most light-path vertices (emitter vertex included) any full path can use.
+    /// Most light-path vertices (emitter vertex included) any full path can use: light tracing
+    /// connects n + 1 vertices to the camera in n + 1 segments.
     fn max_light_vertices(&self) -> usize {
         let depth = if self.max_depth < 0 {
             camera::MIS_DEPTH_CAP
         } else {
             self.max_depth
         };
-        (depth - 1).max(0) as usize
+        depth.max(0) as usize
     }
 }
 
@@ -160,6 +173,10 @@ pub struct MisStats {
     pub light_rays: u64,
     pub light_seconds: f64,
     pub camera_seconds: f64,
+    /// Light tracing: its seconds, light vertices that reached the camera, and shadow rays.
+    pub light_tracing_seconds: f64,
+    pub splats: u64,
+    pub light_tracing_rays: u64,
     /// Rays of the camera paths: closest hits, next-event shadow rays, and connections (one
     /// shadow ray each), over all passes.
     pub camera_rays: u64,
@@ -266,7 +283,7 @@ impl<'a> MisPasses<'a> {
     }
 
     fn light_cache(&self, mix: Mix, samples: u64, seed: u64, pass: u64) -> LightCache {
-        let n_paths = if mix.connections == 0 {
+        let n_paths = if mix.light_paths <= 0.0 {
             0
         } else {
             ((samples as f64 * mix.light_paths as f64).round() as u64).clamp(1, u32::MAX as u64)
@@ -292,35 +309,38 @@ impl<'a> MisPasses<'a> {
         progress: &(dyn Fn(u64) + Sync),
         stop: Stop,
     ) -> Option<(PassResult, LightCache)> {
-        let samples = sums.width as u64 * sums.height as u64 * self.pass_spp as u64;
+        let (width, height) = (sums.width, sums.height);
+        let samples = width as u64 * height as u64 * self.pass_spp as u64;
         let t0 = Instant::now();
         let cache = self.light_cache(mix, samples, seed, pass as u64);
         self.stats.light_seconds += t0.elapsed().as_secs_f64();
         let connection_count = self.connection_count(mix);
+        let rays = self.scene.camera.prepare(width, height);
+        let film = (cache.n_paths > 0).then(|| {
+            let per_sample = cache.n_paths as f32 / self.pass_spp as f32;
+            CameraFilm::new(&rays, self.scene.film.filter, (width, height), per_sample)
+        });
         let t1 = Instant::now();
         let estimator = MisCamera {
             cache: &cache,
             emitters: &self.emitters,
             connections: mix.connections,
             connection_count,
+            light_tracing: film.as_ref(),
             max_depth: self.config.max_depth,
             rr_depth: self.config.rr_depth,
             hide_emitters: self.config.hide_emitters,
             observer: None,
         };
-        // Without connections the weights are the path tracer's power heuristic and every sample
-        // is `path`'s (tests/mis_weights.rs checks it bit for bit), so `path` renders it, without
-        // the bookkeeping.
+        // Without light paths the weights are the path tracer's power heuristic and every sample
+        // is `path`'s (tests/mis_weights.rs checks it), so `path` renders it, without the
+        // bookkeeping.
         let path = PathTracer {
             max_depth: self.config.max_depth,
             rr_depth: self.config.rr_depth,
             hide_emitters: self.config.hide_emitters,
         };
-        let integrator: &dyn Integrator = if mix.connections == 0 {
-            &path
-        } else {
-            &estimator
-        };
+        let integrator: &dyn Integrator = if film.is_none() { &path } else { &estimator };
         let mut source = SamplePasses {
             scene: self.scene,
             integrator,
@@ -329,7 +349,8 @@ impl<'a> MisPasses<'a> {
             spp: u32::MAX,
             spp_limit: None,
         };
-        let result = source.render_pass(pass, sums, progress, stop);
+        let mut camera_sums = PixelSums::new(width, height);
+        let result = source.render_pass(pass, &mut camera_sums, progress, stop);
         self.stats.camera_seconds += t1.elapsed().as_secs_f64();
         let mut result = result?;
         let c = result.counters;
@@ -337,6 +358,35 @@ impl<'a> MisPasses<'a> {
         self.stats.next_event_rays += c.shadow - c.connections;
         self.stats.connections += c.connections;
         result.counters.closest += cache.rays;
+        let mut light_image = None;
+        if let Some(film) = &film {
+            let t2 = Instant::now();
+            let lt = LightTracing {
+                cache: &cache,
+                film,
+                connection_count,
+                max_depth: self.config.max_depth,
+                observer: None,
+            };
+            let image = splat_light_cache(self.scene, &lt);
+            self.stats.light_tracing_seconds += t2.elapsed().as_secs_f64();
+            self.stats.splats += image.splats;
+            self.stats.light_tracing_rays += image.counters.shadow;
+            result.counters.add(&image.counters);
+            light_image = Some(image.pixels);
+        }
+        // The pass is one unit of the pixel means: its camera samples' mean plus its splats.
+        let k = camera_sums.count.max(1) as f64;
+        for (p, s) in camera_sums.sum().iter().enumerate() {
+            let mut v = [s[0] / k, s[1] / k, s[2] / k];
+            if let Some(splats) = &light_image {
+                for c in 0..3 {
+                    v[c] += splats[p][c];
+                }
+            }
+            sums.add(p, v, [v[0] * v[0], v[1] * v[1], v[2] * v[2]]);
+        }
+        sums.count += 1;
         Some((result, cache))
     }
 

@@ -15,8 +15,11 @@ pub struct Observed {
     pub vertices: Vec<PathPoint>,
     /// Emitter index of z_0.
     pub emitter: usize,
-    /// The camera ray's origin (beyond z_n).
+    /// The camera ray's origin (beyond z_n; the pinhole for light tracing).
     pub camera: Vec3,
+    /// The pixel and film position the weight's camera density P(z_n) is for (`None` when the
+    /// estimator was not given the pixel sample).
+    pub pixel: Option<((u32, u32), Vec2)>,
     pub weight: f32,
 }
 

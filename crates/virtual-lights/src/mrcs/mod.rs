@@ -124,7 +124,7 @@ pub fn reduced_matrix(
         let rows: Vec<(Vec<Rgb>, RayCounters)> = chunk_pixels
             .par_iter()
             .map(|&(x, y)| {
-                let (ray, t_max, mut rng) =
+                let (ray, t_max, mut rng, _) =
                     camera_sample(scene, &camera, (x, y, width, height), seed, 0);
                 let mut row = vec![Rgb::ZERO; n];
                 let mut local = RayCounters::default();
