@@ -97,9 +97,10 @@ def parse(report):
 
 MIS_LINE = re.compile(
     r"^mis: (?P<mix>[^;]+)(?:; pilot (?P<pilot>[\d.]+) s, relative efficiency (?P<eff>[^;]+))?; "
-    r"(?P<paths>\d+) light paths \((?P<light_s>[\d.]+) s\), camera paths (?P<camera_s>[\d.]+) s; "
+    r"(?P<paths>\d+) light paths \((?P<light_s>[\d.]+) s\), camera paths (?P<camera_s>[\d.]+) s, "
+    r"light tracing (?P<lt_s>[\d.]+) s; "
     r"rays: light paths (?P<r_light>\d+)%, camera paths (?P<r_camera>\d+)%, "
-    r"next-event (?P<r_nee>\d+)%, connections (?P<r_conn>\d+)%")
+    r"next-event (?P<r_nee>\d+)%, connections (?P<r_conn>\d+)%, light tracing (?P<r_lt>\d+)%")
 
 
 def mis_shares(report):
@@ -127,8 +128,8 @@ def main():
     names = args.scenes.split(",") if args.scenes else list(found)
     lines = ["| scene | reference's own relMSE | method | seconds | passes | relMSE | ÷ path |",
              "|---|---|---|---|---|---|---|"]
-    shares = ["| scene | mix chosen | pilot s | light paths s | camera paths s | rays: light paths, camera paths, next-event, connections |",
-              "|---|---|---|---|---|---|"]
+    shares = ["| scene | mix chosen | pilot s | light paths s | camera paths s | light tracing s | rays: light paths, camera paths, next-event, connections, light tracing |",
+              "|---|---|---|---|---|---|---|"]
     for name in names:
         xml, ref = found[name]
         report = run(args.cli, name, xml, ref, args.time, args.out, args.keep, args.methods)
@@ -140,7 +141,8 @@ def main():
         m = mis_shares(report)
         if m:
             shares.append(f"| {name} | {m['mix']} | {m['pilot'] or '–'} | {m['light_s']} | {m['camera_s']} | "
-                          f"{m['r_light']}%, {m['r_camera']}%, {m['r_nee']}%, {m['r_conn']}% |")
+                          f"{m['lt_s']} | {m['r_light']}%, {m['r_camera']}%, {m['r_nee']}%, {m['r_conn']}%, "
+                          f"{m['r_lt']}% |")
         path_err = rows.get("path", (0, 0, float("nan")))[2]
         floor = reference_floor(ref)
         best = min(r[2] for r in rows.values())

@@ -239,7 +239,7 @@ const PATH_MARGIN: f64 = 1.25;
 
 /// Fewest and most passes of the pilot per mix (each one sample per pixel of the pilot film):
 /// the first mix renders the fewest, the others as many as the same cost buys.
-const PILOT_PASSES: (u32, u32) = (2, 64);
+const PILOT_PASSES: (u32, u32) = (8, 256);
 
 impl<'a> MisPasses<'a> {
     pub fn new(
