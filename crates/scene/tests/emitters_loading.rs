@@ -171,3 +171,42 @@ fn unsupported_and_misplaced_emitters() {
         "non-negative",
     );
 }
+
+/// A uniform `<spectrum>` on an emitter of a 3.x file has Mitsuba 3's colour (its RGB variants'
+/// sRGB of the equal-energy spectrum, measured with the 3.9.1 wheel: 1.204795, 0.948291,
+/// 0.908916 per unit); `<float>`, `<rgb>` and spectra inside textures stay grey, and a 0.x file
+/// keeps its single value grey.
+#[test]
+fn uniform_emitter_spectra_read_as_mitsuba_3_reads_them() {
+    let mitsuba_3 = Rgb::new(12.04795, 9.48291, 9.08916);
+    let close_rgb = |a: Rgb, b: Rgb| (a - b).abs().max_element() <= 1e-4 * b.max_element();
+    let Emitter::Point(p) = one(
+        "<emitter type=\"point\"><spectrum name=\"intensity\" value=\"10\"/></emitter>",
+    ) else {
+        panic!()
+    };
+    assert!(close_rgb(p.intensity, mitsuba_3), "{:?}", p.intensity);
+    let Emitter::Constant(c) =
+        one("<emitter type=\"constant\"><spectrum name=\"radiance\" value=\"10\"/></emitter>")
+    else {
+        panic!()
+    };
+    let l = c.radiance;
+    assert!(close_rgb(l, mitsuba_3), "{l:?}");
+    for grey in [
+        "<emitter type=\"point\"><float name=\"intensity\" value=\"10\"/></emitter>",
+        "<emitter type=\"point\"><rgb name=\"intensity\" value=\"10\"/></emitter>",
+    ] {
+        let Emitter::Point(p) = one(grey) else {
+            panic!()
+        };
+        assert_eq!(p.intensity, Rgb::splat(10.0), "{grey}");
+    }
+    // Mitsuba 0.6 read a single value as grey.
+    let old = "<scene version=\"0.6.0\">\n<emitter type=\"point\"><spectrum name=\"intensity\" value=\"10\"/></emitter>\n</scene>\n";
+    let d = load(old).unwrap_or_else(|e| panic!("{e}"));
+    let Emitter::Point(p) = &d.emitters[0] else {
+        panic!()
+    };
+    assert_eq!(p.intensity, Rgb::splat(10.0));
+}

@@ -1,8 +1,10 @@
 //! The passes that run over the intermediate tree of each file, in Mitsuba's order: parse,
-//! read the version, substitute `$name` parameters, upgrade old vocabulary, expand includes;
+//! read the version, substitute `$name` parameters, upgrade old vocabulary, give uniform
+//! emitter spectra of 3.x files Mitsuba 3's colour ([`emitter_spectra`]), expand includes;
 //! then participating media are dropped ([`media`]). Reference resolution runs afterwards on
 //! the object graph ([`refs`]).
 
+pub mod emitter_spectra;
 pub mod include;
 pub mod media;
 pub mod refs;
@@ -44,6 +46,8 @@ pub fn load_document(text: &str, file: Arc<Path>, ctx: &mut Context) -> Result<E
     let version = upgrade::version(&root)?;
     substitute::run(&mut root, &mut ctx.params)?;
     upgrade::run(&mut root, version, &mut ctx.warnings)?;
+    // Before includes are expanded: each file's spectra are read by its own version.
+    emitter_spectra::run(&mut root, version);
     include::run(&mut root, &file, ctx)?;
     media::run(&mut root, ctx);
     Ok(root)
