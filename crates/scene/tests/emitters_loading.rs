@@ -180,9 +180,9 @@ fn unsupported_and_misplaced_emitters() {
 fn uniform_emitter_spectra_read_as_mitsuba_3_reads_them() {
     let mitsuba_3 = Rgb::new(12.04795, 9.48291, 9.08916);
     let close_rgb = |a: Rgb, b: Rgb| (a - b).abs().max_element() <= 1e-4 * b.max_element();
-    let Emitter::Point(p) = one(
-        "<emitter type=\"point\"><spectrum name=\"intensity\" value=\"10\"/></emitter>",
-    ) else {
+    let Emitter::Point(p) =
+        one("<emitter type=\"point\"><spectrum name=\"intensity\" value=\"10\"/></emitter>")
+    else {
         panic!()
     };
     assert!(close_rgb(p.intensity, mitsuba_3), "{:?}", p.intensity);
@@ -209,4 +209,20 @@ fn uniform_emitter_spectra_read_as_mitsuba_3_reads_them() {
         panic!()
     };
     assert_eq!(p.intensity, Rgb::splat(10.0));
+}
+
+/// An emitter that names no BSDF absorbs everything (as in Mitsuba 3 and 0.6); a shape without
+/// an emitter keeps the diffuse 0.5.
+#[test]
+fn an_emitter_without_a_bsdf_is_black() {
+    let d = load(&scene(
+        "<shape type=\"rectangle\"><emitter type=\"area\"/></shape>\n<shape type=\"rectangle\"/>",
+    ))
+    .unwrap_or_else(|e| panic!("{e}"));
+    let reflectance = |k: usize| match &d.bsdfs[d.shapes[k].bsdf].model {
+        render::bsdf::BsdfModel::Diffuse(b) => b.reflectance.eval(Default::default()),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(reflectance(0), Rgb::ZERO);
+    assert_eq!(reflectance(1), Rgb::splat(0.5));
 }

@@ -31,6 +31,15 @@ pub fn default_bsdf() -> Bsdf {
     }))
 }
 
+/// The BSDF of emitters that name none: all-absorbing (Mitsuba 3's `shape.cpp` and 0.6's
+/// `Shape::configure` both give them a black diffuse one; measured with the 3.9.1 wheel: an
+/// area light of radiance 0.001 under a constant environment of 1 renders 0.001).
+pub fn absorbing_bsdf() -> Bsdf {
+    Bsdf::new(BsdfModel::Diffuse(Diffuse {
+        reflectance: Texture::from(glam::Vec3::ZERO),
+    }))
+}
+
 /// Which children object `i` may have besides the textures named in `textures`.
 pub(super) struct Children {
     /// Nested BSDF object indices, in document order.

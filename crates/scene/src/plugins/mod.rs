@@ -84,6 +84,7 @@ pub struct Builder<'g> {
     /// The BSDF list of the description.
     pub bsdfs: Vec<Bsdf>,
     default_bsdf: Option<usize>,
+    absorbing_bsdf: Option<usize>,
     finished: HashSet<usize>,
     /// The first property found that neither manylight nor Mitsuba 3 references.
     unreferenced: Option<LoadError>,
@@ -100,6 +101,7 @@ impl<'g> Builder<'g> {
             bsdf_index: HashMap::new(),
             bsdfs: Vec::new(),
             default_bsdf: None,
+            absorbing_bsdf: None,
             finished: HashSet::new(),
             unreferenced: None,
         }
@@ -252,6 +254,18 @@ impl<'g> Builder<'g> {
         self.bsdfs.push(bsdfs::default_bsdf());
         let k = self.bsdfs.len() - 1;
         self.default_bsdf = Some(k);
+        k
+    }
+
+    /// The index of the BSDF of emitters that name none (diffuse, reflectance 0), added on
+    /// first use.
+    pub fn absorbing_bsdf(&mut self) -> usize {
+        if let Some(k) = self.absorbing_bsdf {
+            return k;
+        }
+        self.bsdfs.push(bsdfs::absorbing_bsdf());
+        let k = self.bsdfs.len() - 1;
+        self.absorbing_bsdf = Some(k);
         k
     }
 }

@@ -2,7 +2,8 @@
 //! [`crate::serialized`]), `rectangle`, `cube`, `disk` (meshes in world space) and `sphere`
 //! (analytic; Mitsuba folds `center`, `radius` and `to_world` into one transform, then reads the
 //! centre and radius back from it, warning when it is not a similarity). All take `to_world`,
-//! `flip_normals`, one nested or referenced BSDF (default: diffuse 0.5) and an optional nested
+//! `flip_normals`, one nested or referenced BSDF (default: diffuse 0.5, black for an emitter, as
+//! in Mitsuba) and an optional nested
 //! `area` emitter. Meshes take `face_normals`; `obj` takes `flip_tex_coords` (default true),
 //! `serialized` takes `shape_index` (default 0). Mesh files without normals get Mitsuba's
 //! angle-weighted vertex normals, computed after the transform to world space; normals read
@@ -119,6 +120,8 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
     };
     let bsdf = match bsdf {
         Some(k) => k,
+        // Mitsuba (3 and 0.x alike) gives an emitter that names no BSDF an all-absorbing one.
+        None if area_radiance.is_some() => b.absorbing_bsdf(),
         None => b.default_bsdf(),
     };
     b.finish(i);
