@@ -170,7 +170,7 @@ fn run_method(scene: &Scene, plan: &Plan, reference: &Image, seed: u64, budget: 
         spp_limit: None,
         passes: None,
     };
-    let mut source = Source::new(&plan.configured, scene, seed, size, true);
+    let mut source = Source::new(&plan.configured, scene, seed, size, Some(budget));
     let start = std::time::Instant::now();
     let mut series = Vec::new();
     let out = run_passes(

@@ -203,14 +203,14 @@ pub enum Source<'a> {
 }
 
 impl<'a> Source<'a> {
-    /// The passes of `configured`; `timed` says the render runs under a time budget (the `mis`
-    /// pilot then measures cost in seconds rather than in rays).
+    /// The passes of `configured`; `time` is the render's time budget, if it has one (the `mis`
+    /// pilot then measures cost in seconds rather than in rays, and takes a share of it).
     pub fn new(
         configured: &'a Configured,
         scene: &'a Scene,
         seed: u64,
         size: PassSize,
-        timed: bool,
+        time: Option<f64>,
     ) -> Self {
         match configured {
             Configured::Path(tracer) => Source::Samples(SamplePasses {
@@ -225,10 +225,9 @@ impl<'a> Source<'a> {
                 Source::VirtualLights(VplPasses::new(scene, config, seed, size.pass_spp))
             }
             Configured::Mis(config) => {
-                let cost = if timed {
-                    PilotCost::Seconds
-                } else {
-                    PilotCost::Rays
+                let cost = match time {
+                    Some(budget) => PilotCost::Seconds { budget },
+                    None => PilotCost::Rays,
                 };
                 Source::Mis(MisPasses::new(scene, config, seed, size.pass_spp, cost))
             }

@@ -185,7 +185,7 @@ pub fn render(
         scene,
         plan.seed,
         plan.size,
-        plan.time.is_some(),
+        plan.time,
     );
     let out = run_passes(
         source.as_dyn(),
@@ -238,7 +238,7 @@ pub fn render_passes(
         scene,
         plan.seed,
         plan.size,
-        plan.time.is_some(),
+        plan.time,
     );
     let mut chosen = Chosen {
         inner: source.as_dyn(),

@@ -87,13 +87,13 @@ pub const PILOT_MIXES: [Mix; 5] = [
 ];
 
 /// What the pilot counts as the cost of a mix.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PilotCost {
     /// Rays traced: the choice, and so the image, is a function of scene, settings and seed.
     Rays,
-    /// Seconds: what a render under a time budget spends (its pass count depends on the clock
-    /// anyway).
-    Seconds,
+    /// Seconds: what a render under a time budget of `budget` seconds spends (its pass count
+    /// depends on the clock anyway); the pilot then takes at most [`PILOT_SHARE`] of the budget.
+    Seconds { budget: f64 },
 }
 
 impl MisConfig {
@@ -235,11 +235,19 @@ const PILOT_PIXELS: f64 = 4096.0;
 /// How much more efficient than path tracing alone a mix must measure to be chosen: the pilot's
 /// estimates are noisy (a few samples per pixel, heavy-tailed), and mistaking a mix for better
 /// costs more where path tracing is good than the margin costs where it is not.
-const PATH_MARGIN: f64 = 1.25;
+const PATH_MARGIN: f64 = 1.4;
 
-/// Fewest and most passes of the pilot per mix (each one sample per pixel of the pilot film):
-/// the first mix renders the fewest, the others as many as the same cost buys.
+/// Passes of the pilot's first mix, and most passes of the others (each one sample per pixel of
+/// the pilot film): the others render as many as the first mix's cost buys, at least
+/// [`PILOT_MIN_PASSES`].
 const PILOT_PASSES: (u32, u32) = (8, 256);
+
+/// Fewest passes of any mix (a variance needs two).
+const PILOT_MIN_PASSES: u32 = 2;
+
+/// Under a time budget, the share of it the pilot may take: the first mix stops short of its
+/// passes (not below [`PILOT_MIN_PASSES`]) once it has spent its part of this share.
+pub const PILOT_SHARE: f64 = 0.025;
 
 impl<'a> MisPasses<'a> {
     pub fn new(
@@ -413,11 +421,15 @@ impl<'a> MisPasses<'a> {
                 let (r, _) = self.render_mix_pass(mix, seed, pass, &mut sums, &|_| {}, stop)?;
                 cost += match self.cost {
                     PilotCost::Rays => r.counters.rays() as f64,
-                    PilotCost::Seconds => pass_start.elapsed().as_secs_f64(),
+                    PilotCost::Seconds { .. } => pass_start.elapsed().as_secs_f64(),
                 };
-                let enough = match budget {
-                    None => pass >= PILOT_PASSES.0,
-                    Some(b) => pass >= PILOT_PASSES.0 && cost >= b,
+                let enough = match (budget, self.cost) {
+                    (Some(b), _) => pass >= PILOT_MIN_PASSES && cost >= b,
+                    (None, PilotCost::Seconds { budget: seconds }) => {
+                        let share = seconds * PILOT_SHARE / PILOT_MIXES.len() as f64;
+                        pass >= PILOT_PASSES.0 || (pass >= PILOT_MIN_PASSES && cost >= share)
+                    }
+                    (None, PilotCost::Rays) => pass >= PILOT_PASSES.0,
                 };
                 if enough || pass >= PILOT_PASSES.1 {
                     break;
