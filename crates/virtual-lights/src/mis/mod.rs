@@ -475,8 +475,9 @@ impl<'a> MisPasses<'a> {
             pilot_seconds: t0.elapsed().as_secs_f64(),
             ..MisStats::default()
         };
+        // The margin is path tracing's alone (a mix without light paths).
         let margin = |r: &PilotResult| {
-            if r.mix.connections == 0 {
+            if r.mix.light_paths <= 0.0 {
                 r.efficiency() * PATH_MARGIN
             } else {
                 r.efficiency()
