@@ -180,13 +180,7 @@ pub fn render(
     progress: &(dyn Fn(f64) + Sync),
     on_pass: &mut dyn FnMut(u32, &PixelSums),
 ) -> (DriverOutput, Extras) {
-    let mut source = Source::new(
-        &plan.configured,
-        scene,
-        plan.seed,
-        plan.size,
-        plan.time,
-    );
+    let mut source = Source::new(&plan.configured, scene, plan.seed, plan.size, plan.time);
     let out = run_passes(
         source.as_dyn(),
         (plan.width, plan.height),
@@ -233,13 +227,7 @@ pub fn render_passes(
             bail!("pass {t} is not one of the render's passes ({range}, each once)");
         }
     }
-    let mut source = Source::new(
-        &plan.configured,
-        scene,
-        plan.seed,
-        plan.size,
-        plan.time,
-    );
+    let mut source = Source::new(&plan.configured, scene, plan.seed, plan.size, plan.time);
     let mut chosen = Chosen {
         inner: source.as_dyn(),
         passes,

@@ -475,20 +475,24 @@ impl<'a> MisPasses<'a> {
             pilot_seconds: t0.elapsed().as_secs_f64(),
             ..MisStats::default()
         };
-        // The margin is path tracing's alone (a mix without light paths).
-        let margin = |r: &PilotResult| {
-            if r.mix.light_paths <= 0.0 {
-                r.efficiency() * PATH_MARGIN
-            } else {
-                r.efficiency()
-            }
-        };
-        self.stats
-            .pilot
-            .iter()
-            .max_by(|a, b| margin(a).total_cmp(&margin(b)))
-            .map(|r| r.mix)
+        choose(&self.stats.pilot)
     }
+}
+
+/// The pilot's choice: the most efficient mix, path tracing alone (the mix without light
+/// paths) counted [`PATH_MARGIN`] times more efficient than it measured.
+fn choose(pilot: &[PilotResult]) -> Option<Mix> {
+    let margin = |r: &PilotResult| {
+        if r.mix.light_paths <= 0.0 {
+            r.efficiency() * PATH_MARGIN
+        } else {
+            r.efficiency()
+        }
+    };
+    pilot
+        .iter()
+        .max_by(|a, b| margin(a).total_cmp(&margin(b)))
+        .map(|r| r.mix)
 }
 
 /// The ε of the relMSE metric (metrics' `RELMSE_EPSILON`), so the pilot weighs pixels as the
@@ -546,4 +550,35 @@ pub fn render_mis(
         on_pass,
     );
     (out, source.stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn measured(mix: Mix, efficiency: f64) -> PilotResult {
+        PilotResult {
+            mix,
+            relative_variance: 1.0 / efficiency,
+            cost_per_sample: 1.0,
+            passes: 8,
+            seconds: 0.1,
+        }
+    }
+
+    /// Path tracing keeps its margin over every mix with light paths, light tracing beside
+    /// path tracing (no connections) included; a mix beyond the margin wins.
+    #[test]
+    fn path_tracing_alone_has_the_margin() {
+        let [big, _, small, light_tracing, path] = PILOT_MIXES;
+        let pilot = [
+            measured(big, 0.5),
+            measured(small, 1.0),
+            measured(light_tracing, 1.3),
+            measured(path, 1.0),
+        ];
+        assert_eq!(choose(&pilot), Some(path));
+        let pilot = [measured(light_tracing, 1.5), measured(path, 1.0)];
+        assert_eq!(choose(&pilot), Some(light_tracing));
+    }
 }
