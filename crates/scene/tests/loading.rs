@@ -165,11 +165,11 @@ fn spheres_bsdfs_and_emitters() {
         panic!()
     };
     assert!(s.flip_normals);
-    // Shape 1 uses the default diffuse 0.5.
+    // Shape 1, an emitter naming no BSDF, gets Mitsuba's all-absorbing diffuse.
     let BsdfModel::Diffuse(diffuse) = &d.bsdfs[d.shapes[1].bsdf].model else {
         panic!()
     };
-    assert_eq!(diffuse.reflectance.as_constant(), Some(Vec3::splat(0.5)));
+    assert_eq!(diffuse.reflectance.as_constant(), Some(Vec3::ZERO));
     let BsdfModel::RoughConductor(r) = &d.bsdfs[d.shapes[0].bsdf].model else {
         panic!()
     };
