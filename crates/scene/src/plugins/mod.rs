@@ -248,25 +248,27 @@ impl<'g> Builder<'g> {
 
     /// The index of the default BSDF (diffuse, reflectance 0.5), added on first use.
     pub fn default_bsdf(&mut self) -> usize {
-        if let Some(k) = self.default_bsdf {
-            return k;
-        }
-        self.bsdfs.push(bsdfs::default_bsdf());
-        let k = self.bsdfs.len() - 1;
-        self.default_bsdf = Some(k);
+        let mut slot = self.default_bsdf;
+        let k = self.shared_bsdf(&mut slot, bsdfs::default_bsdf);
+        self.default_bsdf = slot;
         k
     }
 
     /// The index of the BSDF of emitters that name none (diffuse, reflectance 0), added on
     /// first use.
     pub fn absorbing_bsdf(&mut self) -> usize {
-        if let Some(k) = self.absorbing_bsdf {
-            return k;
-        }
-        self.bsdfs.push(bsdfs::absorbing_bsdf());
-        let k = self.bsdfs.len() - 1;
-        self.absorbing_bsdf = Some(k);
+        let mut slot = self.absorbing_bsdf;
+        let k = self.shared_bsdf(&mut slot, bsdfs::absorbing_bsdf);
+        self.absorbing_bsdf = slot;
         k
+    }
+
+    /// The index held in `slot`, or a BSDF made by `make` added once and remembered there.
+    fn shared_bsdf(&mut self, slot: &mut Option<usize>, make: fn() -> Bsdf) -> usize {
+        *slot.get_or_insert_with(|| {
+            self.bsdfs.push(make());
+            self.bsdfs.len() - 1
+        })
     }
 }
 

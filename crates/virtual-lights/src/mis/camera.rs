@@ -395,11 +395,7 @@ impl MisCamera<'_> {
         let ctx = ShadingContext::from(sp);
         let ctx_v = ShadingContext::new(v.uv);
         let mut pdfs = Scratch::take(&PDFS);
-        pdfs.extend(light.iter().map(|l| VertexPdfs {
-            from_light: l.from_light,
-            from_camera: l.from_camera,
-            delta: l.delta,
-        }));
+        pdfs.extend(light.iter().map(LightVertex::pdfs));
         pdfs.extend(cam.iter().rev().map(CameraVertex::pdfs));
         pdfs[s - 1].delta = false;
         pdfs[s].delta = false;

@@ -58,6 +58,15 @@ pub struct LightCache {
 }
 
 impl LightVertex {
+    /// The vertex's densities for the weights.
+    pub fn pdfs(&self) -> super::weights::VertexPdfs {
+        super::weights::VertexPdfs {
+            from_light: self.from_light,
+            from_camera: self.from_camera,
+            delta: self.delta,
+        }
+    }
+
     /// The vertex as a path point (tests; vertex 0 is the emitter end).
     pub fn point(&self) -> super::observed::PathPoint {
         super::observed::PathPoint {

@@ -19,7 +19,7 @@
 //! cache order, so the image does not depend on the thread count.
 
 use super::emitter_end::solid_angle_to_area;
-use super::light_paths::LightCache;
+use super::light_paths::{LightCache, LightVertex};
 use super::observed::{Observed, PathPoint};
 use super::weights::{self, Strategies, VertexPdfs};
 use rayon::prelude::*;
@@ -219,14 +219,7 @@ fn connect(
     if scene.accel.occluded(&shadow, dist) {
         return None;
     }
-    let mut pdfs: Vec<VertexPdfs> = light
-        .iter()
-        .map(|l| VertexPdfs {
-            from_light: l.from_light,
-            from_camera: l.from_camera,
-            delta: l.delta,
-        })
-        .collect();
+    let mut pdfs: Vec<VertexPdfs> = light.iter().map(LightVertex::pdfs).collect();
     // z_n does not scatter: the camera path would arrive from the camera and sample z_{n−1}.
     pdfs[n].delta = false;
     let before = &light[n - 1];
