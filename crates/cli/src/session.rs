@@ -40,6 +40,8 @@ pub const INTEGRATOR_OPTIONS: &[(&str, bool)] = &[
     ("vsl_samples", false),
     ("connections", false),
     ("light_paths", false),
+    ("merge", false),
+    ("merge_radius", false),
 ];
 
 /// What to render, as `manylight render`'s options say it.

@@ -22,17 +22,20 @@ use render::image_io::read_exr;
 use render::integrator::driver::PixelSums;
 use render::scene::Scene;
 use std::path::Path;
+use virtual_lights::mis::merging::{DEFAULT_RADIUS_FRACTION, Merge};
 use virtual_lights::mis::{MisConfig, Mix, render_mis};
 
 const MIX: Mix = Mix {
     connections: 1,
     light_paths: 0.25,
+    merge: Merge::Off,
 };
 
 /// Light tracing beside path tracing, without connections.
 const LIGHT_TRACING: Mix = Mix {
     connections: 0,
     light_paths: 1.0,
+    merge: Merge::Off,
 };
 
 /// Renders `passes` passes of `mis` and returns each pass's own image (every pass is one unit of
@@ -79,6 +82,7 @@ fn compare(
         rr_depth: desc.integrator.rr_depth,
         hide_emitters: desc.integrator.hide_emitters,
         mix: Some(mix),
+        merge_radius: DEFAULT_RADIUS_FRACTION,
     };
     let scene_built = Scene::build(desc);
     let (passes, stats) = mis_passes(&scene_built, &config, (w, h), spp);
@@ -160,6 +164,7 @@ fn spot_reflector_mis_matches_path() {
         rr_depth: desc.integrator.rr_depth,
         hide_emitters: desc.integrator.hide_emitters,
         mix: Some(MIX),
+        merge_radius: DEFAULT_RADIUS_FRACTION,
     };
     let scene = Scene::build(desc);
     let (passes, _) = mis_passes(&scene, &config, (SIZE, SIZE), 256);

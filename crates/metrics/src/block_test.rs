@@ -241,6 +241,90 @@ pub fn block_test_passes(
     })
 }
 
+/// The block test of two renders made of independent passes (two estimators of the same image,
+/// neither a reference): each block's mean and its variance come from the spread of its mean
+/// over each set's passes, as in [`block_test_passes`], and z = (mean_a − mean_b) /
+/// sqrt(var_a / P_a + var_b / P_b) (Welch). The critical value is Student's t with
+/// min(P_a, P_b) − 1 degrees of freedom (below Welch–Satterthwaite's, so conservative),
+/// Šidák-corrected over blocks and channels. `mean_rel_diff` is relative to `b`.
+pub fn block_test_pass_sets(a: &[Image], b: &[Image], block: u32) -> Result<BlockReport, String> {
+    let (Some(first), Some(_)) = (a.first(), b.first()) else {
+        return Err("a set without passes".to_string());
+    };
+    if a.len() < 2 || b.len() < 2 {
+        return Err(format!(
+            "{} and {} passes: at least 2 of each are needed",
+            a.len(),
+            b.len()
+        ));
+    }
+    let (w, h) = (first.width, first.height);
+    if a.iter().chain(b).any(|p| (p.width, p.height) != (w, h)) {
+        return Err(format!("pass sizes differ from {w}×{h}"));
+    }
+    if block == 0 || w < block || h < block {
+        return Err(format!("block size {block} does not fit a {w}×{h} image"));
+    }
+    let (bx, by) = ((w / block) as usize, (h / block) as usize);
+    // Per block and channel: the mean over the passes and its variance (sample variance / P).
+    let spread = |passes: &[Image]| -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+        let n = (block * block) as f64;
+        let means: Vec<Vec<[f64; 3]>> = passes
+            .iter()
+            .map(|img| {
+                let mut m = vec![[0.0f64; 3]; bx * by];
+                for y in 0..by as u32 * block {
+                    for x in 0..bx as u32 * block {
+                        let b = (y / block) as usize * bx + (x / block) as usize;
+                        let v = img.pixels[(y * w + x) as usize];
+                        for c in 0..3 {
+                            m[b][c] += v[c] as f64 / n;
+                        }
+                    }
+                }
+                m
+            })
+            .collect();
+        let pf = passes.len() as f64;
+        let mut mean = vec![[0.0f64; 3]; bx * by];
+        let mut var = vec![[0.0f64; 3]; bx * by];
+        for blk in 0..bx * by {
+            for c in 0..3 {
+                let mu = means.iter().map(|m| m[blk][c]).sum::<f64>() / pf;
+                let s2 = means.iter().map(|m| (m[blk][c] - mu).powi(2)).sum::<f64>() / (pf - 1.0);
+                mean[blk][c] = mu;
+                var[blk][c] = s2 / pf;
+            }
+        }
+        (mean, var)
+    };
+    let ((mean_a, var_a), (mean_b, var_b)) = (spread(a), spread(b));
+    let diff: Vec<[f64; 3]> = (0..bx * by)
+        .map(|k| std::array::from_fn(|c| mean_a[k][c] - mean_b[k][c]))
+        .collect();
+    let var: Vec<[f64; 3]> = (0..bx * by)
+        .map(|k| std::array::from_fn(|c| var_a[k][c] + var_b[k][c]))
+        .collect();
+    let image_means = |passes: &[Image]| {
+        let m: Vec<f64> = passes.iter().map(|p| p.mean()).collect();
+        let pf = m.len() as f64;
+        let mu = m.iter().sum::<f64>() / pf;
+        let s2 = m.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / (pf - 1.0);
+        (mu, s2 / pf)
+    };
+    let ((ma, va), (mb, vb)) = (image_means(a), image_means(b));
+    let (max_abs_z, worst) = largest_z(&diff, &var, bx, by);
+    let dof = (a.len().min(b.len()) - 1) as f64;
+    Ok(BlockReport {
+        blocks: bx * by,
+        max_abs_z,
+        worst,
+        z_critical: student_t_upper_quantile(sidak_each((bx * by * 3) as f64) / 2.0, dof),
+        mean_rel_diff: (ma - mb) / mb,
+        mean_rel_std_error: (va + vb).sqrt() / mb,
+    })
+}
+
 /// Upper-tail quantile of Student's t with `dof` degrees of freedom: the t with P(T > t) = p.
 pub fn student_t_upper_quantile(p: f64, dof: f64) -> f64 {
     use statrs::distribution::{ContinuousCDF, StudentsT};

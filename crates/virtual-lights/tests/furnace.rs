@@ -14,6 +14,7 @@ use render::math::{Rgb, Vec3};
 use render::scene::{Scene, SceneDescription, ShapeDesc};
 use virtual_lights::VplEmission;
 use virtual_lights::light_tracer::{LightTracer, trace_vpls};
+use virtual_lights::mis::merging::{DEFAULT_RADIUS_FRACTION, Merge};
 use virtual_lights::mis::{MisConfig, Mix, render_mis};
 use virtual_lights::passes::{
     Clamp, Gather, LightModel, PointOptions, VplRenderConfig, render_passes,
@@ -286,7 +287,9 @@ fn mis_converges_to_furnace_radiance() {
         mix: Some(Mix {
             connections: 2,
             light_paths: 1.0,
+            merge: Merge::Off,
         }),
+        merge_radius: DEFAULT_RADIUS_FRACTION,
     };
     let mut pass_means = Vec::new();
     let mut previous = 0.0f64;
@@ -317,6 +320,7 @@ fn mis_render_is_identical_for_one_and_two_threads() {
         rr_depth: 3,
         hide_emitters: false,
         mix: None,
+        merge_radius: DEFAULT_RADIUS_FRACTION,
     };
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()

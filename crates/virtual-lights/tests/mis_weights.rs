@@ -22,6 +22,7 @@ use virtual_lights::mis::emitter_end::{
 };
 use virtual_lights::mis::light_paths::trace_light_cache;
 use virtual_lights::mis::light_tracing::{CameraFilm, LightTracing, splat_light_cache};
+use virtual_lights::mis::merging::MergeKernel;
 use virtual_lights::mis::observed::{Observed, PathPoint};
 use virtual_lights::mis::weights::{Strategies, VertexPdfs, weight};
 
@@ -139,6 +140,7 @@ fn reference(
         } else {
             0.0
         },
+        merging: o.strategies.merging,
     };
     (pdfs, strategies)
 }
@@ -216,12 +218,15 @@ fn check_scene(name: &str, size: u32, spp: u32) {
         n_paths as f32 / spp as f32,
     );
     let connection_count = 0.7;
+    // Merges beside the connections, so that their term is in every weight observed.
+    let merging = MergeKernel::for_pass(0.05, scene.bounding_sphere.1, 1, false);
     let estimator = MisCamera {
         cache: &cache,
         emitters: &lp,
         connections: 2,
         connection_count,
         light_tracing: Some(&film),
+        merging: Some(merging),
         max_depth,
         rr_depth: scene.integrator.rr_depth,
         hide_emitters: false,
@@ -245,6 +250,7 @@ fn check_scene(name: &str, size: u32, spp: u32) {
         cache: &cache,
         film: &film,
         connection_count,
+        merging: merging.area(),
         max_depth,
         observer: Some(&observer),
     };
@@ -375,6 +381,7 @@ fn without_connections_mis_is_the_path_tracer() {
         connections: 0,
         connection_count: 0.0,
         light_tracing: None,
+        merging: None,
         max_depth: scene.integrator.max_depth,
         rr_depth: scene.integrator.rr_depth,
         hide_emitters: false,

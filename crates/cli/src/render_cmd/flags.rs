@@ -70,6 +70,14 @@ pub struct IntegratorFlags {
     /// Light paths per camera sample of a pass, for --connections (default 1).
     #[arg(long, help_heading = "mis")]
     light_paths: Option<String>,
+    /// Merge the connection pairs as virtual spherical lights: off, on (beside the other
+    /// strategies, by MIS) or only (vsl's estimator); with --connections (default off).
+    #[arg(long, help_heading = "mis")]
+    merge: Option<String>,
+    /// Radius of the merges' spheres in the first pass, as a fraction of the scene's bounding
+    /// radius; they shrink over passes (default 0.05).
+    #[arg(long, help_heading = "mis")]
+    merge_radius: Option<String>,
 }
 
 impl IntegratorFlags {
@@ -92,6 +100,8 @@ impl IntegratorFlags {
             ("vsl_samples", &self.vsl_samples),
             ("connections", &self.connections),
             ("light_paths", &self.light_paths),
+            ("merge", &self.merge),
+            ("merge_radius", &self.merge_radius),
         ];
         let switches = [
             ("progressive", self.progressive),

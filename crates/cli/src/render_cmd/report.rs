@@ -5,6 +5,7 @@ use manylight::integrators::{Extras, PassSize};
 use render::integrator::driver::DriverOutput;
 use std::path::Path;
 use virtual_lights::mis::MisStats;
+use virtual_lights::mis::merging::Merge;
 
 /// One finished render.
 pub struct Summary<'a> {
@@ -133,9 +134,19 @@ pub(crate) fn mis_line(m: &MisStats) -> String {
             "light tracing beside path tracing (no connections), {} light path(s) per camera sample",
             mix.light_paths
         ),
-        Some(mix) => format!(
-            "{} connection(s) per camera vertex, {} light path(s) per camera sample",
+        Some(mix) if mix.merge == Merge::Only => format!(
+            "merging only (vsl's estimator), {} merge(s) per camera vertex, {} light path(s) per camera sample",
             mix.connections, mix.light_paths
+        ),
+        Some(mix) => format!(
+            "{} connection(s){} per camera vertex, {} light path(s) per camera sample",
+            mix.connections,
+            if mix.merge == Merge::On {
+                " and merges"
+            } else {
+                ""
+            },
+            mix.light_paths
         ),
         None => "none (no pass completed)".to_string(),
     };
@@ -152,9 +163,14 @@ pub(crate) fn mis_line(m: &MisStats) -> String {
             .iter()
             .map(|p| {
                 format!(
-                    "K={} r={} {:.2}",
+                    "K={} r={}{} {:.2}",
                     p.mix.connections,
                     p.mix.light_paths,
+                    if p.mix.merge == Merge::On {
+                        " merge"
+                    } else {
+                        ""
+                    },
                     p.efficiency() / best.max(1e-300)
                 )
             })
@@ -171,7 +187,7 @@ pub(crate) fn mis_line(m: &MisStats) -> String {
         100.0 * x as f64 / all.max(1) as f64
     };
     format!(
-        "mis: {mix}{pilot}; {} light paths ({:.2} s), camera paths {:.2} s, light tracing {:.2} s; rays: light paths {:.0}%, camera paths {:.0}%, next-event {:.0}%, connections {:.0}%, light tracing {:.0}%",
+        "mis: {mix}{pilot}; {} light paths ({:.2} s), camera paths {:.2} s, light tracing {:.2} s; rays: light paths {:.0}%, camera paths {:.0}%, next-event {:.0}%, connections {:.0}%, light tracing {:.0}%{}",
         m.light_paths,
         m.light_seconds,
         m.camera_seconds,
@@ -180,7 +196,15 @@ pub(crate) fn mis_line(m: &MisStats) -> String {
         share(m.camera_rays),
         share(m.next_event_rays),
         share(m.connections),
-        share(m.light_tracing_rays)
+        share(m.light_tracing_rays),
+        if m.cone_samples > 0 {
+            format!(
+                "; {:.1} merge cone samples per connection",
+                m.cone_samples as f64 / m.connections.max(1) as f64
+            )
+        } else {
+            String::new()
+        }
     )
 }
 
@@ -193,6 +217,7 @@ fn mis_json(m: &MisStats) -> serde_json::Value {
             serde_json::json!({
                 "connections": p.mix.connections,
                 "light_paths": p.mix.light_paths,
+                "merge": merge_name(p.mix.merge),
                 "relative_variance": p.relative_variance,
                 "cost_per_sample": p.cost_per_sample,
                 "passes": p.passes,
@@ -204,6 +229,7 @@ fn mis_json(m: &MisStats) -> serde_json::Value {
     serde_json::json!({
         "connections": m.mix.map(|x| x.connections),
         "light_paths_per_sample": m.mix.map(|x| x.light_paths),
+        "merge": m.mix.map(|x| merge_name(x.merge)),
         "pilot": pilot,
         "pilot_s": m.pilot_seconds,
         "light_paths": m.light_paths,
@@ -216,5 +242,15 @@ fn mis_json(m: &MisStats) -> serde_json::Value {
         "light_tracing_s": m.light_tracing_seconds,
         "light_tracing_rays": m.light_tracing_rays,
         "splats": m.splats,
+        "merge_cone_samples": m.cone_samples,
     })
+}
+
+/// `mis`'s `merge` parameter value.
+fn merge_name(m: Merge) -> &'static str {
+    match m {
+        Merge::Off => "off",
+        Merge::On => "on",
+        Merge::Only => "only",
+    }
 }

@@ -36,6 +36,9 @@ pub struct RayCounters {
     /// Connections of camera vertices to cached light vertices (`mis`); their shadow rays are
     /// counted in `shadow` too.
     pub connections: u64,
+    /// Directions drawn in the cone integrals of `mis`'s merges (no rays: their visibility is
+    /// the connection's shadow ray).
+    pub cone_samples: u64,
 }
 
 impl RayCounters {
@@ -44,6 +47,7 @@ impl RayCounters {
         self.shadow += o.shadow;
         self.dropped_nonfinite += o.dropped_nonfinite;
         self.connections += o.connections;
+        self.cone_samples += o.cone_samples;
     }
     pub fn rays(&self) -> u64 {
         self.closest + self.shadow

@@ -16,9 +16,10 @@ use super::emitter_end::{
 };
 use super::light_paths::{LightCache, LightVertex};
 use super::light_tracing::CameraFilm;
+use super::merging::MergeKernel;
 use super::observed::{Observed, PathPoint};
 use super::scratch::Scratch;
-use super::weights::{Strategies, VertexPdfs, weight};
+use super::weights::{Strategies, VertexPdfs, merge_weight, weight};
 use crate::gather::{VplEmission, pair_terms};
 use crate::vpl::Vpl;
 use render::bsdf::{Bsdf, ShadingContext, TransportMode};
@@ -106,6 +107,8 @@ pub struct MisCamera<'a> {
     /// Light tracing in this pass: the film the light paths splat onto, and n_{n+1}. `None`:
     /// no light tracing.
     pub light_tracing: Option<&'a CameraFilm<'a>>,
+    /// Merging at the connection pairs ([`super::merging`]); `None`: no merging.
+    pub merging: Option<MergeKernel>,
     pub max_depth: i32,
     pub rr_depth: i32,
     pub hide_emitters: bool,
@@ -132,7 +135,27 @@ impl MisCamera<'_> {
     /// density per vertex, the most expensive part of the bookkeeping).
     #[inline]
     fn connects(&self) -> bool {
-        self.connection_count > 0.0 || self.light_tracing.is_some()
+        !self.merge_only() && (self.connection_count > 0.0 || self.light_tracing.is_some())
+    }
+
+    /// [`super::merging::Merge::Only`]: merges at the first non-delta camera vertex carry all
+    /// indirect light, with weight 1.
+    #[inline]
+    fn merge_only(&self) -> bool {
+        self.merging.is_some_and(|m| m.only)
+    }
+
+    /// The weights' counts of connections and merges.
+    #[inline]
+    fn connection_strategies(&self) -> (f32, f32) {
+        if self.merge_only() {
+            (0.0, 0.0)
+        } else {
+            (
+                self.connection_count,
+                self.merging.map_or(0.0, |m| m.area()),
+            )
+        }
     }
 
     /// Hands an estimate to the observer, if there is one (`make` runs only then).
@@ -172,11 +195,13 @@ impl MisCamera<'_> {
             );
         }
         let nee = super::emitter_end::nee_pdf(scene, emitter, z1.sp.p, -dir, z0.sp.p, z0.sp.ng);
+        let (connections, merging) = self.connection_strategies();
         let strategies = Strategies {
             nee_origin: scene.emitters.pmf(e) * nee,
             emitter_hittable: true,
-            connections: if lp > 0.0 { self.connection_count } else { 0.0 },
+            connections: if lp > 0.0 { connections } else { 0.0 },
             light_tracing: if lp > 0.0 { eye.light_tracing } else { 0.0 },
+            merging,
         };
         let w = weight(&pdfs, &strategies, 0);
         self.observe(|| Observed {
@@ -226,6 +251,7 @@ impl MisCamera<'_> {
                 emitter_hittable: true,
                 connections: 0.0,
                 light_tracing: 0.0,
+                merging: 0.0,
             };
             let w = weight(&pdfs, &strategies, 0);
             self.observe(|| {
@@ -323,11 +349,13 @@ impl MisCamera<'_> {
                 DirectTarget::Infinite => ds.pdf,
                 _ => solid_angle_to_area(ds.pdf, sp.p, ds.p, ds.n),
             };
+        let (connections, merging) = self.connection_strategies();
         let strategies = Strategies {
             nee_origin,
             emitter_hittable: !emitter.is_delta(),
-            connections: if lp > 0.0 { self.connection_count } else { 0.0 },
+            connections: if lp > 0.0 { connections } else { 0.0 },
             light_tracing: if lp > 0.0 { eye.light_tracing } else { 0.0 },
+            merging,
         };
         let w = weight(&pdfs, &strategies, 1);
         self.observe(|| {
@@ -348,14 +376,16 @@ impl MisCamera<'_> {
         x.beta * f * wi.z.abs() * ds.weight * (w / pmf)
     }
 
-    /// Connects `cam[j]` (the last vertex) to the light vertex `v` of the cache (s ≥ 2), weighted;
-    /// `max_s` is the longest light subpath the depth limit allows here.
+    /// Connects `cam[j]` (the last vertex) to the light vertex `v` of the cache (s ≥ 2) and merges
+    /// it there if the pass merges, each weighted; `max_s` is the longest light subpath the depth
+    /// limit allows here.
     fn connect(
         &self,
         scene: &Scene,
         end: &PathEnd,
         v_index: u32,
         max_s: usize,
+        rng: &mut Pcg32,
         counters: &mut RayCounters,
     ) -> Rgb {
         let PathEnd { cam, bsdf, eye } = *end;
@@ -382,16 +412,32 @@ impl MisCamera<'_> {
             bounce: (s - 1) as u16,
             path: 0,
         };
-        let Some(terms) = pair_terms(sp, bsdf, wo, &vpl, bsdf_v, VplEmission::Full) else {
-            return Rgb::ZERO;
+        let merged = match &self.merging {
+            Some(kernel) => {
+                let e = kernel.estimate(sp, bsdf, wo, &vpl, bsdf_v, rng);
+                counters.cone_samples += e.samples as u64;
+                e.radiance
+            }
+            None => Rgb::ZERO,
         };
+        let terms = if self.merge_only() {
+            None
+        } else {
+            pair_terms(sp, bsdf, wo, &vpl, bsdf_v, VplEmission::Full)
+        };
+        if terms.is_none() && merged == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
         let (shadow, dist) = spawn_segment(sp.p, sp.ng, v.p, v.ng);
         counters.shadow += 1;
         counters.connections += 1;
         if scene.accel.occluded(&shadow, dist) {
             return Rgb::ZERO;
         }
-        let to_v = terms.dir;
+        if self.merge_only() {
+            return x.beta * merged;
+        }
+        let to_v = (v.p - sp.p).normalize_or_zero();
         let ctx = ShadingContext::from(sp);
         let ctx_v = ShadingContext::new(v.uv);
         let mut pdfs = Scratch::take(&PDFS);
@@ -428,29 +474,40 @@ impl MisCamera<'_> {
             );
         }
         let emitter = light[0].shape as usize;
+        let (connections, merging) = self.connection_strategies();
         let strategies = Strategies {
             nee_origin: light[0].nee_origin,
             emitter_hittable: !scene.emitters.emitters[emitter].is_delta(),
-            connections: self.connection_count,
+            connections,
             light_tracing: eye.light_tracing,
+            merging,
         };
-        let w = weight(&pdfs, &strategies, s);
-        self.observe(|| {
-            let mut vertices = vec![PathPoint::emitter_end(light[0].p, light[0].ng, false)];
-            vertices.extend(light[1..].iter().map(LightVertex::point));
-            vertices.extend(Self::points(cam, j));
-            Observed {
-                s,
-                pdfs: pdfs.to_vec(),
-                strategies,
-                vertices,
-                emitter,
-                camera: eye.camera,
-                pixel: eye.pixel,
-                weight: w,
-            }
-        });
-        x.beta * terms.power_bsdfs * (terms.g * w)
+        let mut radiance = Rgb::ZERO;
+        if let Some(terms) = terms {
+            let w = weight(&pdfs, &strategies, s);
+            self.observe(|| {
+                let mut vertices = vec![PathPoint::emitter_end(light[0].p, light[0].ng, false)];
+                vertices.extend(light[1..].iter().map(LightVertex::point));
+                vertices.extend(Self::points(cam, j));
+                Observed {
+                    s,
+                    pdfs: pdfs.to_vec(),
+                    strategies,
+                    vertices,
+                    emitter,
+                    camera: eye.camera,
+                    pixel: eye.pixel,
+                    weight: w,
+                }
+            });
+            radiance += terms.power_bsdfs * (terms.g * w);
+        }
+        if merged != Rgb::ZERO {
+            // The merge's path is the connection's (the disc's blur aside): its densities are
+            // the same, π r² C_{s−1} apart.
+            radiance += merged * merge_weight(&pdfs, &strategies, s);
+        }
+        x.beta * radiance
     }
 }
 
@@ -503,6 +560,8 @@ impl MisCamera<'_> {
         }
         let pool = self.cache.connectable.len();
         let connect = self.connections > 0 && pool > 0 && self.cache.n_paths > 0;
+        let merge_only = self.merge_only();
+        let mut gathered = false;
         let connection_scale =
             pool as f32 / (self.connections.max(1) as f32 * self.cache.n_paths.max(1) as f32);
         let mut eye = Eye {
@@ -564,11 +623,14 @@ impl MisCamera<'_> {
                     radiance += beta * l * w;
                 }
             }
-            if depth + 1 >= max_depth {
+            // With merging only, the path ends at the emitter its first non-delta vertex's BSDF
+            // sample may reach (that vertex's direct light, as `vsl` computes it).
+            if depth + 1 >= max_depth || gathered {
                 break;
             }
             let bsdf = scene.bsdf_of(hit.shape);
             if !bsdf.is_delta() {
+                gathered = merge_only;
                 let end = PathEnd {
                     cam: &cam,
                     bsdf,
@@ -582,7 +644,7 @@ impl MisCamera<'_> {
                     for _ in 0..self.connections {
                         let k = ((rng.next_f32() * pool as f32) as usize).min(pool - 1);
                         let v = self.cache.connectable[k];
-                        sum += self.connect(scene, &end, v, max_s, counters);
+                        sum += self.connect(scene, &end, v, max_s, rng, counters);
                     }
                     radiance += sum * connection_scale;
                 }

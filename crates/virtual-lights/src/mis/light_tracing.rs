@@ -128,6 +128,8 @@ pub struct LightTracing<'a> {
     pub cache: &'a LightCache,
     pub film: &'a CameraFilm<'a>,
     pub connection_count: f32,
+    /// π r² of the pass's merges (0: no merging), for the camera strategies' weights.
+    pub merging: f32,
     pub max_depth: i32,
     pub observer: Option<&'a (dyn Fn(Observed) + Sync)>,
 }
@@ -235,6 +237,7 @@ fn connect(
         emitter_hittable: !scene.emitters.emitters[emitter].is_delta(),
         connections: lt.connection_count,
         light_tracing: film.paths_per_sample,
+        merging: lt.merging,
     };
     let (a, b) = weights::light_tracing_terms(&pdfs, &strategies)?;
     if let Some(observer) = lt.observer {

@@ -26,6 +26,7 @@ pub mod camera;
 pub mod emitter_end;
 pub mod light_paths;
 pub mod light_tracing;
+pub mod merging;
 pub mod observed;
 mod scratch;
 pub mod weights;
@@ -34,6 +35,7 @@ use camera::MisCamera;
 use emitter_end::LightPathEmitters;
 use light_paths::{LightCache, trace_light_cache};
 use light_tracing::{CameraFilm, LightTracing, splat_light_cache};
+use merging::{Merge, MergeKernel};
 use render::integrator::driver::{PassResult, PassSource, PixelSums, SamplePasses, Stop};
 use render::integrator::params::{ParamError, Params};
 use render::integrator::{Integrator, PathTracer};
@@ -49,6 +51,9 @@ pub struct MisConfig {
     pub hide_emitters: bool,
     /// The mix; `None`: chosen by the pilot.
     pub mix: Option<Mix>,
+    /// Radius of the merges' VSLs in the first pass, as a fraction of the scene's bounding
+    /// radius (they shrink over passes, [`merging`]).
+    pub merge_radius: f32,
 }
 
 /// How much of each strategy a pass has.
@@ -59,31 +64,48 @@ pub struct Mix {
     /// Light paths per camera sample of a pass; every vertex of each is also connected to the
     /// camera (light tracing). 0 with 0 connections: path tracing only.
     pub light_paths: f32,
+    /// Whether the connection pairs are also merged ([`merging`]).
+    pub merge: Merge,
+}
+
+impl Mix {
+    /// Path tracing alone.
+    pub const PATH: Self = Self {
+        connections: 0,
+        light_paths: 0.0,
+        merge: Merge::Off,
+    };
 }
 
 /// The mixes the pilot compares, the most expensive first (its cost sets every mix's share of
 /// the pilot).
-pub const PILOT_MIXES: [Mix; 5] = [
+pub const PILOT_MIXES: [Mix; 6] = [
     Mix {
         connections: 4,
         light_paths: 1.0,
+        merge: Merge::On,
+    },
+    Mix {
+        connections: 4,
+        light_paths: 1.0,
+        merge: Merge::Off,
     },
     Mix {
         connections: 4,
         light_paths: 0.25,
+        merge: Merge::Off,
     },
     Mix {
         connections: 1,
         light_paths: 0.25,
+        merge: Merge::Off,
     },
     Mix {
         connections: 0,
         light_paths: 0.25,
+        merge: Merge::Off,
     },
-    Mix {
-        connections: 0,
-        light_paths: 0.0,
-    },
+    Mix::PATH,
 ];
 
 /// What the pilot counts as the cost of a mix.
@@ -97,8 +119,9 @@ pub enum PilotCost {
 }
 
 impl MisConfig {
-    /// Reads `mis`'s parameters: `connections` (K) and `light_paths` (per camera sample; default
-    /// 1 with connections, 0 without); with neither, the pilot chooses.
+    /// Reads `mis`'s parameters: `connections` (K), `light_paths` (per camera sample; default
+    /// 1 with connections, 0 without), `merge` (`off`, `on`, `only`; default off) and
+    /// `merge_radius`; without `connections`, the pilot chooses the mix.
     pub fn from_params(
         p: &Params,
         max_depth: i32,
@@ -107,24 +130,48 @@ impl MisConfig {
     ) -> Result<Self, ParamError> {
         let connections = p.get::<u32>("connections", "an integer ≥ 0")?;
         let light_paths = p.number_in("light_paths", (0.0, 64.0), true)?;
+        let merge = match p.choice("merge", &["off", "on", "only"], "off")? {
+            "on" => Merge::On,
+            "only" => Merge::Only,
+            _ => Merge::Off,
+        };
+        let merge_radius = p
+            .number_in("merge_radius", (0.0, 0.25), true)?
+            .unwrap_or(merging::DEFAULT_RADIUS_FRACTION);
         let mix = match (connections, light_paths) {
-            (None, None) => None,
+            (None, None) if !p.is_given("merge") => None,
+            (None, _) => {
+                let name = if light_paths.is_some() {
+                    "light_paths"
+                } else {
+                    "merge"
+                };
+                return Err(p.error_at(
+                    name,
+                    &format!("{name} needs connections too (0 for light tracing beside path tracing; or neither, for the pilot's choice)"),
+                ));
+            }
             (Some(k), ratio) => Some(Mix {
                 connections: k,
                 light_paths: ratio.unwrap_or(if k == 0 { 0.0 } else { 1.0 }),
+                merge,
             }),
-            (None, Some(_)) => {
-                return Err(p.error_at(
-                    "light_paths",
-                    "light_paths needs connections too (0 for light tracing beside path tracing; or neither, for the pilot's choice)",
-                ));
-            }
         };
+        if let Some(m) = mix
+            && m.merge != Merge::Off
+            && (m.connections == 0 || m.light_paths <= 0.0)
+        {
+            return Err(p.error_at(
+                "merge",
+                "merging happens at the connection pairs: it needs connections ≥ 1 and light_paths > 0",
+            ));
+        }
         Ok(Self {
             max_depth,
             rr_depth,
             hide_emitters,
             mix,
+            merge_radius,
         })
     }
 
@@ -182,6 +229,8 @@ pub struct MisStats {
     pub camera_rays: u64,
     pub next_event_rays: u64,
     pub connections: u64,
+    /// Directions of the merges' cone integrals (their visibility is the connections').
+    pub cone_samples: u64,
 }
 
 /// The passes of a `mis` render.
@@ -261,10 +310,7 @@ impl<'a> MisPasses<'a> {
         let mut stats = MisStats::default();
         // Without finite emitters there is nothing to connect to.
         let mix = if emitters.selection.is_none() {
-            Some(Mix {
-                connections: 0,
-                light_paths: 0.0,
-            })
+            Some(Mix::PATH)
         } else {
             config.mix
         };
@@ -324,9 +370,18 @@ impl<'a> MisPasses<'a> {
         self.stats.light_seconds += t0.elapsed().as_secs_f64();
         let connection_count = self.connection_count(mix);
         let rays = self.scene.camera.prepare(width, height);
-        let film = (cache.n_paths > 0).then(|| {
+        // Merging alone is `vsl`'s estimator: it has no light tracing.
+        let film = (cache.n_paths > 0 && mix.merge != Merge::Only).then(|| {
             let per_sample = cache.n_paths as f32 / self.pass_spp as f32;
             CameraFilm::new(&rays, self.scene.film.filter, (width, height), per_sample)
+        });
+        let merging = (mix.merge != Merge::Off).then(|| {
+            MergeKernel::for_pass(
+                self.config.merge_radius,
+                self.scene.bounding_sphere.1,
+                pass,
+                mix.merge == Merge::Only,
+            )
         });
         let t1 = Instant::now();
         let estimator = MisCamera {
@@ -335,6 +390,7 @@ impl<'a> MisPasses<'a> {
             connections: mix.connections,
             connection_count,
             light_tracing: film.as_ref(),
+            merging,
             max_depth: self.config.max_depth,
             rr_depth: self.config.rr_depth,
             hide_emitters: self.config.hide_emitters,
@@ -348,7 +404,11 @@ impl<'a> MisPasses<'a> {
             rr_depth: self.config.rr_depth,
             hide_emitters: self.config.hide_emitters,
         };
-        let integrator: &dyn Integrator = if film.is_none() { &path } else { &estimator };
+        let integrator: &dyn Integrator = if cache.n_paths == 0 {
+            &path
+        } else {
+            &estimator
+        };
         let mut source = SamplePasses {
             scene: self.scene,
             integrator,
@@ -365,6 +425,7 @@ impl<'a> MisPasses<'a> {
         self.stats.camera_rays += c.closest;
         self.stats.next_event_rays += c.shadow - c.connections;
         self.stats.connections += c.connections;
+        self.stats.cone_samples += c.cone_samples;
         result.counters.closest += cache.rays;
         let mut light_image = None;
         if let Some(film) = &film {
@@ -373,6 +434,7 @@ impl<'a> MisPasses<'a> {
                 cache: &cache,
                 film,
                 connection_count,
+                merging: merging.map_or(0.0, |m| m.area()),
                 max_depth: self.config.max_depth,
                 observer: None,
             };
@@ -570,8 +632,9 @@ mod tests {
     /// path tracing (no connections) included; a mix beyond the margin wins.
     #[test]
     fn path_tracing_alone_has_the_margin() {
-        let [big, _, small, light_tracing, path] = PILOT_MIXES;
+        let [merged, big, _, small, light_tracing, path] = PILOT_MIXES;
         let pilot = [
+            measured(merged, 1.1),
             measured(big, 0.5),
             measured(small, 1.0),
             measured(light_tracing, 1.3),

@@ -10,7 +10,9 @@
 //! - s = 0: the camera path hits the emitter (BSDF sampling);
 //! - s = 1: next-event estimation (the emitter point sampled from z_1);
 //! - s ≥ 2: a connection of camera vertex z_s to a cached light vertex z_{s−1};
-//! - s = n + 1: light tracing, the light vertex z_n connected to the camera.
+//! - s = n + 1: light tracing, the light vertex z_n connected to the camera;
+//! - merging at s ≥ 2: the same pair as the connection, the light vertex z_{s−1} spread over a
+//!   virtual spherical light of radius r (a VSL merge, [`merge_weight`]).
 //!
 //! The density of strategy s ≤ n, in area measure (solid angle for a vertex at infinity), is
 //! p_s = n_s · o_s · ∏_{1 ≤ i < s} L_i · ∏_{s ≤ i < n} C_i · P(z_n), where L_i (C_i) is the density of
@@ -25,6 +27,13 @@
 //! delta lobe is stored as 1 (the delta cancels between the strategies that can contain it);
 //! a strategy that would connect at a delta vertex cannot produce the path and is skipped.
 //! Russian roulette is left out of the densities, which keeps the weights summing to one.
+//!
+//! **Merging** (vertex merging of Georgiev et al. 2012, "Light Transport Simulation with Vertex
+//! Connection and Merging", §4, with a VSL's kernel): a VSL at z_{s−1} gathered at z_s counts the
+//! camera ray from z_s as reaching z_{s−1} when it meets the disc of radius r about z_{s−1} in
+//! its tangent plane (the disc whose cone, weighted by cos θ_y, is the VSL's integral;
+//! docs/algorithms.md §5.2). Its density is the connection's times the probability of that,
+//! π r² · C_{s−1}: p_merge,s = p_s · π r² · C_{s−1}, drawn at the same pairs as the connections.
 
 /// The densities of one surface vertex z_i of a full path.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -52,6 +61,17 @@ pub struct Strategies {
     /// n_{n+1} / P(z_n): light paths per camera sample of the pixel over the camera's area
     /// density of z_n (0: no light tracing).
     pub light_tracing: f32,
+    /// π r², the area of a merge's disc, at every connection pair (0: no merging).
+    pub merging: f32,
+}
+
+/// Which strategy's weight to compute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Own {
+    /// Strategy s: 0, 1, a connection (2 … n) or light tracing (n + 1).
+    Strategy(usize),
+    /// The merge at the connection pair of strategy s (2 … n).
+    Merge(usize),
 }
 
 /// Largest full path the weights take (vertices z_0 … z_n, n < this).
@@ -79,15 +99,20 @@ fn possible(vertices: &[VertexPdfs], strategies: &Strategies, s: usize) -> bool 
     s <= n && !(s >= 1 && (vertices[s].delta || (s >= 2 && vertices[s - 1].delta)))
 }
 
-/// The squared densities (power heuristic, β = 2) of strategy `s` and of all the others of the
-/// full path `vertices` (z_0 … z_n), in O(n): p_s for every s from one prefix product of the L_i
-/// and one suffix product of the C_i. `None` when `s` cannot produce the path.
+/// The squared densities (power heuristic, β = 2) of `own` and of all the other strategies of
+/// the full path `vertices` (z_0 … z_n), in O(n): p_s for every s from one prefix product of the
+/// L_i and one suffix product of the C_i. `None` when `own` cannot produce the path.
 fn squared_densities(
     vertices: &[VertexPdfs],
     strategies: &Strategies,
-    s: usize,
+    own: Own,
 ) -> Option<(f64, f64)> {
     let n = vertices.len() - 1;
+    let s = match own {
+        Own::Strategy(s) => s,
+        Own::Merge(s) if (2..=n).contains(&s) && strategies.merging > 0.0 => s,
+        Own::Merge(_) => return None,
+    };
     if n + 1 > MAX_VERTICES || !possible(vertices, strategies, s) {
         return None;
     }
@@ -104,8 +129,18 @@ fn squared_densities(
     };
     // prefix = ∏_{1 ≤ i < k} L_i, advanced as k grows.
     let mut prefix = 1.0f64;
-    let mut own = 0.0f64;
+    let mut mine = 0.0f64;
     let mut others = 0.0f64;
+    let mut add = |t: f64, is_own: bool| {
+        if !t.is_finite() {
+            return;
+        }
+        if is_own {
+            mine = t;
+        } else {
+            others += t;
+        }
+    };
     for k in 0..=n + 1 {
         if k >= 2 {
             prefix *= vertices[k - 1].from_light as f64;
@@ -114,22 +149,27 @@ fn squared_densities(
             continue;
         }
         let p = origin(k) * prefix * suffix[k.max(1)];
-        let t = p * p;
-        if !t.is_finite() {
-            continue;
-        }
-        if k == s {
-            own = t;
-        } else {
-            others += t;
+        add(p * p, own == Own::Strategy(k));
+        if strategies.merging > 0.0 && (2..=n).contains(&k) {
+            let m = p * strategies.merging as f64 * vertices[k - 1].from_camera as f64;
+            add(m * m, own == Own::Merge(k));
         }
     }
-    (own > 0.0).then_some((own, others))
+    (mine > 0.0).then_some((mine, others))
 }
 
 /// The power-heuristic weight of strategy `s` (0 … n + 1) for the full path `vertices`.
 pub fn weight(vertices: &[VertexPdfs], strategies: &Strategies, s: usize) -> f32 {
-    match squared_densities(vertices, strategies, s) {
+    own_weight(vertices, strategies, Own::Strategy(s))
+}
+
+/// The power-heuristic weight of the merge at the connection pair of strategy `s` (2 … n).
+pub fn merge_weight(vertices: &[VertexPdfs], strategies: &Strategies, s: usize) -> f32 {
+    own_weight(vertices, strategies, Own::Merge(s))
+}
+
+fn own_weight(vertices: &[VertexPdfs], strategies: &Strategies, own: Own) -> f32 {
+    match squared_densities(vertices, strategies, own) {
         Some((own, others)) => (own / (own + others)) as f32,
         None => 0.0,
     }
@@ -140,7 +180,7 @@ pub fn weight(vertices: &[VertexPdfs], strategies: &Strategies, s: usize) -> f32
 /// weight for a pixel whose camera density of z_n is P is a / (a + b · P²); `None` when light
 /// tracing cannot produce the path.
 pub fn light_tracing_terms(vertices: &[VertexPdfs], strategies: &Strategies) -> Option<(f64, f64)> {
-    squared_densities(vertices, strategies, vertices.len())
+    squared_densities(vertices, strategies, Own::Strategy(vertices.len()))
 }
 
 #[cfg(test)]
@@ -169,8 +209,14 @@ mod tests {
                 emitter_hittable: case % 3 != 0,
                 connections: [0.0, 0.25, 2.0][case % 3],
                 light_tracing: [0.0, 3.0][case % 2],
+                merging: [0.0, 0.7][(case / 2) % 2],
             };
-            let sum: f32 = (0..=n + 1).map(|s| weight(&path, &strategies, s)).sum();
+            let sum: f32 = (0..=n + 1)
+                .map(|s| weight(&path, &strategies, s))
+                .sum::<f32>()
+                + (2..=n)
+                    .map(|s| merge_weight(&path, &strategies, s))
+                    .sum::<f32>();
             let any = (0..=n + 1).any(|s| possible(&path, &strategies, s));
             if any {
                 assert!(
@@ -205,6 +251,7 @@ mod tests {
             emitter_hittable: true,
             connections: 0.0,
             light_tracing: 0.0,
+            merging: 0.0,
         };
         let w0 = weight(&path, &strategies, 0);
         let expected = 0.8f32 * 0.8 / (0.8 * 0.8 + 0.2 * 0.2);
@@ -237,10 +284,47 @@ mod tests {
             emitter_hittable: false,
             connections: 0.5,
             light_tracing: 0.0,
+            merging: 0.0,
         };
         // p_1 = 1 · 1 · C_1 = 3, p_2 = 0.5 · 0.5 · 2 = 0.5.
         let w2 = weight(&path, &strategies, 2);
         assert!((w2 - 0.25 / (9.0 + 0.25)).abs() < 1e-6, "{w2}");
+    }
+
+    #[test]
+    fn a_merge_counts_as_the_connection_times_its_disc() {
+        // n = 2 as above: p_1 = C_1 = 3, p_2 = n_c · o · L_1 = 0.5, and the merge at that pair
+        // p_2 · π r² · C_1 = 0.5 · 2 · 3 = 3.
+        let path = [
+            VertexPdfs {
+                from_light: 0.5,
+                from_camera: 1.0,
+                delta: false,
+            },
+            VertexPdfs {
+                from_light: 2.0,
+                from_camera: 3.0,
+                delta: false,
+            },
+            VertexPdfs::default(),
+        ];
+        let strategies = Strategies {
+            nee_origin: 1.0,
+            emitter_hittable: false,
+            connections: 0.5,
+            light_tracing: 0.0,
+            merging: 2.0,
+        };
+        let total = 9.0 + 0.25 + 9.0;
+        let w2 = weight(&path, &strategies, 2);
+        let m2 = merge_weight(&path, &strategies, 2);
+        assert!((w2 - 0.25 / total).abs() < 1e-6, "{w2}");
+        assert!((m2 - 9.0 / total).abs() < 1e-6, "{m2}");
+        // No merge where there is no connection: at the emitter (s = 1) or at a delta vertex.
+        assert_eq!(merge_weight(&path, &strategies, 1), 0.0);
+        let mut mirror = path;
+        mirror[1].delta = true;
+        assert_eq!(merge_weight(&mirror, &strategies, 2), 0.0);
     }
 
     #[test]
@@ -257,6 +341,7 @@ mod tests {
                 emitter_hittable: true,
                 connections: 0.5,
                 light_tracing: 40.0,
+                merging: [0.0, 0.3][case % 2],
             };
             let (a, b) = light_tracing_terms(&path, &strategies).expect("possible");
             let p_cam = 0.1 + 20.0 * rng.next_f32();
@@ -264,7 +349,10 @@ mod tests {
             strategies.light_tracing = 40.0 / p_cam;
             let w = weight(&path, &strategies, n + 1);
             assert!((w - closed).abs() < 1e-5, "case {case}: {w} vs {closed}");
-            let rest: f32 = (0..=n).map(|s| weight(&path, &strategies, s)).sum();
+            let rest: f32 = (0..=n).map(|s| weight(&path, &strategies, s)).sum::<f32>()
+                + (2..=n)
+                    .map(|s| merge_weight(&path, &strategies, s))
+                    .sum::<f32>();
             assert!((rest + w - 1.0).abs() < 1e-5, "case {case}: {rest} + {w}");
         }
         // A delta lobe at z_n: the camera cannot be connected there.
@@ -275,6 +363,7 @@ mod tests {
             emitter_hittable: true,
             connections: 0.0,
             light_tracing: 1.0,
+            merging: 0.0,
         };
         assert!(light_tracing_terms(&path, &strategies).is_none());
         assert_eq!(weight(&path, &strategies, 3), 0.0);
