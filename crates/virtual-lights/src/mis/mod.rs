@@ -286,6 +286,10 @@ const PILOT_PIXELS: f64 = 4096.0;
 /// costs more where path tracing is good than the margin costs where it is not.
 const PATH_MARGIN: f64 = 1.4;
 
+/// How much more efficient than the best mix without merging a mix with merging must measure
+/// to be chosen: the pilot sees variance and cost, not the bias of the merges' blur.
+const MERGE_MARGIN: f64 = 1.25;
+
 /// Passes of the pilot's first mix, and most passes of the others (each one sample per pixel of
 /// the pilot film): the others render as many as the first mix's cost buys, at least
 /// [`PILOT_MIN_PASSES`].
@@ -542,11 +546,14 @@ impl<'a> MisPasses<'a> {
 }
 
 /// The pilot's choice: the most efficient mix, path tracing alone (the mix without light
-/// paths) counted [`PATH_MARGIN`] times more efficient than it measured.
+/// paths) counted [`PATH_MARGIN`] times more efficient than it measured, and a mix with merging
+/// [`MERGE_MARGIN`] times less.
 fn choose(pilot: &[PilotResult]) -> Option<Mix> {
     let margin = |r: &PilotResult| {
         if r.mix.light_paths <= 0.0 {
             r.efficiency() * PATH_MARGIN
+        } else if r.mix.merge != Merge::Off {
+            r.efficiency() / MERGE_MARGIN
         } else {
             r.efficiency()
         }
@@ -643,5 +650,19 @@ mod tests {
         assert_eq!(choose(&pilot), Some(path));
         let pilot = [measured(light_tracing, 1.5), measured(path, 1.0)];
         assert_eq!(choose(&pilot), Some(light_tracing));
+    }
+
+    /// Merging, whose bias the pilot does not see, must beat the unbiased mixes by its margin.
+    #[test]
+    fn merging_has_to_beat_the_unbiased_mixes_by_its_margin() {
+        let [merged, big, ..] = PILOT_MIXES;
+        assert_eq!(
+            choose(&[measured(merged, 1.2), measured(big, 1.0)]),
+            Some(big)
+        );
+        assert_eq!(
+            choose(&[measured(merged, 1.3), measured(big, 1.0)]),
+            Some(merged)
+        );
     }
 }
