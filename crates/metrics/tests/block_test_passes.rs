@@ -1,9 +1,10 @@
 //! The pass-based block test on synthetic many-light renders: every pass is the truth plus an
 //! error shared by all pixels of the pass (as one VPL set lights the whole image) plus a little
 //! independent noise. It must accept unbiased passes, reject a bias of a few standard errors,
-//! and shows why the per-pixel test cannot be used for such images.
+//! and shows why the per-pixel test cannot be used for such images. The two-sample form compares
+//! two such sets with each other.
 
-use metrics::block_test::{block_test, block_test_passes};
+use metrics::block_test::{block_test, block_test_pass_sets, block_test_passes};
 use render::film::Image;
 use render::math::Rgb;
 use render::sampling::Pcg32;
@@ -97,4 +98,24 @@ fn needs_two_passes_of_the_right_size() {
     assert!(block_test_passes(&passes(1, 0.0, 1), &reference, &ref_var, 8).is_err());
     let small = vec![Image::new(8, 8), Image::new(8, 8)];
     assert!(block_test_passes(&small, &reference, &ref_var, 8).is_err());
+}
+
+/// Two sets of passes of the same expectation pass the two-sample test at its significance; a
+/// set biased by about 5.4 standard errors of the difference (12% against 0.1·√(2/40) = 2.2%)
+/// fails it.
+#[test]
+fn two_sets_of_passes_agree_unless_one_is_biased() {
+    let mut rejected = 0;
+    for seed in 0..20 {
+        let r =
+            block_test_pass_sets(&passes(40, 0.0, seed), &passes(40, 0.0, 100 + seed), 8).unwrap();
+        if !r.passed() {
+            rejected += 1;
+        }
+    }
+    assert!(rejected <= 1, "{rejected} of 20 unbiased pairs rejected");
+    let r = block_test_pass_sets(&passes(40, 0.12, 7), &passes(40, 0.0, 8), 8).unwrap();
+    assert!(!r.passed(), "{r:?}");
+    assert!((r.mean_rel_diff - 0.12).abs() < 4.0 * r.mean_rel_std_error + 0.001);
+    assert!(block_test_pass_sets(&passes(1, 0.0, 1), &passes(40, 0.0, 2), 8).is_err());
 }

@@ -1,8 +1,9 @@
 //! The camera side of the `mis` integrator: a camera path traced as the path tracer traces it,
 //! with three kinds of strategies at its vertices — emitters hit by BSDF sampling (s = 0),
 //! next-event estimation (s = 1), and connections to vertices of the pass's light cache
-//! (s ≥ 2) — each weighted by the power heuristic over all of them ([`super::weights`]), light
-//! tracing ([`super::light_tracing`]) included.
+//! (s ≥ 2), with merges at the same pairs where the pass merges ([`super::merging`]) — each
+//! weighted by the power heuristic over all of them ([`super::weights`]), light tracing
+//! ([`super::light_tracing`]) included.
 //!
 //! Every vertex keeps its area densities from both sides, so each strategy assembles the
 //! densities of the full path it produced: the stored ones, plus the four that depend on the new

@@ -11,7 +11,9 @@
 //! geometry term of a connection is large, BSDF sampling has the higher density and takes over:
 //! no clamp is needed, and the estimate is unbiased. Light tracing carries the caustics seen
 //! directly by the camera (light → specular → diffuse → camera), which no camera-side strategy
-//! samples well.
+//! samples well. With merging on ([`merging`]), each connection pair is also gathered as a
+//! virtual spherical light, weighted as vertex merging (Georgiev et al. 2012) with the VSL's
+//! kernel; its radius shrinks over passes, so such a render is consistent rather than unbiased.
 //!
 //! A pass of a mix with light paths is one unit of the pixel means (its camera samples'
 //! mean plus its splats); without, its camera samples are `path`'s samples.
