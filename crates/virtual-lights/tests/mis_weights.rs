@@ -3,7 +3,8 @@
 //! subpaths were traced, four of them recomputed at the connection), and those are recomputed
 //! here from the full path's vertices alone, from scratch. When they agree for every strategy,
 //! the strategies that can produce one path all weigh it with the same densities, so their
-//! weights sum to one (the sum itself is checked in `mis::weights`' unit tests). Light tracing's
+//! weights sum to one; the sum over every strategy of each observed path, merges included (the
+//! render merges beside its connections), is checked too. Light tracing's
 //! splats are observed too, and the camera's density of z_n, which every weight involving light
 //! tracing needs, is recomputed from the film's filter and the camera's projection. Scenes:
 //! every bundled one, so that area, sphere, spot, directional and environment emitters, smooth
@@ -24,7 +25,7 @@ use virtual_lights::mis::light_paths::trace_light_cache;
 use virtual_lights::mis::light_tracing::{CameraFilm, LightTracing, splat_light_cache};
 use virtual_lights::mis::merging::MergeKernel;
 use virtual_lights::mis::observed::{Observed, PathPoint};
-use virtual_lights::mis::weights::{Strategies, VertexPdfs, weight};
+use virtual_lights::mis::weights::{Strategies, VertexPdfs, merge_weight, weight};
 
 /// Unit direction from vertex `a` towards `b` (or towards the direction of `b` at infinity).
 fn towards(a: &PathPoint, b: &PathPoint) -> render::math::Vec3 {
@@ -140,6 +141,7 @@ fn reference(
         } else {
             0.0
         },
+        // The merges' disc is a setting of the pass, not of the path.
         merging: o.strategies.merging,
     };
     (pdfs, strategies)
@@ -261,6 +263,7 @@ fn check_scene(name: &str, size: u32, spp: u32) {
     let mut imprecise = 0usize;
     let mut worst = (0.0f32, String::new());
     let mut skipped = 0usize;
+    let mut unnormalised = 0usize;
     for o in &seen {
         let kind = if o.s == o.vertices.len() {
             3
@@ -289,6 +292,16 @@ fn check_scene(name: &str, size: u32, spp: u32) {
         }
         if strategies.light_tracing > 0.0 {
             pairs.push((o.pdfs[n].from_light, pdfs[n].from_light));
+        }
+        // The path's weights over every strategy, merges included, sum to one.
+        let total = (0..=n + 1)
+            .map(|k| weight(&pdfs, &strategies, k))
+            .sum::<f32>()
+            + (2..=n)
+                .map(|k| merge_weight(&pdfs, &strategies, k))
+                .sum::<f32>();
+        if (total - 1.0).abs() > 1e-4 {
+            unnormalised += 1;
         }
         let d = pairs
             .iter()
@@ -326,6 +339,10 @@ fn check_scene(name: &str, size: u32, spp: u32) {
         "{name}: {imprecise} of {} estimates differ by more than {PRECISION}; worst: {}",
         seen.len(),
         worst.1
+    );
+    assert_eq!(
+        unnormalised, 0,
+        "{name}: weights over all strategies of a path do not sum to one"
     );
     assert!(
         skipped * 10 < seen.len(),
