@@ -184,6 +184,20 @@ fn cases() -> Vec<Case> {
             needles: vec!["film size", "out of range"],
         },
         Case {
+            name: "mis merging without connections",
+            xml: scene_with(r#"<shape type="sphere"/>"#),
+            files: vec![],
+            flags: vec!["--integrator", "mis", "--merge", "on"],
+            needles: vec!["--merge", "needs connections"],
+        },
+        Case {
+            name: "mis merging with no light paths",
+            xml: scene_with(r#"<shape type="sphere"/>"#),
+            files: vec![],
+            flags: vec!["--integrator", "mis", "--connections", "0", "--merge", "only"],
+            needles: vec!["--merge", "connections ≥ 1 and light_paths > 0"],
+        },
+        Case {
             name: "10^12 spp in the file",
             xml: r#"<scene version="3.0.0"><sensor type="perspective"><sampler type="independent"><integer name="sample_count" value="1000000000000"/></sampler></sensor><shape type="sphere"/></scene>"#.into(),
             files: vec![],

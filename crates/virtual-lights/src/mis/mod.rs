@@ -142,15 +142,16 @@ impl MisConfig {
             .unwrap_or(merging::DEFAULT_RADIUS_FRACTION);
         let mix = match (connections, light_paths) {
             (None, None) if !p.is_given("merge") => None,
-            (None, _) => {
-                let name = if light_paths.is_some() {
-                    "light_paths"
-                } else {
-                    "merge"
-                };
+            (None, Some(_)) => {
                 return Err(p.error_at(
-                    name,
-                    &format!("{name} needs connections too (0 for light tracing beside path tracing; or neither, for the pilot's choice)"),
+                    "light_paths",
+                    "light_paths needs connections too (0 for light tracing beside path tracing; or neither, for the pilot's choice)",
+                ));
+            }
+            (None, None) => {
+                return Err(p.error_at(
+                    "merge",
+                    "merge needs connections ≥ 1 too (or neither, for the pilot's choice, which may merge)",
                 ));
             }
             (Some(k), ratio) => Some(Mix {
