@@ -19,7 +19,6 @@ use common::*;
 use metrics::block_test::block_test_passes;
 use render::film::Image;
 use render::image_io::read_exr;
-use render::integrator::driver::PixelSums;
 use render::scene::Scene;
 use std::path::Path;
 use virtual_lights::mis::merging::{DEFAULT_RADIUS_FRACTION, Merge};
@@ -47,19 +46,14 @@ fn mis_passes(
     passes: u32,
 ) -> (Vec<Image>, virtual_lights::mis::MisStats) {
     let mut images = Vec::new();
-    let mut before = PixelSums::new(w, h);
-    let (_, stats) = render_mis(scene, config, (w, h), 7, passes, &mut |_, sums| {
-        let mut image = Image::new(w, h);
-        for (p, (now, was)) in sums.sum().iter().zip(before.sum()).enumerate() {
-            image.pixels[p] = render::math::Rgb::new(
-                (now[0] - was[0]) as f32,
-                (now[1] - was[1]) as f32,
-                (now[2] - was[2]) as f32,
-            );
-        }
-        images.push(image);
-        before = sums.clone();
-    });
+    let (_, stats) = render_mis(
+        scene,
+        config,
+        (w, h),
+        7,
+        passes,
+        &mut pass_images((w, h), &mut images),
+    );
     (images, stats)
 }
 

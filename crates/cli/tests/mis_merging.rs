@@ -21,7 +21,7 @@ use common::*;
 use metrics::block_test::{BlockReport, block_test_pass_sets, block_test_passes};
 use render::film::Image;
 use render::image_io::read_exr;
-use render::integrator::driver::{PassPlan, PixelSums, run_passes};
+use render::integrator::driver::{PassPlan, run_passes};
 use render::scene::Scene;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -55,23 +55,6 @@ fn load_small(path: &Path) -> render::scene::SceneDescription {
     desc.film.width = SIZE;
     desc.film.height = SIZE;
     desc
-}
-
-/// Pass t's own image from the running means: t·mean_t − (t − 1)·mean_{t−1}.
-fn pass_images((w, h): (u32, u32), out: &mut Vec<Image>) -> impl FnMut(u32, &PixelSums) + '_ {
-    let mut before = PixelSums::new(w, h);
-    move |_, sums| {
-        let mut image = Image::new(w, h);
-        for (p, (now, was)) in sums.sum().iter().zip(before.sum()).enumerate() {
-            image.pixels[p] = render::math::Rgb::new(
-                (now[0] - was[0]) as f32,
-                (now[1] - was[1]) as f32,
-                (now[2] - was[2]) as f32,
-            );
-        }
-        out.push(image);
-        before = sums.clone();
-    }
 }
 
 /// The passes of `vsl` with one global, shrinking radius.

@@ -61,3 +61,24 @@ pub fn render_path(desc: render::scene::SceneDescription, spp: u32, seed: u64) -
 
 #[allow(unused_imports)] // not every test binary uses both
 pub use metrics::block_test::{BlockReport, block_test};
+
+/// A pass-driver callback that appends each pass's own image to `out`: the difference of the
+/// running sums before and after it (each pass is one unit of the sums).
+pub fn pass_images(
+    (w, h): (u32, u32),
+    out: &mut Vec<Image>,
+) -> impl FnMut(u32, &render::integrator::driver::PixelSums) + '_ {
+    let mut before = render::integrator::driver::PixelSums::new(w, h);
+    move |_, sums| {
+        let mut image = Image::new(w, h);
+        for (p, (now, was)) in sums.sum().iter().zip(before.sum()).enumerate() {
+            image.pixels[p] = render::math::Rgb::new(
+                (now[0] - was[0]) as f32,
+                (now[1] - was[1]) as f32,
+                (now[2] - was[2]) as f32,
+            );
+        }
+        out.push(image);
+        before = sums.clone();
+    }
+}

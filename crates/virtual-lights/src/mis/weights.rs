@@ -263,10 +263,9 @@ mod tests {
         assert_eq!(weight(&mirror, &strategies, 1), 0.0);
     }
 
-    #[test]
-    fn connections_count_as_their_expected_number_of_samples() {
-        // n = 2, s = 2 connects z_1 (light) to z_2 (camera): p_2 = n_c · o · L_1.
-        let path = [
+    /// z_0 (light), z_1, z_2 (the camera's first hit).
+    fn two_segments() -> [VertexPdfs; 3] {
+        [
             VertexPdfs {
                 from_light: 0.5,
                 from_camera: 1.0,
@@ -278,7 +277,13 @@ mod tests {
                 delta: false,
             },
             VertexPdfs::default(),
-        ];
+        ]
+    }
+
+    #[test]
+    fn connections_count_as_their_expected_number_of_samples() {
+        // n = 2, s = 2 connects z_1 (light) to z_2 (camera): p_2 = n_c · o · L_1.
+        let path = two_segments();
         let strategies = Strategies {
             nee_origin: 1.0,
             emitter_hittable: false,
@@ -295,19 +300,7 @@ mod tests {
     fn a_merge_counts_as_the_connection_times_its_disc() {
         // n = 2 as above: p_1 = C_1 = 3, p_2 = n_c · o · L_1 = 0.5, and the merge at that pair
         // p_2 · π r² · C_1 = 0.5 · 2 · 3 = 3.
-        let path = [
-            VertexPdfs {
-                from_light: 0.5,
-                from_camera: 1.0,
-                delta: false,
-            },
-            VertexPdfs {
-                from_light: 2.0,
-                from_camera: 3.0,
-                delta: false,
-            },
-            VertexPdfs::default(),
-        ];
+        let path = two_segments();
         let strategies = Strategies {
             nee_origin: 1.0,
             emitter_hittable: false,
