@@ -159,3 +159,24 @@ fn living_room_matches_mitsuba() {
     // The 0.5 original: environment map through windows, textures, mask, roughplastic.
     check_shared("living-room", 160, 90, 256);
 }
+
+/// Cylinders (tessellated, with the analytic normals) placed by p0/p1/radius and by to_world,
+/// two-sided inside, textured by their uvs, and one as an area light.
+#[test]
+fn cylinder_matches_mitsuba() {
+    check_bundled("cylinder", 96, 96, 512);
+}
+
+/// One shapegroup instanced three times (rotations, uniform scales) and a second stretched
+/// unevenly (cube and cylinder transformed whole, as Mitsuba's instances are).
+#[test]
+fn instancing_matches_mitsuba() {
+    check_bundled("instancing", 96, 72, 512);
+}
+
+/// `null` surfaces: crossed unchanged by every path, blocking shadow rays, each crossing a
+/// bounce.
+#[test]
+fn null_bsdf_matches_mitsuba() {
+    check_bundled("null", 96, 72, 1024);
+}

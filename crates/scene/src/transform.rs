@@ -23,11 +23,30 @@ pub fn scale(v: DVec3) -> DMat4 {
     DMat4::from_scale(v)
 }
 
-/// A right-handed rotation by `angle_deg` degrees about `axis` (normalised here), as Mitsuba's
-/// `Transform4f::rotate`; `None` when the axis is zero or not finite.
+/// A right-handed rotation by `angle_deg` degrees about `axis`, as Mitsuba 3's
+/// `Transform4f::rotate` computes it: a aᵀ + (I − a aᵀ) cos θ + [a]ₓ sin θ with the axis as
+/// given, *not* normalised, so an axis like (1, 1, 0) gives Mitsuba 3's non-rigid matrix (checked
+/// with the 3.9.1 wheel, which loads such a file so). Mitsuba 0.x normalised the axis; the
+/// upgrade of 0.x files does that before this is called ([`crate::passes::upgrade`]). `None` when
+/// the axis is zero or not finite.
 pub fn rotate(axis: DVec3, angle_deg: f64) -> Option<DMat4> {
-    let a = axis.try_normalize()?;
-    Some(DMat4::from_axis_angle(a, angle_deg.to_radians()))
+    if !(axis.is_finite() && axis != DVec3::ZERO) {
+        return None;
+    }
+    let (sin, cos) = angle_deg.to_radians().sin_cos();
+    let a = axis;
+    let outer = |i: usize, j: usize| a[i] * a[j];
+    let delta = |i: usize, j: usize| if i == j { 1.0 } else { 0.0 };
+    // [a]ₓ, the cross-product matrix: [a]ₓ v = a × v.
+    let cross = [[0.0, -a.z, a.y], [a.z, 0.0, -a.x], [-a.y, a.x, 0.0]];
+    let m =
+        |i: usize, j: usize| outer(i, j) + (delta(i, j) - outer(i, j)) * cos + cross[i][j] * sin;
+    Some(DMat4::from_cols(
+        glam::DVec4::new(m(0, 0), m(1, 0), m(2, 0), 0.0),
+        glam::DVec4::new(m(0, 1), m(1, 1), m(2, 1), 0.0),
+        glam::DVec4::new(m(0, 2), m(1, 2), m(2, 2), 0.0),
+        glam::DVec4::W,
+    ))
 }
 
 /// The first tangent of Mitsuba's `coordinate_system(n)` for a unit `n`.
@@ -169,6 +188,31 @@ mod tests {
         let r = rotate(DVec3::Z, 90.0).unwrap();
         assert!((r.transform_vector3(DVec3::X) - DVec3::Y).length() < 1e-12);
         assert!(rotate(DVec3::ZERO, 10.0).is_none());
+        // A unit axis gives the rigid rotation.
+        let a = DVec3::new(1.0, 2.0, 2.0) / 3.0;
+        let r = rotate(a, 37.0).unwrap();
+        let q = DMat4::from_axis_angle(a, 37f64.to_radians());
+        assert!(r.abs_diff_eq(q, 1e-12), "{r:?} vs {q:?}");
+    }
+
+    #[test]
+    fn rotation_keeps_an_unnormalised_axis_as_mitsuba_3() {
+        // mi.ScalarTransform4f().rotate([1, 1, 0], 12).matrix, Mitsuba 3.9.1 (rows).
+        let mitsuba = [
+            [1.0, 0.02185243, 0.2079117],
+            [0.02185243, 1.0, -0.2079117],
+            [-0.2079117, 0.2079117, 0.97814757],
+        ];
+        let r = rotate(DVec3::new(1.0, 1.0, 0.0), 12.0).unwrap();
+        for (i, row) in mitsuba.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                assert!(
+                    (r.col(j)[i] - v).abs() < 1e-7,
+                    "({i}, {j}): {} vs {v}",
+                    r.col(j)[i]
+                );
+            }
+        }
     }
 
     #[test]

@@ -49,8 +49,8 @@ fn unknown_plugin() {
     check(&e, "test.xml", 4, "unsupported texture plugin 'noise'");
     let e = err(&scene("\n<emitter type=\"sunsky\"/>"));
     check(&e, "test.xml", 3, "unsupported emitter plugin 'sunsky'");
-    let e = err(&scene("<shape type=\"cylinder\"/>"));
-    check(&e, "test.xml", 2, "unsupported shape plugin 'cylinder'");
+    let e = err(&scene("<shape type=\"bsplinecurve\"/>"));
+    check(&e, "test.xml", 2, "unsupported shape plugin 'bsplinecurve'");
     let e = err(&scene(
         "<sensor type=\"perspective\"><film type=\"specfilm\"/></sensor>",
     ));

@@ -312,3 +312,28 @@ fn shared_staircase2() {
 fn shared_living_room() {
     shared_old_scene("living-room", (1280, 720), 0);
 }
+
+/// A 0.x `<rotate>` axis is normalised (Mitsuba 0.x's rigid rotation); the same axis in a 3.x
+/// file is used as written (Mitsuba 3's matrix, which also rotates and scales).
+#[test]
+fn rotate_axis_is_normalised_in_0x_files_only() {
+    let cube = |version: &str| {
+        let d = load(&format!(
+            r#"<scene version="{version}"><shape type="cube"><transform name="to_world">
+  <rotate x="1" y="1" angle="12"/></transform></shape></scene>"#
+        ))
+        .unwrap();
+        let ShapeGeometry::Mesh(m) = &d.shapes[0].geometry else {
+            panic!()
+        };
+        m.positions.clone()
+    };
+    // A rigid rotation keeps every corner of [−1, 1]³ at distance √3 from the centre.
+    for p in cube("0.6.0") {
+        assert!((p.length() - 3f32.sqrt()).abs() < 1e-5, "{p:?}");
+    }
+    // Mitsuba 3.9.1 puts the first corner of its cube at (0.770236, −0.770236, −1.393971).
+    let p = cube("3.0.0")[0];
+    let mitsuba = render::math::Vec3::new(0.77023596, -0.77023596, -1.393971);
+    assert!((p - mitsuba).length() < 1e-5, "{p:?}");
+}

@@ -147,6 +147,10 @@ pub struct TwoSided {
 }
 
 /// The scattering model, without the side handling.
+///
+/// `Null` is Mitsuba's `null`: the surface only bounds a shape (an interface with no effect),
+/// and light crosses it unchanged: the pass-through of [`Mask`] with opacity 0 (a delta lobe
+/// wi = −wo of weight 1; no smooth part).
 #[derive(Clone, Debug)]
 pub enum BsdfModel {
     /// `diffuse` (and `roughdiffuse`, mapped to it by the loader).
@@ -173,6 +177,8 @@ pub enum BsdfModel {
     Blend(Blend),
     /// `twosided` with two BSDFs.
     TwoSided(TwoSided),
+    /// `null`.
+    Null,
 }
 
 /// A BSDF as attached to a shape.
@@ -215,7 +221,7 @@ impl Bsdf {
         let uv = ctx.uv;
         match &self.model {
             BsdfModel::Diffuse(b) => b.eval(uv, wo, wi),
-            BsdfModel::Conductor(_) | BsdfModel::ThinDielectric(_) => Rgb::ZERO,
+            BsdfModel::Conductor(_) | BsdfModel::ThinDielectric(_) | BsdfModel::Null => Rgb::ZERO,
             BsdfModel::RoughConductor(b) => b.eval(uv, wo, wi),
             BsdfModel::Dielectric(b) => b.eval(wo, wi, mode),
             BsdfModel::RoughDielectric(b) => b.eval(uv, wo, wi, mode),
@@ -244,7 +250,7 @@ impl Bsdf {
         let uv = ctx.uv;
         match &self.model {
             BsdfModel::Diffuse(b) => b.pdf_solid_angle(wo, wi),
-            BsdfModel::Conductor(_) | BsdfModel::ThinDielectric(_) => 0.0,
+            BsdfModel::Conductor(_) | BsdfModel::ThinDielectric(_) | BsdfModel::Null => 0.0,
             BsdfModel::RoughConductor(b) => b.pdf_solid_angle(uv, wo, wi),
             BsdfModel::Dielectric(b) => b.pdf_solid_angle(wo, wi),
             BsdfModel::RoughDielectric(b) => b.pdf_solid_angle(uv, wo, wi),
@@ -313,19 +319,10 @@ impl Bsdf {
                     bs.pdf *= opacity;
                     Some(bs)
                 } else {
-                    let pdf = 1.0 - opacity;
-                    if !(pdf > 0.0) || !wo.is_finite() {
-                        return None;
-                    }
-                    Some(BsdfSample {
-                        wi: -wo,
-                        weight: Rgb::ONE,
-                        pdf,
-                        is_delta: true,
-                        eta: 1.0,
-                    })
+                    pass_through(wo, 1.0 - opacity)
                 }
             }
+            BsdfModel::Null => pass_through(wo, 1.0),
             BsdfModel::Blend(bl) => {
                 let w = clamp01(bl.weight.eval_f(uv));
                 let (chosen, p, u_rest) = if u_lobe < w {
@@ -376,6 +373,7 @@ impl Bsdf {
             BsdfModel::Plastic(_) => "plastic".to_string(),
             BsdfModel::RoughPlastic(_) => "roughplastic".to_string(),
             BsdfModel::Ward(_) => "ward".to_string(),
+            BsdfModel::Null => "null".to_string(),
             BsdfModel::Mask(m) => format!("mask({})", m.nested.describe()),
             BsdfModel::Blend(b) => format!("blendbsdf({}, {})", b.a.describe(), b.b.describe()),
             BsdfModel::TwoSided(t) => {
@@ -392,9 +390,10 @@ impl Bsdf {
     /// True when every lobe is a Dirac delta (no point in light sampling or virtual lights here).
     pub fn is_delta(&self) -> bool {
         match &self.model {
-            BsdfModel::Conductor(_) | BsdfModel::Dielectric(_) | BsdfModel::ThinDielectric(_) => {
-                true
-            }
+            BsdfModel::Conductor(_)
+            | BsdfModel::Dielectric(_)
+            | BsdfModel::ThinDielectric(_)
+            | BsdfModel::Null => true,
             BsdfModel::Mask(m) => m.nested.is_delta(),
             BsdfModel::Blend(b) => b.a.is_delta() && b.b.is_delta(),
             BsdfModel::TwoSided(t) => t.front.is_delta() && t.back.is_delta(),
@@ -454,6 +453,20 @@ impl Bsdf {
             _ => Rgb::ZERO,
         }
     }
+}
+
+/// The pass-through lobe of `mask` and `null`, chosen with probability `pdf`: wi = −wo, weight 1.
+fn pass_through(wo: Vec3, pdf: f32) -> Option<BsdfSample> {
+    if !(pdf > 0.0) || !wo.is_finite() {
+        return None;
+    }
+    Some(BsdfSample {
+        wi: -wo,
+        weight: Rgb::ONE,
+        pdf,
+        is_delta: true,
+        eta: 1.0,
+    })
 }
 
 /// The largest f32 below 1 (keeps rescaled lobe numbers in [0, 1)).

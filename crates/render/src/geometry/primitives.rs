@@ -1,5 +1,5 @@
-//! Mitsuba's built-in shapes as meshes in their local frames: `rectangle`, `cube`, `disk`, and
-//! the transform of a mesh to world space.
+//! Mitsuba's built-in shapes as meshes in their local frames: `rectangle`, `cube`, `disk`,
+//! `cylinder`, and the transform of a mesh to world space.
 
 use super::TriangleMesh;
 use crate::math::{Mat3, Mat4, Vec2, Vec3};
@@ -78,6 +78,43 @@ pub fn disk() -> TriangleMesh {
         mesh.indices.push([n + 1 + k, k, k + 1]);
     }
     mesh.normals = vec![Vec3::Z; mesh.positions.len()];
+    mesh
+}
+
+/// Number of segments around [`cylinder`]. As for [`disk`], the inscribed 512-gon's perimeter
+/// is `2π·(1 − (π/n)²/6 + …)`, within 6.3·10⁻⁶ of the circle's, and its faces lie within
+/// `1 − cos(π/n)` ≈ 1.9·10⁻⁵ radii of the surface.
+pub const CYLINDER_SEGMENTS: u32 = 512;
+
+/// Mitsuba's `cylinder` in its local frame: radius 1 around the z axis from z = 0 to z = 1, open
+/// at both ends, normals outwards, uv = (φ/2π, z) with φ = atan2(y, x) ∈ [0, 2π), as
+/// [`CYLINDER_SEGMENTS`] quads. The vertex normals are the analytic surface's, so the
+/// interpolated shading normal at a hit points along the radius through it (the chord's point
+/// (1−s)·p₀ + s·p₁ is r times the interpolated normal), which is Mitsuba's normal there; the seam
+/// at φ = 0 has its own vertices with u = 0 and u = 1.
+pub fn cylinder() -> TriangleMesh {
+    let n = CYLINDER_SEGMENTS;
+    let mut mesh = TriangleMesh::default();
+    for k in 0..=n {
+        let u = k as f32 / n as f32;
+        let (s, c) = if k == n {
+            (0.0, 1.0)
+        } else {
+            (2.0 * PI * u).sin_cos()
+        };
+        for z in [0.0, 1.0] {
+            mesh.positions.push(Vec3::new(c, s, z));
+            mesh.normals.push(Vec3::new(c, s, 0.0));
+            mesh.uvs.push(Vec2::new(u, z));
+        }
+    }
+    for k in 0..n {
+        // Vertices 2k, 2k+1 at φ_k (z = 0, 1) and 2k+2, 2k+3 at φ_{k+1}: counter-clockwise seen
+        // from outside, so the geometric normals point outwards like the vertex normals.
+        let (a, d, b, c) = (2 * k, 2 * k + 1, 2 * k + 2, 2 * k + 3);
+        mesh.indices.push([a, b, c]);
+        mesh.indices.push([c, d, a]);
+    }
     mesh
 }
 
@@ -161,6 +198,49 @@ mod tests {
         assert!(
             (sp.uv.y - 3.5 / DISK_SEGMENTS as f32).abs() < 1e-6,
             "v = φ/2π"
+        );
+    }
+
+    #[test]
+    fn cylinder_area_normals_and_uv() {
+        let m = cylinder();
+        let rel = (m.area() - 2.0 * PI) / (2.0 * PI);
+        assert!(rel.abs() < 1e-5, "relative area error {rel}");
+        for i in 0..m.indices.len() {
+            let [a, b, c] = m.triangle(i);
+            let centroid = (a + b + c) / 3.0;
+            let radial = Vec3::new(centroid.x, centroid.y, 0.0).normalize();
+            assert!(
+                m.geometric_normal(i).dot(radial) > 0.9999,
+                "triangle {i} faces outwards"
+            );
+            // The faces stay within 1 − cos(π/n) of the unit circle.
+            let r = Vec3::new(centroid.x, centroid.y, 0.0).length();
+            assert!(
+                1.0 - r < 2e-5 && r <= 1.0 + 1e-6,
+                "triangle {i}: radius {r}"
+            );
+        }
+        // A hit halfway across a quad: the shading normal is the radius through the point, uv
+        // the point's (φ/2π, z).
+        let k = 100;
+        let sp = m.surface_point_at(2 * k, Vec2::new(0.25, 0.25));
+        let radial = Vec3::new(sp.p.x, sp.p.y, 0.0).normalize();
+        assert!(
+            (sp.shading.n - radial).length() < 1e-5,
+            "{:?}",
+            sp.shading.n
+        );
+        let phi = sp.p.y.atan2(sp.p.x).rem_euclid(2.0 * PI);
+        assert!(
+            (sp.uv.x - phi / (2.0 * PI)).abs() < 1e-5,
+            "u {} vs φ/2π",
+            sp.uv.x
+        );
+        assert!((sp.uv.y - sp.p.z).abs() < 1e-6, "v = z");
+        assert!(
+            sp.shading.s.dot(Vec3::new(-radial.y, radial.x, 0.0)) > 0.9999,
+            "s along dp/du"
         );
     }
 

@@ -11,6 +11,10 @@
 //! - `uoffset`, `voffset`, `uscale`, `vscale` floats become a `to_uv` transform (a translation
 //!   by the offsets, then a scale), appended to the element that held them.
 //!
+//! And one Mitsuba 3 does not make: a `<rotate>` axis is normalised, as Mitsuba 0.x's
+//! `Transform::rotate` normalised it, where Mitsuba 3 uses the axis as written (so
+//! `x="1" y="1"` rotates and scales); the files' authors saw 0.x's rigid rotation.
+//!
 //! One upgrade of our own, where 0.5 files say something Mitsuba 3 cannot express: a
 //! conductor's `extEta` (0.5 divided `eta` and `k` by it; Mitsuba 3 has no such parameter and
 //! renders as if it were 1) is dropped, silently when it is 1, else with a warning.
@@ -91,6 +95,9 @@ fn upgrade_0x(e: &mut Element, warnings: &mut Vec<String>) -> Result<()> {
     if e.tag == "lookAt" {
         e.tag = "lookat".to_string();
     }
+    if e.tag == "rotate" {
+        normalise_axis(e)?;
+    }
     if let Some(a) = e.attrs.iter_mut().find(|a| a.name == "id")
         && a.value.starts_with('_')
     {
@@ -118,6 +125,33 @@ fn upgrade_0x(e: &mut Element, warnings: &mut Vec<String>) -> Result<()> {
         drop_ext_eta(e, warnings)?;
     }
     uv_transform(e)
+}
+
+/// Rewrites a `<rotate>`'s axis (`x`/`y`/`z` or `value`) as the unit vector along it; a zero
+/// axis is left for the transform parser to report.
+fn normalise_axis(e: &mut Element) -> Result<()> {
+    let axis = crate::properties::parse_xyz(e, 0.0)?;
+    let Some(unit) = axis.try_normalize() else {
+        return Ok(());
+    };
+    let Some(loc) = e
+        .attrs
+        .iter()
+        .find(|a| matches!(a.name.as_str(), "x" | "y" | "z" | "value"))
+        .map(|a| a.loc.clone())
+    else {
+        return Ok(());
+    };
+    e.attrs
+        .retain(|a| !matches!(a.name.as_str(), "x" | "y" | "z" | "value"));
+    for (name, v) in [("x", unit.x), ("y", unit.y), ("z", unit.z)] {
+        e.attrs.push(Attr {
+            name: name.to_string(),
+            value: format!("{v:?}"),
+            loc: loc.clone(),
+        });
+    }
+    Ok(())
 }
 
 fn float_child(e: &Element, name: &str) -> Option<usize> {

@@ -1,6 +1,7 @@
 //! BSDF plugins with Mitsuba 3's parameter names and defaults: `diffuse`, `twosided` (one BSDF,
 //! or a front and a back BSDF), `conductor`, `roughconductor`, `dielectric`, `thindielectric`,
-//! `roughdielectric`, `plastic`, `roughplastic`, `mask`, `blendbsdf`, `bumpmap` (the nested BSDF;
+//! `roughdielectric`, `plastic`, `roughplastic`, `mask`, `blendbsdf`, `null` (light passes
+//! through unchanged), `bumpmap` (the nested BSDF;
 //! bump mapping is ignored with a warning), `ward` (Ward 1992; not a Mitsuba 3 plugin:
 //! `alpha_u`, `alpha_v`, `diffuse_reflectance`, `specular_reflectance`) and Mitsuba 0.5's
 //! `roughdiffuse` (mapped to `diffuse` with a warning: Mitsuba 3 has no Oren–Nayar model and the
@@ -156,6 +157,10 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
                 ),
             );
             return b.bsdf_model(nested);
+        }
+        "null" => {
+            children(b, i, &[], 0)?;
+            BsdfModel::Null
         }
         "diffuse" | "roughdiffuse" => {
             children(b, i, &["reflectance"], 0)?;

@@ -44,6 +44,7 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
                 | "blendbsdf"
                 | "bumpmap"
                 | "ward"
+                | "null"
         ),
         Kind::Sensor => plugin == "perspective",
         Kind::Film => sensor::is_supported_film(plugin),
@@ -285,6 +286,12 @@ pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
     let mut have_integrator = false;
     for (child, ci, o) in b.children(0)? {
         match o.kind {
+            // A group renders only through its instances (never used: reported at the end).
+            Kind::Shape if o.plugin == "shapegroup" => {}
+            Kind::Shape if o.plugin == "instance" => {
+                let placed = shapes::instance(&mut b, ci, desc.shapes.len())?;
+                desc.shapes.extend(placed);
+            }
             Kind::Shape => {
                 if let Some(shape) = shapes::build(&mut b, ci, desc.shapes.len())? {
                     desc.shapes.push(shape);

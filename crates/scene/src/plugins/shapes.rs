@@ -1,5 +1,6 @@
 //! Shape plugins: `obj`, `ply`, `serialized` (mesh files: [`crate::obj`], [`crate::ply`],
-//! [`crate::serialized`]), `rectangle`, `cube`, `disk` (meshes in world space) and `sphere`
+//! [`crate::serialized`]), `rectangle`, `cube`, `disk`, `cylinder` (meshes in world space) and
+//! `sphere`
 //! (analytic; Mitsuba folds `center`, `radius` and `to_world` into one transform, then reads the
 //! centre and radius back from it, warning when it is not a similarity). All take `to_world`,
 //! `flip_normals`, one nested or referenced BSDF (default: diffuse 0.5, black for an emitter, as
@@ -35,20 +36,97 @@ pub const PLUGINS: &[&str] = &[
     "cube",
     "disk",
     "sphere",
+    "cylinder",
 ];
+
+/// The instancing plugins: a `shapegroup` holds shapes that render only through the
+/// `instance`s that reference it ([`instance`]).
+pub const INSTANCING: &[&str] = &["shapegroup", "instance"];
 
 /// Whether `plugin` is a shape plugin this module builds.
 pub fn is_supported(plugin: &str) -> bool {
-    PLUGINS.contains(&plugin)
+    PLUGINS.contains(&plugin) || INSTANCING.contains(&plugin)
 }
 
 /// Builds shape object `i`, the `n`-th shape of the scene; `None` for a shape with nothing to
 /// render (an empty mesh, or one of zero area: with a warning). Degenerate triangles are
 /// dropped with a warning.
 pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
+    build_placed(b, i, n, DMat4::IDENTITY, None)
+}
+
+/// Mitsuba 3's `instance` (object `i`, the `n`-th shape so far): the shapes of the one
+/// `shapegroup` it references, each placed by the instance's `to_world` after its own. Mitsuba
+/// intersects a shared hierarchy in the group's frame and maps the hit back, which is the same
+/// surface; here each instance is expanded into world-space shapes (memory grows with the
+/// instances, the image does not change). As in Mitsuba 3, a group may not hold another group,
+/// an instance or an emitter, and an instance takes nothing but the group and `to_world`.
+pub fn instance(b: &mut Builder, i: usize, n: usize) -> Result<Vec<ShapeDesc>> {
+    let o = b.object(i)?;
+    let to_world = o.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+    let mut group = None;
+    for (c, ci, co) in b.children(i)? {
+        if co.kind == Kind::Shape && co.plugin == "shapegroup" && group.is_none() {
+            group = Some(ci);
+        } else if co.kind == Kind::Shape && co.plugin == "shapegroup" {
+            let loc = c.loc(b.graph).unwrap_or(&co.loc);
+            return Err(LoadError::new(loc, "an instance references one shapegroup"));
+        } else {
+            return Err(b.reject_child(o, c, co));
+        }
+    }
+    let Some(g) = group else {
+        return Err(LoadError::new(
+            &o.loc,
+            "an instance needs a shapegroup (<ref id=\"...\"/> to a <shape type=\"shapegroup\">)",
+        ));
+    };
+    let name = o.id.clone().unwrap_or_else(|| format!("instance_{n}"));
+    b.finish(i);
+    b.finish(g);
+    let mut out = Vec::new();
+    for (c, ci, co) in b.children(g)? {
+        let loc = c.loc(b.graph).unwrap_or(&co.loc);
+        if co.kind != Kind::Shape {
+            return Err(b.reject_child(b.object(g)?, c, co));
+        }
+        if INSTANCING.contains(&co.plugin.as_str()) {
+            return Err(LoadError::new(
+                loc,
+                format!(
+                    "a shapegroup cannot contain a {} (Mitsuba 3 permits no nested instancing)",
+                    co.plugin
+                ),
+            ));
+        }
+        for (_, _, e) in b.children(ci)? {
+            if e.kind == Kind::Emitter {
+                return Err(LoadError::new(
+                    &e.loc,
+                    "a shape in a shapegroup cannot be an emitter (Mitsuba 3 does not instance emitters)",
+                ));
+            }
+        }
+        if let Some(shape) = build_placed(b, ci, n + out.len(), to_world, Some(&name))? {
+            out.push(shape);
+        }
+    }
+    Ok(out)
+}
+
+/// [`build`] with the shape's `to_world` preceded by `parent` (an instance's), and its name
+/// qualified by the instance's.
+fn build_placed(
+    b: &mut Builder,
+    i: usize,
+    n: usize,
+    parent: DMat4,
+    instance: Option<&str>,
+) -> Result<Option<ShapeDesc>> {
     let o = b.object(i)?;
     let p = &o.props;
-    let to_world = p.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+    let own_to_world = p.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+    let to_world = parent * own_to_world;
     let flip_normals = p.boolean("flip_normals", false)?;
 
     let mut bsdf = None;
@@ -71,6 +149,14 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
     }
 
     let geometry = match o.plugin.as_str() {
+        // Mitsuba intersects an instanced sphere in the group's frame, so an instance that
+        // scales unevenly makes it an ellipsoid, which this analytic sphere cannot be.
+        "sphere" if !is_similarity(parent) => {
+            return Err(LoadError::new(
+                &o.loc,
+                "a sphere in an instance that scales or shears unevenly (an ellipsoid) is not supported; use a mesh, or a uniform scale",
+            ));
+        }
         "sphere" => match sphere(b, o, to_world, flip_normals)? {
             Some(s) => ShapeGeometry::Sphere(s),
             None => {
@@ -104,6 +190,13 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
             }
             ShapeGeometry::Mesh(mesh)
         }
+        "cylinder" => match cylinder(b, o, parent, own_to_world, flip_normals)? {
+            Some(mesh) => ShapeGeometry::Mesh(mesh),
+            None => {
+                b.finish(i);
+                return Ok(None);
+            }
+        },
         "obj" | "ply" | "serialized" => match file_mesh(b, o, to_world, flip_normals)? {
             Some(mesh) => ShapeGeometry::Mesh(mesh),
             None => {
@@ -111,6 +204,12 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
                 return Ok(None);
             }
         },
+        "shapegroup" | "instance" => {
+            return Err(LoadError::new(
+                &o.loc,
+                format!("a {} belongs at the top level of the scene", o.plugin),
+            ));
+        }
         other => {
             return Err(LoadError::new(
                 &o.loc,
@@ -125,8 +224,12 @@ pub fn build(b: &mut Builder, i: usize, n: usize) -> Result<Option<ShapeDesc>> {
         None => b.default_bsdf(),
     };
     b.finish(i);
+    let own = o.id.clone().unwrap_or_else(|| format!("{}_{n}", o.plugin));
     Ok(Some(ShapeDesc {
-        name: o.id.clone().unwrap_or_else(|| format!("{}_{n}", o.plugin)),
+        name: match instance {
+            Some(inst) => format!("{inst}/{own}"),
+            None => own,
+        },
         geometry,
         bsdf,
         area_radiance,
@@ -186,6 +289,18 @@ fn place(mesh: &mut TriangleMesh, to_world: DMat4, flip_normals: bool) {
     mesh.flip_normals = flip_normals;
 }
 
+/// Whether the linear part of `m` is a rotation (or mirror) times a uniform scale.
+fn is_similarity(m: DMat4) -> bool {
+    let c = [m.x_axis, m.y_axis, m.z_axis].map(|v| v.truncate());
+    let r = c[0].length();
+    let tol = 1e-5 * r.max(1e-30);
+    (c[1].length() - r).abs() <= tol
+        && (c[2].length() - r).abs() <= tol
+        && c[0].dot(c[1]).abs() <= tol * r
+        && c[0].dot(c[2]).abs() <= tol * r
+        && c[1].dot(c[2]).abs() <= tol * r
+}
+
 /// The world-space sphere, or `None` (with a warning) for one of zero radius.
 fn sphere(
     b: &mut Builder,
@@ -206,19 +321,8 @@ fn sphere(
         return Err(LoadError::new(loc, "the sphere's radius must be positive"));
     }
     let m = to_world * DMat4::from_translation(center) * DMat4::from_scale(DVec3::splat(radius));
-    let (c0, c1, c2) = (
-        m.x_axis.truncate(),
-        m.y_axis.truncate(),
-        m.z_axis.truncate(),
-    );
-    let r = c0.length();
-    let tol = 1e-5 * r.max(1e-30);
-    let similar = (c1.length() - r).abs() <= tol
-        && (c2.length() - r).abs() <= tol
-        && c0.dot(c1).abs() <= tol * r
-        && c0.dot(c2).abs() <= tol * r
-        && c1.dot(c2).abs() <= tol * r;
-    if !similar {
+    let r = m.x_axis.truncate().length();
+    if !is_similarity(m) {
         b.warn(
             &o.loc,
             "the sphere's to_world has non-uniform scaling or shear; only its x scale is used",
@@ -243,6 +347,75 @@ fn sphere(
         radius: r as f32,
         flip_normals,
     }))
+}
+
+/// The world-space `cylinder` (tessellated: [`primitives::cylinder`]), or `None` (with a warning)
+/// for one of zero length or radius. As Mitsuba 3, the centre line from `p0` to `p1` and the
+/// `radius` become the transform `to_world · translate(p0) · to_frame(d/|d|) · scale(r, r, |d|)`
+/// of the unit cylinder, with the frame around the axis built as Mitsuba's `coordinate_system`
+/// builds it (which fixes where u = 0 lies); Mitsuba warns about shear and about unequal scales
+/// across the axis in the cylinder's own `to_world` and then uses the x scale, where this mesh
+/// takes the transform whole. An instance's transform (`parent`) applies to the surface whole in
+/// Mitsuba too.
+fn cylinder(
+    b: &mut Builder,
+    o: &Object,
+    parent: DMat4,
+    to_world: DMat4,
+    flip_normals: bool,
+) -> Result<Option<TriangleMesh>> {
+    let p = &o.props;
+    let p0 = p.vector("p0", DVec3::ZERO)?;
+    let p1 = p.vector("p1", DVec3::Z)?;
+    let radius = p.float("radius", 1.0)?;
+    let loc_of = |name: &str| p.get(name).map(|q| &q.loc).unwrap_or(&o.loc).clone();
+    if !radius.is_finite() || radius < 0.0 {
+        return Err(LoadError::new(
+            &loc_of("radius"),
+            "the cylinder's radius must be a finite non-negative number",
+        ));
+    }
+    let axis = p1 - p0;
+    let length = axis.length();
+    if !length.is_finite() {
+        return Err(LoadError::new(
+            &o.loc,
+            "the cylinder's p0 and p1 must be finite",
+        ));
+    }
+    if radius == 0.0 || length == 0.0 {
+        b.warn(
+            &o.loc,
+            "the cylinder has zero radius or p0 = p1 (no area); shape skipped",
+        );
+        return Ok(None);
+    }
+    let frame = render::math::Frame::from_normal((axis / length).as_vec3());
+    let to_frame = DMat4::from_cols(
+        frame.s.as_dvec3().extend(0.0),
+        frame.t.as_dvec3().extend(0.0),
+        frame.n.as_dvec3().extend(0.0),
+        glam::DVec4::W,
+    );
+    let m = to_world
+        * DMat4::from_translation(p0)
+        * to_frame
+        * DMat4::from_scale(DVec3::new(radius, radius, length));
+    let (sx, sy) = (m.x_axis.truncate(), m.y_axis.truncate());
+    if (sx.length() - sy.length()).abs() > 1e-6 * sx.length().max(sy.length())
+        || sx.dot(sy).abs() > 1e-6 * sx.length() * sy.length()
+    {
+        b.warn(
+            &o.loc,
+            "the cylinder's to_world scales or shears it unevenly across its axis; Mitsuba 3 uses its x scale as the radius, this renders the transformed (elliptic) cylinder",
+        );
+    }
+    let mut mesh = primitives::cylinder();
+    place(&mut mesh, parent * m, flip_normals);
+    if !drop_degenerate_triangles(b, o, &mut mesh) {
+        return Ok(None);
+    }
+    Ok(Some(mesh))
 }
 
 /// Reads the mesh file of an `obj`, `ply` or `serialized` shape and places it in world space;
