@@ -26,7 +26,7 @@ def plugins():
         out.append(("shape", p, dict(type=p, **base), []))
     for p, base in [("diffuse", {}), ("roughdiffuse", {}), ("conductor", {}), ("roughconductor", {}),
                     ("dielectric", {}), ("thindielectric", {}), ("roughdielectric", {}),
-                    ("plastic", {}), ("roughplastic", {}),
+                    ("plastic", {}), ("roughplastic", {}), ("principled", {}), ("principledthin", {}),
                     ("twosided", {"a": diffuse}), ("mask", {"a": diffuse}),
                     ("blendbsdf", {"weight": 0.5, "a": diffuse, "b": dict(diffuse)}),
                     ("bumpmap", {"a": diffuse, "t": {"type": "bitmap", "filename": f"{FIX}/tex.png"}})]:

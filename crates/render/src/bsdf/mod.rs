@@ -32,6 +32,7 @@ pub mod diffuse;
 pub mod fresnel;
 pub mod microfacet;
 pub mod plastic;
+pub mod principled;
 pub mod quadrature;
 pub mod rough_conductor;
 pub mod rough_dielectric;
@@ -48,6 +49,7 @@ pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use microfacet::MicrofacetDistribution;
 pub use plastic::Plastic;
+pub use principled::{Principled, PrincipledThin};
 pub use rough_conductor::RoughConductor;
 pub use rough_dielectric::RoughDielectric;
 pub use rough_plastic::RoughPlastic;
@@ -167,6 +169,10 @@ pub enum BsdfModel {
     RoughPlastic(RoughPlastic),
     /// Ward's anisotropic model (not a Mitsuba 3 plugin).
     Ward(Ward),
+    /// `principled` (boxed: eleven textures).
+    Principled(Box<Principled>),
+    /// `principledthin` (boxed).
+    PrincipledThin(Box<PrincipledThin>),
     /// `mask`.
     Mask(Mask),
     /// `blendbsdf`.
@@ -222,6 +228,8 @@ impl Bsdf {
             BsdfModel::Plastic(b) => b.eval(uv, wo, wi),
             BsdfModel::RoughPlastic(b) => b.eval(uv, wo, wi),
             BsdfModel::Ward(b) => b.eval(uv, wo, wi),
+            BsdfModel::Principled(b) => b.eval(uv, wo, wi, mode),
+            BsdfModel::PrincipledThin(b) => b.eval(uv, wo, wi),
             BsdfModel::Mask(m) => m.nested.eval(ctx, wo, wi, mode) * clamp01(m.opacity.eval_f(uv)),
             BsdfModel::Blend(bl) => {
                 let w = clamp01(bl.weight.eval_f(uv));
@@ -251,6 +259,8 @@ impl Bsdf {
             BsdfModel::Plastic(b) => b.pdf_solid_angle(uv, wo, wi),
             BsdfModel::RoughPlastic(b) => b.pdf_solid_angle(wo, wi),
             BsdfModel::Ward(b) => b.pdf_solid_angle(uv, wo, wi),
+            BsdfModel::Principled(b) => b.pdf_solid_angle(uv, wo, wi),
+            BsdfModel::PrincipledThin(b) => b.pdf_solid_angle(uv, wo, wi),
             BsdfModel::Mask(m) => {
                 m.nested.pdf_solid_angle(ctx, wo, wi) * clamp01(m.opacity.eval_f(uv))
             }
@@ -306,6 +316,8 @@ impl Bsdf {
             BsdfModel::Plastic(b) => b.sample(uv, wo, u_lobe, u),
             BsdfModel::RoughPlastic(b) => b.sample(uv, wo, u_lobe, u),
             BsdfModel::Ward(b) => b.sample(uv, wo, u_lobe, u),
+            BsdfModel::Principled(b) => b.sample(uv, wo, u_lobe, u, mode),
+            BsdfModel::PrincipledThin(b) => b.sample(uv, wo, u_lobe, u),
             BsdfModel::Mask(m) => {
                 let opacity = clamp01(m.opacity.eval_f(uv));
                 if u_lobe < opacity {
@@ -376,6 +388,8 @@ impl Bsdf {
             BsdfModel::Plastic(_) => "plastic".to_string(),
             BsdfModel::RoughPlastic(_) => "roughplastic".to_string(),
             BsdfModel::Ward(_) => "ward".to_string(),
+            BsdfModel::Principled(_) => "principled".to_string(),
+            BsdfModel::PrincipledThin(_) => "principledthin".to_string(),
             BsdfModel::Mask(m) => format!("mask({})", m.nested.describe()),
             BsdfModel::Blend(b) => format!("blendbsdf({}, {})", b.a.describe(), b.b.describe()),
             BsdfModel::TwoSided(t) => {
@@ -412,11 +426,16 @@ impl Bsdf {
         }
     }
 
-    /// True when the non-delta part can carry light through the surface (rough dielectrics);
+    /// True when the non-delta part can carry light through the surface (rough dielectrics, the
+    /// principled models with a transmissive lobe);
     /// a surface that does not may ignore light from behind its tangent plane.
     pub fn transmits(&self) -> bool {
         match &self.model {
             BsdfModel::RoughDielectric(_) => true,
+            BsdfModel::Principled(b) => !is_constant_zero(&b.spec_trans),
+            BsdfModel::PrincipledThin(b) => {
+                !is_constant_zero(&b.spec_trans) || !is_constant_zero(&b.diff_trans)
+            }
             BsdfModel::Mask(m) => m.nested.transmits(),
             BsdfModel::Blend(b) => b.a.transmits() || b.b.transmits(),
             BsdfModel::TwoSided(t) => t.front.transmits() || t.back.transmits(),
@@ -432,11 +451,14 @@ impl Bsdf {
         let w = flip_z(w, self.side(w));
         let uv = ctx.uv;
         match &self.model {
+            // Mitsuba's `eval_diffuse_reflectance` of the thin sheet: its base colour, either side.
+            BsdfModel::PrincipledThin(b) => b.base_color.eval(uv),
             _ if !(w.z > 0.0) && !matches!(self.model, BsdfModel::TwoSided(_)) => Rgb::ZERO,
             BsdfModel::Diffuse(b) => b.reflectance.eval(uv),
             BsdfModel::Plastic(b) => b.diffuse_reflectance.eval(uv),
             BsdfModel::RoughPlastic(b) => b.diffuse_reflectance.eval(uv),
             BsdfModel::Ward(b) => b.diffuse_reflectance.eval(uv),
+            BsdfModel::Principled(b) => b.base_color.eval(uv),
             BsdfModel::Mask(m) => {
                 m.nested.diffuse_reflectance(ctx, w) * clamp01(m.opacity.eval_f(uv))
             }
@@ -454,6 +476,11 @@ impl Bsdf {
             _ => Rgb::ZERO,
         }
     }
+}
+
+/// Whether a texture is the constant 0 (a lobe weight that switches its lobe off everywhere).
+fn is_constant_zero(t: &Texture) -> bool {
+    t.as_constant() == Some(Rgb::ZERO)
 }
 
 /// The largest f32 below 1 (keeps rescaled lobe numbers in [0, 1)).

@@ -1,6 +1,7 @@
 //! BSDF plugins with Mitsuba 3's parameter names and defaults: `diffuse`, `twosided` (one BSDF,
 //! or a front and a back BSDF), `conductor`, `roughconductor`, `dielectric`, `thindielectric`,
-//! `roughdielectric`, `plastic`, `roughplastic`, `mask`, `blendbsdf`, `bumpmap` (the nested BSDF;
+//! `roughdielectric`, `plastic`, `roughplastic`, `principled`, `principledthin`, `mask`,
+//! `blendbsdf`, `bumpmap` (the nested BSDF;
 //! bump mapping is ignored with a warning), `ward` (Ward 1992; not a Mitsuba 3 plugin:
 //! `alpha_u`, `alpha_v`, `diffuse_reflectance`, `specular_reflectance`) and Mitsuba 0.5's
 //! `roughdiffuse` (mapped to `diffuse` with a warning: Mitsuba 3 has no Oren–Nayar model and the
@@ -13,7 +14,8 @@
 use glam::DVec3;
 use render::bsdf::{
     Blend, Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, Mask, MicrofacetDistribution, Plastic,
-    RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric, TwoSided, Ward,
+    Principled, PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric,
+    TwoSided, Ward,
 };
 use render::texture::Texture;
 
@@ -271,6 +273,8 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
                 ))
             }
         }
+        "principled" => principled(b, i)?,
+        "principledthin" => principled_thin(b, i)?,
         "ward" => {
             children(b, i, &["diffuse_reflectance", "specular_reflectance"], 0)?;
             let (alpha_u, alpha_v) = alphas(b, i)?;
@@ -289,6 +293,196 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
         }
     };
     Ok(Bsdf::new(model))
+}
+
+/// The texture parameters of `principled`, with Mitsuba's defaults and the upper end of the
+/// documented range (all start at 0).
+const PRINCIPLED_PARAMS: &[(&str, f64, f64)] = &[
+    ("base_color", 0.5, f64::INFINITY),
+    ("roughness", 0.5, 1.0),
+    ("anisotropic", 0.0, 1.0),
+    ("metallic", 0.0, 1.0),
+    ("spec_trans", 0.0, 1.0),
+    ("spec_tint", 0.0, 1.0),
+    ("sheen", 0.0, 1.0),
+    ("sheen_tint", 0.0, 1.0),
+    ("flatness", 0.0, 1.0),
+    ("clearcoat", 0.0, 1.0),
+    ("clearcoat_gloss", 0.0, 1.0),
+];
+
+/// The texture parameters of `principledthin` (`eta` is an unbounded texture there, checked
+/// apart).
+const PRINCIPLED_THIN_PARAMS: &[(&str, f64, f64)] = &[
+    ("base_color", 0.5, f64::INFINITY),
+    ("roughness", 0.5, 1.0),
+    ("anisotropic", 0.0, 1.0),
+    ("spec_trans", 0.0, 1.0),
+    ("spec_tint", 0.0, 1.0),
+    ("sheen", 0.0, 1.0),
+    ("sheen_tint", 0.0, 1.0),
+    ("flatness", 0.0, 1.0),
+    ("diff_trans", 0.0, 2.0),
+];
+
+/// The textures of `params` of object `i`, a constant one checked to lie in [0, hi].
+fn ranged_textures(b: &mut Builder, i: usize, params: &[(&str, f64, f64)]) -> Result<Vec<Texture>> {
+    let mut out = Vec::with_capacity(params.len());
+    for &(name, default, hi) in params {
+        let t = texture(b, i, name, DVec3::splat(default))?;
+        if let Some(c) = t.as_constant()
+            && !(c.is_finite() && c.min_element() >= 0.0 && c.max_element() as f64 <= hi)
+        {
+            let o = b.object(i)?;
+            let loc = o.props.get(name).map(|q| &q.loc).unwrap_or(&o.loc);
+            let range = if hi.is_finite() {
+                format!("in [0, {hi}]")
+            } else {
+                "finite and ≥ 0".to_string()
+            };
+            return Err(LoadError::new(
+                loc,
+                format!("'{name}' of {} must be {range}", o.plugin),
+            ));
+        }
+        out.push(t);
+    }
+    Ok(out)
+}
+
+/// A sampling rate: a finite float ≥ 0 (default 1).
+fn sampling_rate(o: &Object, name: &str) -> Result<f32> {
+    let v = o.props.float(name, 1.0)?;
+    if !(v >= 0.0 && v.is_finite()) {
+        let loc = o.props.get(name).map(|q| &q.loc).unwrap_or(&o.loc);
+        return Err(LoadError::new(
+            loc,
+            format!("'{name}' must be a finite value ≥ 0"),
+        ));
+    }
+    Ok(v as f32)
+}
+
+/// `principled`: Mitsuba 3's parameters and defaults. `eta` and `specular` are alternatives
+/// (η = 2/(1 − √(0.08·specular)) − 1, default specular 0.5); with a transmissive lobe Mitsuba
+/// moves η = 1 to 1.001 and specular = 0 to 10⁻³, and so does this.
+fn principled(b: &mut Builder, i: usize) -> Result<BsdfModel> {
+    let names: Vec<&str> = PRINCIPLED_PARAMS.iter().map(|p| p.0).collect();
+    children(b, i, &names, 0)?;
+    let t = ranged_textures(b, i, PRINCIPLED_PARAMS)?;
+    let [
+        base_color,
+        roughness,
+        anisotropic,
+        metallic,
+        spec_trans,
+        spec_tint,
+        sheen,
+        sheen_tint,
+        flatness,
+        clearcoat,
+        clearcoat_gloss,
+    ] = <[Texture; 11]>::try_from(t).expect("one texture per parameter");
+    let o = b.object(i)?;
+    let p = &o.props;
+    let has_spec_trans = spec_trans.as_constant() != Some(glam::Vec3::ZERO);
+    let eta = match (p.get("eta"), p.get("specular")) {
+        (Some(e), Some(_)) => {
+            return Err(LoadError::new(
+                &e.loc,
+                "principled takes either 'eta' or 'specular', not both",
+            ));
+        }
+        (Some(e), None) => {
+            let eta = p.float("eta", 1.5)? as f32;
+            if !(eta > 0.0 && eta.is_finite()) {
+                return Err(LoadError::new(&e.loc, "'eta' must be a finite value > 0"));
+            }
+            if has_spec_trans && eta == 1.0 {
+                1.001
+            } else {
+                eta
+            }
+        }
+        (None, q) => {
+            let mut specular = p.float("specular", 0.5)? as f32;
+            // η is finite and ≥ 1 for specular in [0, 12.5).
+            if !(specular >= 0.0 && specular < 12.5) {
+                let loc = q.map(|q| &q.loc).unwrap_or(&o.loc);
+                return Err(LoadError::new(loc, "'specular' must be in [0, 12.5)"));
+            }
+            if has_spec_trans && specular == 0.0 {
+                specular = 1e-3;
+            }
+            render::bsdf::principled::eta_from_specular(specular)
+        }
+    };
+    Ok(BsdfModel::Principled(Box::new(Principled {
+        base_color,
+        roughness,
+        anisotropic,
+        metallic,
+        spec_trans,
+        spec_tint,
+        sheen,
+        sheen_tint,
+        flatness,
+        clearcoat,
+        clearcoat_gloss,
+        eta,
+        main_specular_sampling_rate: sampling_rate(o, "main_specular_sampling_rate")?,
+        clearcoat_sampling_rate: sampling_rate(o, "clearcoat_sampling_rate")?,
+        diffuse_reflectance_sampling_rate: sampling_rate(o, "diffuse_reflectance_sampling_rate")?,
+    })))
+}
+
+/// `principledthin`: Mitsuba 3's parameters and defaults; `eta` (default 1.5) is a texture.
+fn principled_thin(b: &mut Builder, i: usize) -> Result<BsdfModel> {
+    let mut names: Vec<&str> = PRINCIPLED_THIN_PARAMS.iter().map(|p| p.0).collect();
+    names.push("eta");
+    children(b, i, &names, 0)?;
+    let t = ranged_textures(b, i, PRINCIPLED_THIN_PARAMS)?;
+    let [
+        base_color,
+        roughness,
+        anisotropic,
+        spec_trans,
+        spec_tint,
+        sheen,
+        sheen_tint,
+        flatness,
+        diff_trans,
+    ] = <[Texture; 9]>::try_from(t).expect("one texture per parameter");
+    let eta = texture(b, i, "eta", DVec3::splat(1.5))?;
+    let o = b.object(i)?;
+    if let Some(c) = eta.as_constant()
+        && !(c.is_finite() && c.min_element() > 0.0)
+    {
+        let loc = o.props.get("eta").map(|q| &q.loc).unwrap_or(&o.loc);
+        return Err(LoadError::new(loc, "'eta' must be a finite value > 0"));
+    }
+    Ok(BsdfModel::PrincipledThin(Box::new(PrincipledThin {
+        base_color,
+        roughness,
+        anisotropic,
+        spec_trans,
+        spec_tint,
+        sheen,
+        sheen_tint,
+        flatness,
+        diff_trans,
+        eta,
+        specular_reflectance_sampling_rate: sampling_rate(o, "specular_reflectance_sampling_rate")?,
+        specular_transmittance_sampling_rate: sampling_rate(
+            o,
+            "specular_transmittance_sampling_rate",
+        )?,
+        diffuse_reflectance_sampling_rate: sampling_rate(o, "diffuse_reflectance_sampling_rate")?,
+        diffuse_transmittance_sampling_rate: sampling_rate(
+            o,
+            "diffuse_transmittance_sampling_rate",
+        )?,
+    })))
 }
 
 /// `twosided`: one nested BSDF used on both sides, or a front and a back BSDF.

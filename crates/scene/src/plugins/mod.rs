@@ -44,6 +44,8 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
                 | "blendbsdf"
                 | "bumpmap"
                 | "ward"
+                | "principled"
+                | "principledthin"
         ),
         Kind::Sensor => plugin == "perspective",
         Kind::Film => sensor::is_supported_film(plugin),
