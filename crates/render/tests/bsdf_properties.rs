@@ -1,12 +1,12 @@
 //! Deterministic property tests of the BSDFs (docs/algorithms.md §8.1): sample/eval/pdf consistency,
 //! white-furnace energy, reciprocity, the smooth conductor and dielectric lobes, two-sidedness
-//! and degenerate inputs. Monte Carlo checks use fixed-seed `Pcg32` streams and state their sample
+//! and degenerate inputs; for `principled` and `principledthin` also Mitsuba 3's own values. Monte Carlo checks use fixed-seed `Pcg32` streams and state their sample
 //! counts; tolerances are 5 standard errors unless a bound is exact.
 
 use render::bsdf::fresnel::{fresnel_conductor, fresnel_dielectric};
 use render::bsdf::{
-    Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, MicrofacetDistribution, RoughConductor,
-    ShadingContext, TransportMode,
+    Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, MicrofacetDistribution, Principled,
+    PrincipledThin, RoughConductor, ShadingContext, TransportMode,
 };
 use render::math::{Rgb, Vec2, Vec3};
 
@@ -434,6 +434,7 @@ fn degenerate_directions_give_no_nan() {
         "dielectric".into(),
         Bsdf::new(BsdfModel::Dielectric(glass(1.5))),
     ));
+    models.extend(principled_configs());
     let dirs = [
         Vec3::Z,
         Vec3::X,
@@ -485,4 +486,336 @@ fn degenerate_directions_give_no_nan() {
             }
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// principled and principledthin
+
+/// The configurations of scripts/principled_values.py, by index.
+fn principled_configs() -> Vec<(String, Bsdf)> {
+    use render::bsdf::principled::eta_from_specular;
+    let p = |f: &dyn Fn(&mut Principled)| {
+        let mut m = Principled::default();
+        f(&mut m);
+        Bsdf::new(BsdfModel::Principled(Box::new(m)))
+    };
+    let t = |f: &dyn Fn(&mut PrincipledThin)| {
+        let mut m = PrincipledThin::default();
+        f(&mut m);
+        Bsdf::new(BsdfModel::PrincipledThin(Box::new(m)))
+    };
+    vec![
+        (
+            "principled default".into(),
+            p(&|m| m.base_color = Rgb::new(0.8, 0.4, 0.2).into()),
+        ),
+        (
+            "principled metallic anisotropic".into(),
+            p(&|m| {
+                m.base_color = Rgb::new(0.9, 0.6, 0.3).into();
+                m.metallic = 1.0.into();
+                m.roughness = 0.3.into();
+                m.anisotropic = 0.6.into();
+            }),
+        ),
+        (
+            "principled spec_trans".into(),
+            p(&|m| {
+                m.base_color = Rgb::new(0.7, 0.9, 0.8).into();
+                m.spec_trans = 0.8.into();
+                m.roughness = 0.35.into();
+                m.eta = 1.45;
+            }),
+        ),
+        (
+            "principled clearcoat sheen flatness".into(),
+            p(&|m| {
+                m.base_color = Rgb::new(0.2, 0.3, 0.8).into();
+                m.clearcoat = 1.0.into();
+                m.clearcoat_gloss = 0.7.into();
+                m.sheen = 0.8.into();
+                m.sheen_tint = 0.5.into();
+                m.flatness = 0.6.into();
+                m.roughness = 0.6.into();
+            }),
+        ),
+        (
+            "principled everything".into(),
+            p(&|m| {
+                m.base_color = Rgb::ONE.into();
+                m.metallic = 0.7.into();
+                m.eta = eta_from_specular(0.6);
+                m.roughness = 0.2.into();
+                m.spec_tint = 0.4.into();
+                m.anisotropic = 0.5.into();
+                m.sheen = 0.3.into();
+                m.sheen_tint = 0.2.into();
+                m.clearcoat = 0.6.into();
+                m.clearcoat_gloss = 0.3.into();
+                m.spec_trans = 0.4.into();
+            }),
+        ),
+        (
+            "principledthin diff_trans".into(),
+            t(&|m| {
+                m.base_color = Rgb::new(0.3, 0.6, 0.9).into();
+                m.spec_trans = 0.4.into();
+                m.diff_trans = 1.2.into();
+                m.roughness = 0.45.into();
+                m.sheen = 0.5.into();
+            }),
+        ),
+        (
+            "principledthin everything".into(),
+            t(&|m| {
+                m.base_color = Rgb::new(0.9, 0.5, 0.4).into();
+                m.spec_trans = 0.7.into();
+                m.eta = 1.33.into();
+                m.roughness = 0.3.into();
+                m.anisotropic = 0.5.into();
+                m.spec_tint = 0.6.into();
+                m.flatness = 0.5.into();
+                m.diff_trans = 0.4.into();
+                m.sheen = 0.2.into();
+                m.sheen_tint = 0.8.into();
+            }),
+        ),
+    ]
+}
+
+/// Values and densities against Mitsuba 3.9.1's own (`scalar_rgb`), tabulated by
+/// scripts/principled_values.py at 300 direction pairs per configuration (half on opposite
+/// sides). Relative tolerance 2·10⁻³ (single against double precision near the specular
+/// peaks), absolute 10⁻⁶. From inside an opaque `principled` (spec_trans = 0) Mitsuba still
+/// reports a reflection density although its value is 0 there and its sampler returns nothing;
+/// manylight reports 0 (those rows' densities are skipped).
+#[test]
+fn principled_matches_mitsuba_values() {
+    let configs = principled_configs();
+    let data = include_str!("data/principled_mitsuba.csv");
+    let (mut rows, mut nonzero) = (0, 0);
+    for line in data.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (name, bsdf) = &configs[v[0] as usize];
+        let wo = Vec3::new(v[1] as f32, v[2] as f32, v[3] as f32);
+        let wi = Vec3::new(v[4] as f32, v[5] as f32, v[6] as f32);
+        let want = [v[7], v[8], v[9]];
+        let f = bsdf.eval(&C, wo, wi, MODE) * wi.z.abs();
+        for c in 0..3 {
+            let (a, b) = (f[c] as f64, want[c]);
+            assert!(
+                (a - b).abs() <= 2e-3 * b.abs() + 1e-6,
+                "{name}: wo {wo} wi {wi}: f·cos {f} vs Mitsuba {want:?}"
+            );
+        }
+        let opaque_inside = wo.z < 0.0 && name.starts_with("principled ") && {
+            let BsdfModel::Principled(p) = &bsdf.model else {
+                unreachable!()
+            };
+            p.spec_trans.as_constant() == Some(Rgb::ZERO)
+        };
+        if !opaque_inside {
+            let pdf = bsdf.pdf_solid_angle(&C, wo, wi) as f64;
+            assert!(
+                (pdf - v[10]).abs() <= 2e-3 * v[10].abs() + 1e-6,
+                "{name}: wo {wo} wi {wi}: pdf {pdf} vs Mitsuba {}",
+                v[10]
+            );
+        }
+        rows += 1;
+        nonzero += (want[1] > 0.0) as usize;
+    }
+    assert_eq!(rows, 7 * 300);
+    assert!(nonzero > 700, "only {nonzero} rows with a nonzero value");
+}
+
+/// Directions on the whole sphere (both sides), fixed seed.
+fn sphere_dirs(n: usize, seed: u64) -> Vec<Vec3> {
+    let mut rng = Pcg32::new(seed, 1);
+    (0..n)
+        .map(|_| {
+            let z = 2.0 * rng.next_f32() - 1.0;
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let phi = 2.0 * std::f32::consts::PI * rng.next_f32();
+            Vec3::new(r * phi.cos(), r * phi.sin(), z)
+        })
+        .collect()
+}
+
+#[test]
+fn principled_sample_weight_and_pdf_agree_with_eval_and_pdf() {
+    // 2000 samples for each of 12 incident directions (both sides) per configuration and mode.
+    for (name, bsdf) in principled_configs() {
+        for (k, wo) in sphere_dirs(12, 3).into_iter().enumerate() {
+            for mode in [TransportMode::Radiance, TransportMode::Importance] {
+                let mut rng = Pcg32::new(13, k as u64);
+                for _ in 0..2000 {
+                    let Some(s) = bsdf.sample(&C, wo, rng.next_f32(), rng.next_2d(), mode) else {
+                        continue;
+                    };
+                    assert!(!s.is_delta && s.pdf > 0.0, "{name}");
+                    assert!((s.wi.length() - 1.0).abs() < 1e-5, "{name}: |wi|");
+                    let pdf = bsdf.pdf_solid_angle(&C, wo, s.wi);
+                    assert!(rel_err(pdf, s.pdf) < 1e-4, "{name}: pdf {pdf} vs {}", s.pdf);
+                    let expect = bsdf.eval(&C, wo, s.wi, mode) * s.wi.z.abs() / s.pdf;
+                    for c in 0..3 {
+                        assert!(
+                            rel_err(expect[c], s.weight[c]) < 1e-4,
+                            "{name}: weight {} vs {expect}",
+                            s.weight
+                        );
+                    }
+                    if s.wi.z * wo.z < 0.0 && name.starts_with("principled ") {
+                        let eta = if wo.z > 0.0 { 1.0 } else { -1.0 };
+                        assert!(s.eta != 1.0 && (s.eta > 1.0) == (eta > 0.0), "{name}: η");
+                    } else {
+                        assert_eq!(s.eta, 1.0);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// ∫ f |cos θi| dωi by quadrature of `eval` and by the mean sample weight (4·10⁴ samples, ±5
+/// standard errors + 2·10⁻³ for the quadrature of the narrow lobes) agree for every
+/// configuration, from both sides and in both transport modes: `sample` draws what `eval`
+/// describes.
+#[test]
+fn principled_albedo_by_quadrature_matches_sampling() {
+    for (name, bsdf) in principled_configs() {
+        for (k, wo) in [wo_at(20.0, 0.4), wo_at(75.0, 2.0), -wo_at(40.0, 1.0)]
+            .into_iter()
+            .enumerate()
+        {
+            for mode in [TransportMode::Radiance, TransportMode::Importance] {
+                let (quad, mean, se) = albedo(&bsdf, wo, mode, k as u64);
+                assert!(
+                    (mean - quad).abs() <= 5.0 * se + 2e-3,
+                    "{name} wo {wo} {mode:?}: MC {mean} ± {se} vs quadrature {quad}"
+                );
+            }
+        }
+    }
+}
+
+fn albedo(bsdf: &Bsdf, wo: Vec3, mode: TransportMode, seed: u64) -> (f64, f64, f64) {
+    let quad = integrate_sphere_adaptive(
+        |w| {
+            let wi = Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32);
+            (bsdf.eval(&C, wo, wi, mode).y * wi.z.abs()) as f64
+        },
+        30,
+        60,
+        1e-9,
+    );
+    let mut rng = Pcg32::new(29, seed);
+    let (mean, se) = mean_and_stderr((0..40_000).map(|_| {
+        bsdf.sample(&C, wo, rng.next_f32(), rng.next_2d(), mode)
+            .map_or(0.0, |s| s.weight.y as f64)
+    }));
+    (quad, mean, se)
+}
+
+/// White furnace where the model conserves energy: a white metal (Schlick F = 1) and white
+/// glass (spec_trans = 1, importance transport, where refraction is not scaled by 1/η²) have
+/// albedo ≤ 1; a thin sheet with diff_trans = 2 and no specular lobe is a Lambertian transmitter
+/// of albedo exactly base_color (quadrature to 10⁻⁵, sampling exact: the weight is constant).
+#[test]
+fn principled_white_furnace() {
+    let metal = Principled {
+        base_color: Rgb::ONE.into(),
+        metallic: 1.0.into(),
+        roughness: 0.4.into(),
+        anisotropic: 0.5.into(),
+        ..Principled::default()
+    };
+    let glass = Principled {
+        base_color: Rgb::ONE.into(),
+        spec_trans: 1.0.into(),
+        roughness: 0.3.into(),
+        ..Principled::default()
+    };
+    for (name, m) in [("metal", metal), ("glass", glass)] {
+        let bsdf = Bsdf::new(BsdfModel::Principled(Box::new(m)));
+        for (k, wo) in [
+            wo_at(0.0, 0.0),
+            wo_at(60.0, 0.3),
+            wo_at(85.0, 1.0),
+            -wo_at(50.0, 0.2),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if name == "metal" && wo.z < 0.0 {
+                continue;
+            }
+            let (quad, mean, se) = albedo(&bsdf, wo, TransportMode::Importance, k as u64);
+            assert!(quad <= 1.0 + 1e-4 && quad > 0.5, "{name} {wo}: {quad}");
+            assert!(mean <= 1.0 + 5.0 * se + 1e-6, "{name} {wo}: {mean} ± {se}");
+        }
+    }
+    let sheet = Bsdf::new(BsdfModel::PrincipledThin(Box::new(PrincipledThin {
+        base_color: Rgb::new(0.2, 0.7, 0.4).into(),
+        diff_trans: 2.0.into(),
+        ..PrincipledThin::default()
+    })));
+    for (k, wo) in [wo_at(10.0, 0.0), -wo_at(70.0, 1.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let (quad, mean, se) = albedo(&sheet, wo, MODE, k as u64);
+        assert!(
+            (quad - 0.7).abs() < 1e-5 && (mean - 0.7).abs() < 1e-5 && se < 1e-6,
+            "{quad} {mean} {se}"
+        );
+    }
+}
+
+/// Reflection is reciprocal, f(a, b) = f(b, a), for every configuration and both sides;
+/// `principled`'s refraction satisfies the adjoint
+/// relation f_importance(a, b) = f_radiance(b, a) (Veach 1997 §5.2). Refraction pairs whose
+/// directions graze the facet (|w·h| < 0.05) are left out: there the Fresnel term of one side
+/// goes through Snell's cos²θt = 1 − (1 − cos²θ)η², which turns the rounding of the single-
+/// precision directions (relative 6·10⁻⁸) into 10⁻⁴ relative differences (Mitsuba's own
+/// f32 evaluation differs by 4·10⁻⁴ at such a pair). The thin sheet's glossy transmission is
+/// not reciprocal in Mitsuba (its facet test uses wi unmirrored, so f(a, b) may keep the lobe
+/// where f(b, a) drops it), so thin transmission pairs are not compared.
+#[test]
+fn principled_reciprocity() {
+    let dirs = sphere_dirs(600, 8);
+    let mut refractions = 0;
+    for (name, bsdf) in principled_configs() {
+        let thin = name.starts_with("principledthin");
+        for pair in dirs.chunks(2) {
+            let (a, b) = (pair[0], pair[1]);
+            if a.z * b.z < 0.0 && !thin {
+                let BsdfModel::Principled(p) = &bsdf.model else {
+                    unreachable!()
+                };
+                let eta = if a.z > 0.0 { p.eta } else { 1.0 / p.eta };
+                let h = (a + b * eta).normalize();
+                if a.dot(h).abs() < 0.05 || b.dot(h).abs() < 0.05 {
+                    continue;
+                }
+                refractions += 1;
+            }
+            let fab = bsdf.eval(&C, a, b, TransportMode::Radiance);
+            if thin && a.z * b.z < 0.0 {
+                continue;
+            }
+            let (fba, what) = if a.z * b.z > 0.0 {
+                (bsdf.eval(&C, b, a, TransportMode::Radiance), "f(b, a)")
+            } else {
+                (bsdf.eval(&C, b, a, TransportMode::Importance), "f*(b, a)")
+            };
+            for c in 0..3 {
+                assert!(
+                    rel_err(fab[c], fba[c]) < 1e-4 || (fab[c] - fba[c]).abs() < 1e-6,
+                    "{name}: f({a}, {b}) = {fab} but {what} = {fba}"
+                );
+            }
+        }
+    }
+    assert!(refractions > 400, "{refractions} refraction pairs");
 }

@@ -37,8 +37,20 @@ pub struct DielectricFresnel {
 /// the outside, the side the normal points to); `eta` is the relative index interior/exterior.
 /// Index-matched (`eta == 1`) gives F = 0; exactly grazing incidence gives F = 1.
 pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> DielectricFresnel {
-    let ci = cos_theta_i as f64;
-    let eta = eta as f64;
+    let (reflectance, cos_theta_t, eta_it, eta_ti) =
+        fresnel_dielectric64(cos_theta_i as f64, eta as f64);
+    DielectricFresnel {
+        reflectance: reflectance as f32,
+        cos_theta_t: cos_theta_t as f32,
+        eta_it: eta_it as f32,
+        eta_ti: eta_ti as f32,
+    }
+}
+
+/// [`fresnel_dielectric`] in double precision, for callers whose cosine is a double (near
+/// total internal reflection a cosine rounded to single precision moves F visibly):
+/// (reflectance, cos θt, η_it, η_ti).
+pub fn fresnel_dielectric64(ci: f64, eta: f64) -> (f64, f64, f64, f64) {
     let outside = ci >= 0.0;
     let (eta_it, eta_ti) = if outside {
         (eta, 1.0 / eta)
@@ -61,12 +73,7 @@ pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> DielectricFresnel {
         (0.5 * (rs * rs + rp * rp)).clamp(0.0, 1.0)
     };
     let cos_theta_t = if outside { -ct_abs } else { ct_abs };
-    DielectricFresnel {
-        reflectance: reflectance as f32,
-        cos_theta_t: cos_theta_t as f32,
-        eta_it: eta_it as f32,
-        eta_ti: eta_ti as f32,
-    }
+    (reflectance, cos_theta_t, eta_it, eta_ti)
 }
 
 /// The s- and p-polarised reflectances (Rs, Rp) of a conductor with complex relative index

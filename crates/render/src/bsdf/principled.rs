@@ -61,7 +61,7 @@
 //! vectorised `llvm`/`cuda` variants, which make the references); the scalar variant adds it
 //! only where the diffuse lobe is active too (they differ only for spec_trans = 1).
 
-use super::fresnel::fresnel_dielectric;
+use super::fresnel::fresnel_dielectric64;
 use super::microfacet::{Microfacet, MicrofacetDistribution, dot3, dv};
 use super::{BsdfSample, TransportMode};
 use crate::math::{Rgb, Vec2, Vec3};
@@ -467,7 +467,7 @@ impl Principled {
             return Rgb::ZERO;
         };
         let (oh, ih) = (dot3(o, h), dot3(i, h));
-        let f_d = fresnel_dielectric(oh as f32, self.eta).reflectance as f64;
+        let f_d = fresnel_dielectric64(oh, self.eta as f64).0;
         let (ao, ai) = (co.abs(), ci.abs());
         let mut v = Rgb::ZERO;
 
@@ -552,7 +552,7 @@ impl Principled {
             return 0.0;
         };
         let (oh, ih) = (dot3(o, h), dot3(i, h));
-        let f_d = fresnel_dielectric(oh as f32, self.eta).reflectance as f64;
+        let f_d = fresnel_dielectric64(oh, self.eta as f64).0;
         let (p_diffuse, p_cc, p_reflect, p_trans) = if front {
             let Some(pr) = self.probs(&p) else {
                 return 0.0;
@@ -633,8 +633,7 @@ impl Principled {
         } else {
             let (m, _) = p.mf.sample_normal64(o_up, [u.x as f64, u.y as f64])?;
             let om = dot3(o, m);
-            let fr = fresnel_dielectric(om as f32, self.eta);
-            let f_d = fr.reflectance as f64;
+            let (f_d, cos_theta_t, eta_it, eta_ti) = fresnel_dielectric64(om, self.eta as f64);
             let p_trans = if front {
                 p_spec * bsdf * (1.0 - f_d)
             } else {
@@ -642,8 +641,7 @@ impl Principled {
             };
             let start = p_diffuse + p_cc;
             if ul < start + p_trans {
-                let eta_ti = fr.eta_ti as f64;
-                let c = eta_ti * om + fr.cos_theta_t as f64;
+                let c = eta_ti * om + cos_theta_t;
                 let i = [
                     c * m[0] - eta_ti * o[0],
                     c * m[1] - eta_ti * o[1],
@@ -652,7 +650,7 @@ impl Principled {
                 if !(i[2] * o[2] < 0.0 && compatible(om, dot3(i, m), side, false)) {
                     return None;
                 }
-                eta_sample = fr.eta_it;
+                eta_sample = eta_it as f32;
                 normalize(i)?
             } else {
                 let i = reflect(o, m);
@@ -757,7 +755,7 @@ impl PrincipledThin {
         let ai = ci.abs();
         let mut v = Rgb::ZERO;
         if p.spec_trans > 0.0 {
-            let f_d = fresnel_dielectric(oh as f32, p.eta as f32).reflectance as f64;
+            let f_d = fresnel_dielectric64(oh, p.eta).0;
             if reflect && compatible(oh, ih, 1.0, true) {
                 let d = p.mf.d64(h);
                 let g = p.mf.g1_64(o, h) * p.mf.g1_64(i, h);
