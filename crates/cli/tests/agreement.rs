@@ -159,3 +159,10 @@ fn living_room_matches_mitsuba() {
     // The 0.5 original: environment map through windows, textures, mask, roughplastic.
     check_shared("living-room", 160, 90, 256);
 }
+
+/// Mitsuba 3's `principled` (six configurations on spheres, one with textured metallic and base
+/// colour) and `principledthin` (two sheets lit from behind) on a diffuse floor.
+#[test]
+fn principled_matches_mitsuba() {
+    check_bundled("principled", 128, 96, 256);
+}
