@@ -358,3 +358,227 @@ fn textured_roughness_and_area_radiance() {
     .to_string();
     assert!(e.contains("non-negative"), "{e}");
 }
+
+/// No warning but the scene's missing sensor (the test scenes have none).
+fn only_no_sensor(w: &[String]) -> bool {
+    w.iter().all(|w| w.contains("no sensor"))
+}
+
+/// `principled` and `principledthin`: Mitsuba 3's parameter names and defaults reach the model,
+/// textures on parameters, `specular` mapped to η, Mitsuba's fix-ups for transmission.
+#[test]
+fn principled_parameters_and_defaults() {
+    let d = dir("principled");
+    let (m, _, w) = model(&d, r#"<bsdf type="principled"/>"#);
+    assert!(only_no_sensor(&w), "{w:?}");
+    let BsdfModel::Principled(p) = m else {
+        panic!("{m:?}")
+    };
+    assert_eq!(p.base_color.as_constant(), Some(Rgb::splat(0.5)));
+    assert_eq!(p.roughness.as_constant(), Some(Rgb::splat(0.5)));
+    for t in [
+        &p.anisotropic,
+        &p.metallic,
+        &p.spec_trans,
+        &p.spec_tint,
+        &p.sheen,
+        &p.sheen_tint,
+        &p.flatness,
+        &p.clearcoat,
+        &p.clearcoat_gloss,
+    ] {
+        assert_eq!(t.as_constant(), Some(Rgb::ZERO));
+    }
+    // specular 0.5: η = 2/(1 − √0.04) − 1 = 1.5.
+    assert!((p.eta - 1.5).abs() < 1e-6, "{}", p.eta);
+    assert_eq!(
+        (
+            p.main_specular_sampling_rate,
+            p.clearcoat_sampling_rate,
+            p.diffuse_reflectance_sampling_rate
+        ),
+        (1.0, 1.0, 1.0)
+    );
+
+    let (m, two, w) = model(
+        &d,
+        r#"<bsdf type="twosided"><bsdf type="principled">
+            <rgb name="base_color" value="0.1 0.2 0.3"/>
+            <texture name="metallic" type="checkerboard"/>
+            <float name="roughness" value="0.2"/> <float name="anisotropic" value="0.3"/>
+            <float name="spec_tint" value="0.4"/> <float name="sheen" value="0.5"/>
+            <float name="sheen_tint" value="0.6"/> <float name="flatness" value="0.7"/>
+            <float name="clearcoat" value="0.8"/> <float name="clearcoat_gloss" value="0.9"/>
+            <float name="specular" value="0.25"/>
+            <float name="main_specular_sampling_rate" value="2"/>
+            <float name="clearcoat_sampling_rate" value="0.5"/>
+            <float name="diffuse_reflectance_sampling_rate" value="3"/>
+        </bsdf></bsdf>"#,
+    );
+    assert!(two && only_no_sensor(&w), "{w:?}");
+    let BsdfModel::Principled(p) = m else {
+        panic!("{m:?}")
+    };
+    assert_eq!(p.base_color.as_constant(), Some(Rgb::new(0.1, 0.2, 0.3)));
+    assert!(matches!(p.metallic, Texture::Checkerboard(_)));
+    let got = [
+        &p.roughness,
+        &p.anisotropic,
+        &p.spec_tint,
+        &p.sheen,
+        &p.sheen_tint,
+        &p.flatness,
+        &p.clearcoat,
+        &p.clearcoat_gloss,
+    ]
+    .map(|t| t.as_constant().unwrap().x);
+    assert_eq!(got, [0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]);
+    let want = 2.0 / (1.0 - (0.08f32 * 0.25).sqrt()) - 1.0;
+    assert!((p.eta - want).abs() < 1e-6, "{} vs {want}", p.eta);
+    assert_eq!(
+        (
+            p.main_specular_sampling_rate,
+            p.clearcoat_sampling_rate,
+            p.diffuse_reflectance_sampling_rate
+        ),
+        (2.0, 0.5, 3.0)
+    );
+
+    // With a transmissive lobe Mitsuba moves η = 1 to 1.001 and specular 0 to 10⁻³.
+    let (m, _, _) = model(
+        &d,
+        r#"<bsdf type="principled"><float name="eta" value="1"/><float name="spec_trans" value="0.5"/></bsdf>"#,
+    );
+    let BsdfModel::Principled(p) = m else {
+        panic!()
+    };
+    assert_eq!(p.eta, 1.001);
+    let (m, _, _) = model(
+        &d,
+        r#"<bsdf type="principled"><float name="eta" value="1"/></bsdf>"#,
+    );
+    let BsdfModel::Principled(p) = m else {
+        panic!()
+    };
+    assert_eq!(p.eta, 1.0, "no fix-up without transmission");
+    let (m, _, _) = model(
+        &d,
+        r#"<bsdf type="principled"><float name="specular" value="0"/><float name="spec_trans" value="1"/></bsdf>"#,
+    );
+    let BsdfModel::Principled(p) = m else {
+        panic!()
+    };
+    let want = 2.0 / (1.0 - (0.08f32 * 1e-3).sqrt()) - 1.0;
+    assert!((p.eta - want).abs() < 1e-7 && p.eta > 1.0, "{}", p.eta);
+
+    let (m, _, w) = model(&d, r#"<bsdf type="principledthin"/>"#);
+    assert!(only_no_sensor(&w), "{w:?}");
+    let BsdfModel::PrincipledThin(t) = m else {
+        panic!("{m:?}")
+    };
+    assert_eq!(t.eta.as_constant(), Some(Rgb::splat(1.5)));
+    assert_eq!(t.base_color.as_constant(), Some(Rgb::splat(0.5)));
+    assert_eq!(t.roughness.as_constant(), Some(Rgb::splat(0.5)));
+    assert_eq!(t.diff_trans.as_constant(), Some(Rgb::ZERO));
+    let (m, _, w) = model(
+        &d,
+        r#"<bsdf type="principledthin">
+            <texture name="eta" type="checkerboard"><rgb name="color0" value="1.2"/><rgb name="color1" value="1.6"/></texture>
+            <float name="diff_trans" value="1.5"/> <float name="spec_trans" value="0.3"/>
+            <float name="flatness" value="0.2"/>
+            <float name="specular_reflectance_sampling_rate" value="2"/>
+            <float name="specular_transmittance_sampling_rate" value="3"/>
+            <float name="diffuse_reflectance_sampling_rate" value="4"/>
+            <float name="diffuse_transmittance_sampling_rate" value="5"/>
+        </bsdf>"#,
+    );
+    assert!(only_no_sensor(&w), "{w:?}");
+    let BsdfModel::PrincipledThin(t) = m else {
+        panic!("{m:?}")
+    };
+    assert!(matches!(t.eta, Texture::Checkerboard(_)));
+    assert_eq!(t.diff_trans.as_constant(), Some(Rgb::splat(1.5)));
+    assert_eq!(t.spec_trans.as_constant(), Some(Rgb::splat(0.3)));
+    assert_eq!(t.flatness.as_constant(), Some(Rgb::splat(0.2)));
+    assert_eq!(
+        (
+            t.specular_reflectance_sampling_rate,
+            t.specular_transmittance_sampling_rate,
+            t.diffuse_reflectance_sampling_rate,
+            t.diffuse_transmittance_sampling_rate
+        ),
+        (2.0, 3.0, 4.0, 5.0)
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bad_principled_parameters_are_errors_with_file_and_line() {
+    let d = dir("principled-errors");
+    let file = d.join("scene.xml").display().to_string();
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "<bsdf type=\"principled\">\n<float name=\"specular\" value=\"0.5\"/>\n<float name=\"eta\" value=\"1.4\"/></bsdf>",
+            ":5:",
+            "either 'eta' or 'specular'",
+        ),
+        (
+            "<bsdf type=\"principled\">\n<float name=\"metallic\" value=\"1.5\"/></bsdf>",
+            ":4:",
+            "'metallic' of principled must be in [0, 1]",
+        ),
+        (
+            "<bsdf type=\"principled\">\n<rgb name=\"base_color\" value=\"0.5, -0.1, 0.2\"/></bsdf>",
+            ":4:",
+            "'base_color'",
+        ),
+        (
+            "<bsdf type=\"principled\">\n<float name=\"eta\" value=\"-1\"/></bsdf>",
+            ":4:",
+            "'eta' must be",
+        ),
+        (
+            "<bsdf type=\"principled\">\n<float name=\"specular\" value=\"20\"/></bsdf>",
+            ":4:",
+            "'specular' must be",
+        ),
+        (
+            "<bsdf type=\"principled\">\n<float name=\"clearcoat_sampling_rate\" value=\"-1\"/></bsdf>",
+            ":4:",
+            "clearcoat_sampling_rate",
+        ),
+        (
+            "<bsdf type=\"principled\">\n<texture name=\"eta\" type=\"checkerboard\"/></bsdf>",
+            ":4:",
+            "cannot contain a texture",
+        ),
+        (
+            "<bsdf type=\"principled\">\n<float name=\"alpha\" value=\"0.1\"/></bsdf>",
+            ":4:",
+            "alpha",
+        ),
+        (
+            "<bsdf type=\"principledthin\">\n<float name=\"diff_trans\" value=\"2.5\"/></bsdf>",
+            ":4:",
+            "'diff_trans' of principledthin must be in [0, 2]",
+        ),
+        (
+            "<bsdf type=\"principledthin\">\n<float name=\"eta\" value=\"0\"/></bsdf>",
+            ":4:",
+            "'eta' must be",
+        ),
+        (
+            "<bsdf type=\"principledthin\">\n<float name=\"clearcoat\" value=\"0.5\"/></bsdf>",
+            ":4:",
+            "clearcoat",
+        ),
+    ];
+    for (bsdf, line, what) in cases {
+        let e = error(&d, bsdf);
+        assert!(
+            e.starts_with(&format!("{file}{line}")) && e.contains(what),
+            "{bsdf}: {e}"
+        );
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
