@@ -407,7 +407,7 @@ fn principled(b: &mut Builder, i: usize) -> Result<BsdfModel> {
         (None, q) => {
             let mut specular = p.float("specular", 0.5)? as f32;
             // η is finite and ≥ 1 for specular in [0, 12.5).
-            if !(specular >= 0.0 && specular < 12.5) {
+            if !(0.0..12.5).contains(&specular) {
                 let loc = q.map(|q| &q.loc).unwrap_or(&o.loc);
                 return Err(LoadError::new(loc, "'specular' must be in [0, 12.5)"));
             }
