@@ -32,7 +32,7 @@ use testkit::chi2::Chi2Test;
 const SUITE_TESTS: usize = 4 + 2 * 6 * 4 + 2 * 4 + PRINCIPLED_GROUPS * 4;
 
 /// Principled groups (4 incident directions each) below.
-const PRINCIPLED_GROUPS: usize = 7 + 3;
+const PRINCIPLED_GROUPS: usize = 8 + 3;
 
 fn wo_at(theta_deg: f64) -> Vec3 {
     let t = theta_deg.to_radians();
@@ -179,6 +179,13 @@ chi2_tests! {
     });
     principled_all: principled_everything();
     thin_diff_trans: thin_translucent();
+    thin_glossy: thin(|p| {
+        p.spec_trans = 0.8.into();
+        p.eta = 1.33.into();
+        p.roughness = 0.3.into();
+        p.anisotropic = 0.5.into();
+        p.diff_trans = 0.4.into();
+    });
 }
 
 chi2_tests_below! {
