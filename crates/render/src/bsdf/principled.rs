@@ -15,13 +15,13 @@
 //!
 //! Shared lobes (both models):
 //! * main specular: anisotropic GGX with α_x = max(10⁻³, r²/a), α_y = max(10⁻³, r²·a),
-//!   a = √(1 − 0.9·anisotropic) (Burley 2012 eq. of §B.2), separable Smith G, visible-normal
-//!   sampling ([`super::microfacet`]);
+//!   a = √(1 − 0.9·anisotropic) (Burley 2012's anisotropic aspect; Mitsuba's
+//!   `calc_dist_params`), separable Smith G, visible-normal sampling ([`super::microfacet`]);
 //! * Burley diffuse with retro-reflection: with F_o = S(|cos θi|), F_i = S(|cos θo|),
 //!   cos θd = h·wi and R_r = 2·roughness·cos²θd, f = base/π·((1 − F_i/2)(1 − F_o/2) +
 //!   R_r(F_o + F_i + F_o F_i (R_r − 1))), blended by `flatness` towards the Hanrahan–Krueger-like
 //!   f_ss = 1.25 (F_ss (1/(|cos θo| + |cos θi|) − ½) + ½), F_ss = lerp(1, R_r/2, F_o)·lerp(1,
-//!   R_r/2, F_i) (Burley 2015 §4.1 for the retro and flatness forms);
+//!   R_r/2, F_i) (the retro-reflection and flatness forms of Burley 2015);
 //! * sheen: sheen·S(|cos θd|)·lerp(1, tint, sheen_tint), without 1/π, as Burley 2012.
 //!
 //! `principled` (front side = cos θo > 0, η = `eta`, or 2/(1 − √(0.08·specular)) − 1 from
