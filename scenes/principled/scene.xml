@@ -12,7 +12,7 @@
 		<integer name="max_depth" value="$max_depth" />
 	</integrator>
 	<sensor type="perspective">
-		<float name="fov" value="42" />
+		<float name="fov" value="52" />
 		<transform name="to_world">
 			<lookat origin="0, 2.2, 6.2" target="0, 0.55, 0" up="0, 1, 0" />
 		</transform>
@@ -50,9 +50,10 @@
 		<float name="roughness" value="0.35" />
 		<float name="eta" value="1.5" />
 	</bsdf>
-	<!-- 4: clearcoat over a rough diffuse base with sheen and flatness. -->
+	<!-- 4: clearcoat over a dark rough diffuse base (velvet-like: the sheen shows at its rim)
+	     with flatness and spec_tint. -->
 	<bsdf type="principled" id="p_coat">
-		<rgb name="base_color" value="0.1, 0.2, 0.6" />
+		<rgb name="base_color" value="0.03, 0.05, 0.16" />
 		<float name="roughness" value="0.7" />
 		<float name="clearcoat" value="1" />
 		<float name="clearcoat_gloss" value="0.8" />
