@@ -101,8 +101,6 @@
 		<ref id="posts" />
 		<transform name="to_world">
 			<scale x="2.2" y="0.7" z="0.8" />
-			<!-- Mitsuba 3 uses this axis as written, not normalised: the matrix also scales. -->
-			<rotate x="1" z="1" angle="10" />
 			<rotate y="1" angle="30" />
 			<translate x="0.2" z="1.4" />
 		</transform>

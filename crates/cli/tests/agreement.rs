@@ -180,3 +180,10 @@ fn instancing_matches_mitsuba() {
 fn null_bsdf_matches_mitsuba() {
     check_bundled("null", 96, 72, 1024);
 }
+
+/// Mitsuba 3's `principled` (six configurations on spheres, one with textured metallic and base
+/// colour) and `principledthin` (two sheets lit from behind) on a diffuse floor.
+#[test]
+fn principled_matches_mitsuba() {
+    check_bundled("principled", 128, 96, 256);
+}

@@ -45,6 +45,8 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
                 | "bumpmap"
                 | "ward"
                 | "null"
+                | "principled"
+                | "principledthin"
         ),
         Kind::Sensor => plugin == "perspective",
         Kind::Film => sensor::is_supported_film(plugin),
