@@ -38,9 +38,11 @@ def plugins():
     for p, base in [("bitmap", {"filename": f"{FIX}/tex.png"}), ("checkerboard", {})]:
         out.append(("texture", p, dict(type=p, **base), []))
     out.append(("sensor", "perspective", {"type": "perspective"}, []))
+    out.append(("sensor", "thinlens", {"type": "thinlens", "aperture_radius": 0.1}, []))
+    out.append(("sensor", "orthographic", {"type": "orthographic"}, []))
     for p in ["hdrfilm", "ldrfilm"]:
         out.append(("film", p, {"type": p}, []))
-    for p in ["box", "tent", "gaussian"]:
+    for p in ["box", "tent", "gaussian", "mitchell", "lanczos"]:
         out.append(("rfilter", p, {"type": p}, []))
     return out
 
@@ -56,7 +58,7 @@ to_world to_uv filter_type wrap_mode raw color0 color1 center radius flip_normal
 flip_tex_coords shape_index max_depth rr_depth hide_emitters sample_count seed stddev material
 sampling_weight mis_compensation texture bitmap format srf shutter_open shutter_close
 principal_point_offset_x principal_point_offset_y lambda up target origin value emitter bsdf
-exterior interior medium sensor film sampler integrator srgb accel mipmap""".split()
+exterior interior medium sensor film sampler integrator srgb accel mipmap B C lobes""".split()
 
 
 def names_in(paths):
@@ -75,6 +77,7 @@ def names_in(paths):
 # Extra dicts per plugin, for names Mitsuba reads only when another is present.
 CONTEXTS = {
     "perspective": [{"fov": 45.0}, {"focal_length": "50mm"}],
+    "thinlens": [{"fov": 45.0}, {"focal_length": "50mm"}],
     "conductor": [{"eta": 1.5, "k": 1.0}, {"material": "Au"}],
     "roughconductor": [{"eta": 1.5, "k": 1.0}, {"material": "Au"}, {"alpha_u": 0.1, "alpha_v": 0.2}],
     "roughdielectric": [{"alpha_u": 0.1, "alpha_v": 0.2}],

@@ -60,16 +60,24 @@ pub fn describe(scene: &Path, desc: &SceneDescription) -> String {
         line(format!("           {e}"));
     }
     let c = &desc.camera;
-    let origin = c
-        .world_from_camera
-        .transform_point3(render::math::Vec3::ZERO);
-    let forward = c
-        .world_from_camera
+    let world_from_camera = c.world_from_camera();
+    let origin = world_from_camera.transform_point3(render::math::Vec3::ZERO);
+    let forward = world_from_camera
         .transform_vector3(render::math::Vec3::Z)
         .normalize();
+    let view = match c {
+        render::camera::Camera::Perspective(p) => {
+            format!("perspective fov {}° ({:?} axis)", p.fov_deg, p.fov_axis)
+        }
+        render::camera::Camera::ThinLens(t) => format!(
+            "thinlens fov {}° ({:?} axis), aperture radius {}, focus distance {}",
+            t.perspective.fov_deg, t.perspective.fov_axis, t.aperture_radius, t.focus_distance
+        ),
+        render::camera::Camera::Orthographic(_) => "orthographic".to_string(),
+    };
     line(format!(
-        "camera     perspective fov {}° ({:?} axis), at ({:.4}, {:.4}, {:.4}) looking ({:.4}, {:.4}, {:.4})",
-        c.fov_deg, c.fov_axis, origin.x, origin.y, origin.z, forward.x, forward.y, forward.z
+        "camera     {view}, at ({:.4}, {:.4}, {:.4}) looking ({:.4}, {:.4}, {:.4})",
+        origin.x, origin.y, origin.z, forward.x, forward.y, forward.z
     ));
     line(format!(
         "film       {}×{}, filter {:?}, {} spp",

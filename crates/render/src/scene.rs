@@ -3,7 +3,7 @@
 
 use crate::accel::{self, Accel};
 use crate::bsdf::Bsdf;
-use crate::camera::PerspectiveCamera;
+use crate::camera::Camera;
 use crate::emitter::{AreaEmitter, Emitter, EmitterSet};
 use crate::film::FilmDesc;
 use crate::geometry::{Hit, ShapeGeometry, SurfacePoint};
@@ -58,7 +58,7 @@ impl Default for IntegratorDesc {
 pub struct SceneDescription {
     pub shapes: Vec<ShapeDesc>,
     pub bsdfs: Vec<Bsdf>,
-    pub camera: PerspectiveCamera,
+    pub camera: Camera,
     pub film: FilmDesc,
     /// The sampler's `sample_count` (samples per pixel).
     pub spp: u32,
@@ -77,7 +77,7 @@ pub struct SceneDescription {
 pub struct Scene {
     pub shapes: Vec<ShapeDesc>,
     pub bsdfs: Vec<Bsdf>,
-    pub camera: PerspectiveCamera,
+    pub camera: Camera,
     pub film: FilmDesc,
     pub spp: u32,
     pub integrator: IntegratorDesc,

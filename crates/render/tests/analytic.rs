@@ -32,7 +32,8 @@ fn furnace(albedo: f32, le: f32, size: u32) -> SceneDescription {
             world_from_camera: Mat4::IDENTITY,
             fov_deg: 60.0,
             ..Default::default()
-        },
+        }
+        .into(),
         film: FilmDesc {
             width: size,
             height: size,

@@ -21,7 +21,7 @@ fn camera_matrix(transform_children: &str) -> Mat4 {
     load(&xml)
         .unwrap_or_else(|e| panic!("{e}"))
         .camera
-        .world_from_camera
+        .world_from_camera()
 }
 
 fn assert_mat(a: Mat4, b: Mat4) {
@@ -210,10 +210,19 @@ fn sensor_film_filter_and_sampler() {
     );
     let d = load(&xml).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
-        (d.camera.fov_deg, d.camera.fov_axis),
+        (
+            d.camera.perspective().unwrap().fov_deg,
+            d.camera.perspective().unwrap().fov_axis
+        ),
         (30.0, FovAxis::Smaller)
     );
-    assert_eq!((d.camera.near_clip, d.camera.far_clip), (0.5, 1e4));
+    assert_eq!(
+        (
+            d.camera.perspective().unwrap().near_clip,
+            d.camera.perspective().unwrap().far_clip
+        ),
+        (0.5, 1e4)
+    );
     assert_eq!((d.film.width, d.film.height, d.spp), (32, 576, 9));
     assert_eq!(
         d.film.filter,
@@ -243,11 +252,11 @@ fn sensor_film_filter_and_sampler() {
             radius: 2.0
         }
     );
-    assert_eq!(d.camera.fov_axis, FovAxis::Diagonal);
+    assert_eq!(d.camera.perspective().unwrap().fov_axis, FovAxis::Diagonal);
     assert!(
-        (d.camera.fov_deg - 46.793).abs() < 1e-2,
+        (d.camera.perspective().unwrap().fov_deg - 46.793).abs() < 1e-2,
         "{}",
-        d.camera.fov_deg
+        d.camera.perspective().unwrap().fov_deg
     );
 }
 

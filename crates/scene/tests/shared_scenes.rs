@@ -53,7 +53,7 @@ fn cornell_box() {
     assert_eq!(d.bsdfs.len(), 8);
     assert!(d.bsdfs.iter().all(|b| b.two_sided));
     assert_eq!(count_models(&d, |m| matches!(m, BsdfModel::Diffuse(_))), 8);
-    assert_eq!(d.camera.fov_deg, 19.5);
+    assert_eq!(d.camera.perspective().unwrap().fov_deg, 19.5);
     assert_eq!((d.film.width, d.film.height), (1024, 1024));
     assert_eq!(d.spp, 512);
     assert_eq!(d.integrator.kind, "mat");
@@ -66,7 +66,7 @@ fn cornell_box() {
     // The camera sits at (0, 1, 6.8) looking down −z.
     let o = d
         .camera
-        .world_from_camera
+        .world_from_camera()
         .transform_point3(glam::Vec3::ZERO);
     assert_eq!(o, glam::Vec3::new(0.0, 1.0, 6.8));
     let d = load(
@@ -109,7 +109,7 @@ fn veach_mis() {
         })
         .collect();
     assert_eq!(alphas, vec![0.01, 0.05, 0.1, 0.25]);
-    assert_eq!(d.camera.fov_deg, 35.0);
+    assert_eq!(d.camera.perspective().unwrap().fov_deg, 35.0);
     assert_eq!((d.film.width, d.film.height), (1280, 720));
     assert_eq!(d.spp, 64);
     assert_eq!(d.integrator.max_depth, 5, "-D overrides the default 3");

@@ -154,7 +154,7 @@ fn old_scene_loads_with_the_expected_warnings() {
     // The camera looks from (0, 0, 5) along −z.
     let o = d
         .camera
-        .world_from_camera
+        .world_from_camera()
         .transform_point3(glam::Vec3::ZERO);
     assert!((o - glam::Vec3::new(0.0, 0.0, 5.0)).length() < 1e-6);
     let w = d.warnings.join("\n");

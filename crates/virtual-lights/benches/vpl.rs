@@ -88,7 +88,7 @@ fn vsl_row(scene: &Scene, vpls: &VplSet, max_depth: i32, side: u32) {
     let camera = scene.camera.prepare(16, 16);
     for j in 0..16 {
         for i in 0..16 {
-            let (ray, t_max) = camera.ray(Vec2::new(i as f32 + 0.5, j as f32 + 0.5));
+            let (ray, t_max) = camera.ray(Vec2::new(i as f32 + 0.5, j as f32 + 0.5), Vec2::ZERO);
             let Some(hit) = scene.accel.closest_hit(&ray, t_max) else {
                 continue;
             };

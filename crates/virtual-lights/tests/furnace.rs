@@ -40,7 +40,8 @@ fn furnace(albedo: f32, le: f32) -> Scene {
         camera: PerspectiveCamera {
             fov_deg: 60.0,
             ..Default::default()
-        },
+        }
+        .into(),
         film: FilmDesc {
             width: 8,
             height: 8,

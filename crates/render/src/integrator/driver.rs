@@ -316,17 +316,21 @@ impl SamplePasses<'_> {
         let mut s = [0.0f64; 3];
         let mut s2 = [0.0f64; 3];
         for sample in samples {
-            let (ray, t_max, mut rng, film_px) =
-                camera_sample(self.scene, camera, (x, y, w, h), self.seed, sample);
+            let mut cs = camera_sample(self.scene, camera, (x, y, w, h), self.seed, sample);
             let index = PixelSample {
                 index: sample,
                 spp: self.spp,
                 pixel: (x, y),
-                film_px,
+                film_px: cs.film_px,
             };
-            let l = self
-                .integrator
-                .sample_radiance(self.scene, &ray, t_max, index, &mut rng, counters);
+            let l = self.integrator.sample_radiance(
+                self.scene,
+                &cs.ray,
+                cs.t_max,
+                index,
+                &mut cs.rng,
+                counters,
+            ) * cs.weight;
             if !l.is_finite() {
                 counters.dropped_nonfinite += 1;
                 continue;

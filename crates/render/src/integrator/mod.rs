@@ -126,20 +126,43 @@ pub fn pixel_sample(seed: u64, pixel: usize, sample: u32) -> (glam::Vec2, Pcg32)
     (sobol_2d(sample, scramble), rng)
 }
 
-/// Camera sample `sample` of pixel (x, y) of a w × h film: its ray (valid for t in (0, t_max)),
-/// its generator, and its film position. Every estimator that needs "the ray of this pixel's sample k" (the render,
-/// matrix row-column sampling's rows) takes it from here, so they agree sample for sample.
+/// One camera sample: its ray (valid for t in (0, t_max)), its generator, its film position,
+/// and the filter's weight of it (1 for a non-negative filter; the signed factor of
+/// [`crate::film::ReconstructionFilter::sample_film`] otherwise), which multiplies the radiance.
+pub struct CameraSample {
+    pub ray: Ray,
+    pub t_max: f32,
+    pub rng: Pcg32,
+    pub film_px: glam::Vec2,
+    pub weight: f32,
+}
+
+/// Camera sample `sample` of pixel (x, y) of a w × h film. Every estimator that needs "the ray
+/// of this pixel's sample k" (the render, matrix row-column sampling's rows) takes it from here,
+/// so they agree sample for sample. A thin lens takes its aperture point from the sample's
+/// generator (the first two numbers), other cameras take none.
 pub fn camera_sample(
     scene: &Scene,
     camera: &CameraRays,
     (x, y, w, h): (u32, u32, u32, u32),
     seed: u64,
     sample: u32,
-) -> (Ray, f32, Pcg32, glam::Vec2) {
-    let (u_film, rng) = pixel_sample(seed, (y * w + x) as usize, sample);
-    let film = scene.film.filter.sample_film_position(x, y, w, h, u_film);
-    let (ray, t_max) = camera.ray(film);
-    (ray, t_max, rng, film)
+) -> CameraSample {
+    let (u_film, mut rng) = pixel_sample(seed, (y * w + x) as usize, sample);
+    let (film_px, weight) = scene.film.filter.sample_film(x, y, w, h, u_film);
+    let u_lens = if camera.needs_lens_sample() {
+        glam::Vec2::new(rng.next_f32(), rng.next_f32())
+    } else {
+        glam::Vec2::ZERO
+    };
+    let (ray, t_max) = camera.ray(film_px, u_lens);
+    CameraSample {
+        ray,
+        t_max,
+        rng,
+        film_px,
+        weight,
+    }
 }
 
 /// The mean radiance of the listed pixels exactly as [`render`] computes them for the same

@@ -259,6 +259,35 @@ const REFERENCED: &[(&str, &str, &[&str])] = &[
         ],
     ),
     (
+        "sensor",
+        "thinlens",
+        &[
+            "aperture_radius",
+            "far_clip",
+            "focal_length",
+            "focus_distance",
+            "fov",
+            "near_clip",
+            "shutter_close",
+            "shutter_open",
+            "srf",
+            "to_world",
+        ],
+    ),
+    (
+        "sensor",
+        "orthographic",
+        &[
+            "far_clip",
+            "focus_distance",
+            "near_clip",
+            "shutter_close",
+            "shutter_open",
+            "srf",
+            "to_world",
+        ],
+    ),
+    (
         "film",
         "hdrfilm",
         &[
@@ -279,4 +308,6 @@ const REFERENCED: &[(&str, &str, &[&str])] = &[
     ("rfilter", "box", &[]),
     ("rfilter", "tent", &["radius"]),
     ("rfilter", "gaussian", &["stddev"]),
+    ("rfilter", "mitchell", &["B", "C"]),
+    ("rfilter", "lanczos", &["lobes"]),
 ];

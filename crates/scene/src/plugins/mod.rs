@@ -45,9 +45,9 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
                 | "bumpmap"
                 | "ward"
         ),
-        Kind::Sensor => plugin == "perspective",
+        Kind::Sensor => sensor::SENSORS.contains(&plugin),
         Kind::Film => sensor::is_supported_film(plugin),
-        Kind::Rfilter => matches!(plugin, "box" | "tent" | "gaussian"),
+        Kind::Rfilter => matches!(plugin, "box" | "tent" | "gaussian" | "mitchell" | "lanczos"),
         Kind::Emitter => emitters::SUPPORTED.contains(&plugin),
         Kind::Texture => matches!(plugin, "bitmap" | "checkerboard"),
         Kind::Medium | Kind::Phase | Kind::Volume => false,

@@ -12,7 +12,10 @@
 //! |ω_cam·n_g| / d² the density with which pixel j's camera samples reach z_n: f_j the filter's
 //! film density at the point's film position x ([`ReconstructionFilter::film_density`]). A
 //! camera sample of pixel j estimates the same filtered value with weight 1, so the two agree in
-//! expectation. The weight w_j is the power heuristic against the camera strategies, whose
+//! expectation. A filter with negative lobes (mitchell, lanczos) draws camera samples from a
+//! density f_j ≠ its signed normalised weight g_j ([`ReconstructionFilter::film_weight`]), and
+//! weights them g_j / f_j: a splat then carries g_j in place of f_j, while P_j (the camera
+//! strategy's density in the MIS weights) keeps f_j. The weight w_j is the power heuristic against the camera strategies, whose
 //! densities all carry P_j: [`weights::light_tracing_terms`] gives it for every pixel at once.
 //!
 //! Splats are computed in parallel, one list per chunk of the cache, and added to the film in
@@ -42,6 +45,9 @@ pub struct CameraFilm<'a> {
     /// [`ReconstructionFilter::axis_scale`] of every column and row.
     column_scale: Vec<f64>,
     row_scale: Vec<f64>,
+    /// [`ReconstructionFilter::axis_weight_scale`] of every column and row.
+    column_weight_scale: Vec<f64>,
+    row_weight_scale: Vec<f64>,
 }
 
 impl<'a> CameraFilm<'a> {
@@ -59,6 +65,12 @@ impl<'a> CameraFilm<'a> {
             paths_per_sample,
             column_scale: (0..width).map(|x| filter.axis_scale(x, width)).collect(),
             row_scale: (0..height).map(|y| filter.axis_scale(y, height)).collect(),
+            column_weight_scale: (0..width)
+                .map(|x| filter.axis_weight_scale(x, width))
+                .collect(),
+            row_weight_scale: (0..height)
+                .map(|y| filter.axis_weight_scale(y, height))
+                .collect(),
         }
     }
 
@@ -80,9 +92,24 @@ impl<'a> CameraFilm<'a> {
 
     /// f_j(x): the filter's film density of pixel (`px`, `py`) at film position `film_px`.
     fn density(&self, (px, py): (u32, u32), film_px: Vec2) -> f64 {
-        let fx = self.filter.eval_1d(film_px.x - (px as f32 + 0.5)) as f64;
-        let fy = self.filter.eval_1d(film_px.y - (py as f32 + 0.5)) as f64;
+        let fx = self
+            .filter
+            .sampling_weight_1d(film_px.x - (px as f32 + 0.5)) as f64;
+        let fy = self
+            .filter
+            .sampling_weight_1d(film_px.y - (py as f32 + 0.5)) as f64;
         fx * self.column_scale[px as usize] * fy * self.row_scale[py as usize]
+    }
+
+    /// g_j(x): the filter's signed normalised weight of pixel (`px`, `py`) at `film_px`
+    /// (f_j itself for a non-negative filter).
+    fn weight(&self, (px, py): (u32, u32), film_px: Vec2) -> f64 {
+        if !self.filter.is_signed() {
+            return self.density((px, py), film_px);
+        }
+        let gx = self.filter.eval_1d(film_px.x - (px as f32 + 0.5)) as f64;
+        let gy = self.filter.eval_1d(film_px.y - (py as f32 + 0.5)) as f64;
+        gx * self.column_weight_scale[px as usize] * gy * self.row_weight_scale[py as usize]
     }
 
     /// n_{n+1} / P_j(z_n) for camera sample `sample` whose first hit z_n is (`p`, `ng`): the
@@ -102,7 +129,7 @@ impl<'a> CameraFilm<'a> {
 #[derive(Clone, Copy, Debug)]
 struct Splat {
     film_px: Vec2,
-    /// β · f · |ω_in·n_s| / |ω_in·n_g| · pixels per area / N_L: times f_j w_j, pixel j's share.
+    /// β · f · |ω_in·n_s| / |ω_in·n_g| · pixels per area / N_L: times g_j w_j, pixel j's share.
     value: Rgb,
     /// The weight's terms: w_j = a / (a + b · P_j²), P_j = f_j · pixels per area.
     a: f64,
@@ -175,9 +202,10 @@ pub fn splat_light_cache(scene: &Scene, lt: &LightTracing) -> LightImage {
                     }
                     let p = f * s.pixels_per_area;
                     let w = s.a / (s.a + s.b * p * p);
+                    let g = film.weight((px, py), s.film_px);
                     let k = (py * film.width + px) as usize;
                     for c in 0..3 {
-                        image.pixels[k][c] += s.value[c] as f64 * f * w;
+                        image.pixels[k][c] += s.value[c] as f64 * g * w;
                     }
                 }
             }

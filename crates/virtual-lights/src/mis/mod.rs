@@ -377,11 +377,14 @@ impl<'a> MisPasses<'a> {
         self.stats.light_seconds += t0.elapsed().as_secs_f64();
         let connection_count = self.connection_count(mix);
         let rays = self.scene.camera.prepare(width, height);
-        // Merging alone is `vsl`'s estimator: it has no light tracing.
-        let film = (cache.n_paths > 0 && mix.merge != Merge::Only).then(|| {
-            let per_sample = cache.n_paths as f32 / self.pass_spp as f32;
-            CameraFilm::new(&rays, self.scene.film.filter, (width, height), per_sample)
-        });
+        // Merging alone is `vsl`'s estimator: it has no light tracing. Nor has a camera other
+        // than the pinhole (a thin lens or an orthographic camera): light paths cannot be
+        // connected to it, and its camera paths' weights then leave the strategy out.
+        let film =
+            (cache.n_paths > 0 && mix.merge != Merge::Only && rays.is_pinhole()).then(|| {
+                let per_sample = cache.n_paths as f32 / self.pass_spp as f32;
+                CameraFilm::new(&rays, self.scene.film.filter, (width, height), per_sample)
+            });
         let merging = (mix.merge != Merge::Off).then(|| {
             MergeKernel::for_pass(
                 self.config.merge_radius,

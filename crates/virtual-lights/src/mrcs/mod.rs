@@ -124,8 +124,9 @@ pub fn reduced_matrix(
         let rows: Vec<(Vec<Rgb>, RayCounters)> = chunk_pixels
             .par_iter()
             .map(|&(x, y)| {
-                let (ray, t_max, mut rng, _) =
-                    camera_sample(scene, &camera, (x, y, width, height), seed, 0);
+                // The row's shading point only: the filter weight does not enter the columns.
+                let cs = camera_sample(scene, &camera, (x, y, width, height), seed, 0);
+                let (ray, t_max, mut rng) = (cs.ray, cs.t_max, cs.rng);
                 let mut row = vec![Rgb::ZERO; n];
                 let mut local = RayCounters::default();
                 integrator
