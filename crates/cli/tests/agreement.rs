@@ -34,6 +34,27 @@ fn render_and_compare(
     (r, ours, reference, ref_var)
 }
 
+/// The block test of bundled scene `name` rendered after `edit` changed its description (the
+/// negative controls' sabotage).
+fn compare_edited(
+    name: &str,
+    (w, h): (u32, u32),
+    spp: u32,
+    block: u32,
+    edit: impl FnOnce(&mut render::scene::SceneDescription),
+) -> BlockReport {
+    let dir = repo_root().join("scenes").join(name);
+    let (ws, hs) = (w.to_string(), h.to_string());
+    let mut desc = load(&dir.join("scene.xml"), &[("resx", &ws), ("resy", &hs)]);
+    edit(&mut desc);
+    let ours = render_path(desc, spp, 7);
+    let reference = read_exr(&dir.join(format!("reference/ref-{w}x{h}.exr"))).unwrap();
+    let ref_var = read_exr(&dir.join(format!("reference/ref-{w}x{h}.var.exr"))).unwrap();
+    let r = block_test(&ours, &reference, &ref_var, block).unwrap();
+    println!("{name} (edited, {block}² blocks): {r:?}");
+    r
+}
+
 fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
     let (r, ..) = render_and_compare(scene, reference_dir, w, h, spp, &[]);
     assert!(
@@ -158,4 +179,50 @@ fn textured_light_matches_mitsuba() {
 fn living_room_matches_mitsuba() {
     // The 0.5 original: environment map through windows, textures, mask, roughplastic.
     check_shared("living-room", 160, 90, 256);
+}
+
+/// Depth of field: a `thinlens` camera (aperture radius 0.25, focus distance 6) over spheres at
+/// three depths on a checkerboard, with a `mitchell` filter (negative lobes, signed sample
+/// weights).
+#[test]
+fn thinlens_matches_mitsuba() {
+    check_bundled("thinlens", 128, 96, 256);
+}
+
+/// The same scene through the pinhole (the lens ignored) must fail: the blur is what is tested.
+#[test]
+fn thinlens_without_its_aperture_is_rejected() {
+    let r = compare_edited("thinlens", (128, 96), 64, 8, |desc| {
+        let pinhole = desc.camera.perspective().unwrap().clone();
+        desc.camera = pinhole.into();
+    });
+    assert!(
+        r.max_abs_z > r.z_critical,
+        "the pinhole passed for the thin lens: {r:?}"
+    );
+}
+
+/// An `orthographic` camera whose to_world scale sets the view, with a `lanczos` filter.
+#[test]
+fn orthographic_matches_mitsuba() {
+    check_bundled("orthographic", 128, 96, 256);
+}
+
+/// Filters move light between neighbouring pixels but keep an 8×8 block's mean, so the filter
+/// is tested over 2×2 blocks: the Lanczos filter agrees with Mitsuba's there, and the default
+/// Gaussian in its place must fail (its blur of the checkerboard's edges).
+#[test]
+fn orthographic_filter_agrees_over_small_blocks_and_a_gaussian_is_rejected() {
+    let ours = compare_edited("orthographic", (128, 96), 256, 2, |_| {});
+    assert!(
+        ours.max_abs_z < ours.z_critical,
+        "the Lanczos filter differs over 2×2 blocks: {ours:?}"
+    );
+    let r = compare_edited("orthographic", (128, 96), 256, 2, |desc| {
+        desc.film.filter = render::film::ReconstructionFilter::default();
+    });
+    assert!(
+        r.max_abs_z > r.z_critical,
+        "a Gaussian filter passed for the Lanczos one: {r:?}"
+    );
 }

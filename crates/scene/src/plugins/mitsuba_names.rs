@@ -267,6 +267,7 @@ const REFERENCED: &[(&str, &str, &[&str])] = &[
             "focal_length",
             "focus_distance",
             "fov",
+            "fov_axis",
             "near_clip",
             "shutter_close",
             "shutter_open",
