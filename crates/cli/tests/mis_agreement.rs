@@ -195,3 +195,153 @@ fn veach_bidir_light_tracing_matches_mitsuba() {
 fn staircase2_mis_matches_mitsuba() {
     check_shared("staircase2", 64, MIX);
 }
+
+/// `mis` with an orthographic camera (directions a delta): light paths are not connected to it
+/// (no splats, the strategy leaves the weights), connections still are, and the image agrees
+/// with Mitsuba's.
+#[test]
+fn orthographic_mis_without_light_tracing_matches_mitsuba() {
+    let dir = repo_root().join("scenes/orthographic");
+    let (w, h) = (128u32, 96u32);
+    let (ws, hs) = (w.to_string(), h.to_string());
+    let desc = load(&dir.join("scene.xml"), &[("resx", &ws), ("resy", &hs)]);
+    let config = MisConfig {
+        max_depth: desc.integrator.max_depth,
+        rr_depth: desc.integrator.rr_depth,
+        hide_emitters: desc.integrator.hide_emitters,
+        mix: Some(MIX),
+        merge_radius: DEFAULT_RADIUS_FRACTION,
+    };
+    let scene = Scene::build(desc);
+    let (passes, stats) = mis_passes(&scene, &config, (w, h), 64);
+    assert_eq!(
+        stats.splats, 0,
+        "light tracing reached the orthographic camera"
+    );
+    assert!(stats.connections > 0, "no connection");
+    let reference = read_exr(&dir.join("reference/ref-128x96.exr")).unwrap();
+    let ref_var = read_exr(&dir.join("reference/ref-128x96.var.exr")).unwrap();
+    let r = block_test_passes(&passes, &reference, &ref_var, 8).unwrap();
+    println!("orthographic, mis: {r:?}");
+    assert!(
+        r.max_abs_z < r.z_critical,
+        "block {:?} differs: |z| = {:.2} > {:.2}",
+        r.worst,
+        r.max_abs_z,
+        r.z_critical
+    );
+    assert!(
+        r.mean_rel_diff.abs() < 0.01,
+        "image means differ by {:.3}%",
+        100.0 * r.mean_rel_diff
+    );
+}
+
+/// `mis` (connections and light paths; the thin lens takes no splats) against `path` on
+/// cornell-box seen through a thin lens (aperture radius 0.15, focused on the back wall) at
+/// 32², over 8×8 blocks, the path render's variance standing for the reference's.
+#[test]
+fn thinlens_mis_matches_path() {
+    const SIZE: u32 = 32;
+    let file = repo_root().join("scenes/cornell-box/scene.xml");
+    let s = SIZE.to_string();
+    let load_at_size = || {
+        let mut desc = load(&file, &[("resx", &s), ("resy", &s)]);
+        desc.film.width = SIZE;
+        desc.film.height = SIZE;
+        let perspective = desc.camera.perspective().unwrap().clone();
+        desc.camera = render::camera::Camera::ThinLens(render::camera::ThinLensCamera {
+            perspective,
+            aperture_radius: 0.15,
+            focus_distance: 7.8,
+        });
+        desc
+    };
+    let path = render_path(load_at_size(), 1024, 11);
+    let mut path_var = render::film::Image::new(SIZE, SIZE);
+    path_var.pixels = path.variance.clone();
+    let desc = load_at_size();
+    let config = MisConfig {
+        max_depth: desc.integrator.max_depth,
+        rr_depth: desc.integrator.rr_depth,
+        hide_emitters: desc.integrator.hide_emitters,
+        mix: Some(MIX),
+        merge_radius: DEFAULT_RADIUS_FRACTION,
+    };
+    let scene = Scene::build(desc);
+    let (passes, stats) = mis_passes(&scene, &config, (SIZE, SIZE), 256);
+    assert_eq!(stats.splats, 0, "light tracing reached the thin lens");
+    assert!(stats.connections > 0, "no connection");
+    let r = block_test_passes(&passes, &path, &path_var, 8).unwrap();
+    println!("cornell-box through a thin lens, mis against path: {r:?}");
+    assert!(
+        r.max_abs_z < r.z_critical,
+        "block {:?} differs: |z| = {:.2} > {:.2}",
+        r.worst,
+        r.max_abs_z,
+        r.z_critical
+    );
+    assert!(
+        r.mean_rel_diff.abs() < 4.0 * r.mean_rel_std_error,
+        "image means differ by {:.3}% (standard error {:.3}%)",
+        100.0 * r.mean_rel_diff,
+        100.0 * r.mean_rel_std_error
+    );
+}
+
+/// Light tracing through filters with negative lobes: on cornell-box at 32² with a `mitchell`
+/// and a `lanczos` filter, `mis` with light tracing beside path tracing (its splats carry the
+/// signed filter weight, its MIS weights the sampling density) against `path` (signed sample
+/// weights) at 1024 spp, over 2×2 blocks so that the filter's effect on neighbouring pixels is
+/// seen; the path render's variance stands for the reference's.
+#[test]
+fn signed_filters_light_tracing_matches_path() {
+    const SIZE: u32 = 32;
+    let file = repo_root().join("scenes/cornell-box/scene.xml");
+    let s = SIZE.to_string();
+    for filter in [
+        render::film::ReconstructionFilter::Mitchell {
+            b: 1.0 / 3.0,
+            c: 1.0 / 3.0,
+        },
+        render::film::ReconstructionFilter::Lanczos { lobes: 3 },
+    ] {
+        let load_at_size = || {
+            let mut desc = load(&file, &[("resx", &s), ("resy", &s)]);
+            desc.film.width = SIZE;
+            desc.film.height = SIZE;
+            desc.film.filter = filter;
+            desc
+        };
+        let path = render_path(load_at_size(), 1024, 11);
+        let mut path_var = render::film::Image::new(SIZE, SIZE);
+        path_var.pixels = path.variance.clone();
+        let desc = load_at_size();
+        let config = MisConfig {
+            max_depth: desc.integrator.max_depth,
+            rr_depth: desc.integrator.rr_depth,
+            hide_emitters: desc.integrator.hide_emitters,
+            mix: Some(LIGHT_TRACING),
+            merge_radius: DEFAULT_RADIUS_FRACTION,
+        };
+        let scene = Scene::build(desc);
+        let (passes, stats) = mis_passes(&scene, &config, (SIZE, SIZE), 256);
+        assert!(stats.splats > 0);
+        let r = block_test_passes(&passes, &path, &path_var, 2).unwrap();
+        println!("cornell-box {filter:?}, light tracing against path: {r:?}");
+        assert!(
+            r.max_abs_z < r.z_critical,
+            "{filter:?}: block {:?} differs: |z| = {:.2} > {:.2}",
+            r.worst,
+            r.max_abs_z,
+            r.z_critical
+        );
+        // The image mean has a 1–2% standard error at this size: 4 of them.
+        assert!(
+            r.mean_rel_diff.abs() < 4.0 * r.mean_rel_std_error,
+            "{filter:?}: image means differ by {:.3}% (standard error {:.3}%)",
+            100.0 * r.mean_rel_diff,
+            100.0 * r.mean_rel_std_error
+        );
+    }
+}
