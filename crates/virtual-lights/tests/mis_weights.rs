@@ -200,7 +200,12 @@ fn well_conditioned(scene: &Scene, o: &Observed) -> bool {
 /// Renders `size`² pixels at `spp` with K = 2 connections and light tracing, and checks every
 /// estimate and splat.
 fn check_scene(name: &str, size: u32, spp: u32) {
-    let scene = common::load(name, size);
+    check_built(name, common::load(name, size), size, spp);
+}
+
+/// [`check_scene`] for a scene already built (`name` labels it). A camera other than the pinhole
+/// gets no splat, and the camera samples' weights must leave light tracing out.
+fn check_built(name: &str, scene: Scene, size: u32, spp: u32) {
     let lp = LightPathEmitters::new(&scene);
     let max_depth = scene.integrator.max_depth;
     let max_vertices = if max_depth < 0 {
@@ -353,13 +358,50 @@ fn check_scene(name: &str, size: u32, spp: u32) {
     assert!(by_strategy[1] > 0, "{name}: no next-event estimate");
     if lp.selection.is_some() {
         assert!(by_strategy[2] > 0, "{name}: no connection");
-        assert!(by_strategy[3] > 0, "{name}: no light-tracing splat");
+        if rays.is_pinhole() {
+            assert!(by_strategy[3] > 0, "{name}: no light-tracing splat");
+        } else {
+            assert_eq!(
+                by_strategy[3], 0,
+                "{name}: a splat onto a camera without one"
+            );
+        }
     }
 }
 
 #[test]
 fn cornell_box_strategies_weigh_their_paths_alike() {
     check_scene("cornell-box", 16, 4);
+}
+
+/// Filters with negative lobes: camera samples drawn from |w|, MIS weights with that density.
+#[test]
+fn cornell_box_with_signed_filters_strategies_weigh_their_paths_alike() {
+    for filter in [
+        render::film::ReconstructionFilter::Mitchell {
+            b: 1.0 / 3.0,
+            c: 1.0 / 3.0,
+        },
+        render::film::ReconstructionFilter::Lanczos { lobes: 3 },
+    ] {
+        let mut scene = common::load("cornell-box", 16);
+        scene.film.filter = filter;
+        check_built(&format!("cornell-box, {filter:?}"), scene, 16, 4);
+    }
+}
+
+/// The orthographic and thin-lens cameras take no splat, and no weight counts light tracing.
+#[test]
+fn orthographic_and_thin_lens_weights_leave_light_tracing_out() {
+    check_scene("orthographic", 16, 4);
+    let mut scene = common::load("cornell-box", 16);
+    let perspective = scene.camera.perspective().unwrap().clone();
+    scene.camera = render::camera::Camera::ThinLens(render::camera::ThinLensCamera {
+        perspective,
+        aperture_radius: 0.15,
+        focus_distance: 7.8,
+    });
+    check_built("cornell-box through a thin lens", scene, 16, 4);
 }
 
 #[test]
