@@ -2,7 +2,7 @@
 //!
 //! Kinds (Mitsuba 3 plugin names): [`area`] lights on shapes, [`point`] and [`spot`] lights
 //! (delta in position), [`directional`] lights (delta in direction) and the infinite
-//! [`constant`] and [`envmap`] environments. Every emitter answers four questions:
+//! [`constant`], [`envmap`] and [`sunsky`] environments. Every emitter answers four questions:
 //!
 //! - **direct sampling** from a reference point ([`Emitter::sample_direct`], the next-event
 //!   estimator's light sample) with its solid-angle density ([`Emitter::pdf_direct`]; delta
@@ -28,6 +28,7 @@ pub mod distribution2d;
 pub mod envmap;
 pub mod point;
 pub mod spot;
+pub mod sunsky;
 
 pub use area::AreaEmitter;
 pub use constant::ConstantEmitter;
@@ -35,6 +36,7 @@ pub use directional::DirectionalEmitter;
 pub use envmap::EnvmapEmitter;
 pub use point::PointEmitter;
 pub use spot::SpotEmitter;
+pub use sunsky::{SunskyEmitter, SunskyParams};
 
 use crate::math::{Frame, Rgb, Vec2, Vec3, luminance};
 use crate::sampling::Distribution1D;
@@ -106,6 +108,8 @@ pub enum Emitter {
     Constant(ConstantEmitter),
     /// Image-based (latitude–longitude) environment.
     Envmap(EnvmapEmitter),
+    /// Hošek–Wilkie sky with a sun disc.
+    Sunsky(Box<SunskyEmitter>),
 }
 
 impl Emitter {
@@ -118,6 +122,7 @@ impl Emitter {
             Emitter::Directional(_) => "directional",
             Emitter::Constant(_) => "constant",
             Emitter::Envmap(_) => "envmap",
+            Emitter::Sunsky(_) => "sunsky",
         }
     }
 
@@ -126,7 +131,10 @@ impl Emitter {
     pub fn is_infinite(&self) -> bool {
         matches!(
             self,
-            Emitter::Directional(_) | Emitter::Constant(_) | Emitter::Envmap(_)
+            Emitter::Directional(_)
+                | Emitter::Constant(_)
+                | Emitter::Envmap(_)
+                | Emitter::Sunsky(_)
         )
     }
 
@@ -145,6 +153,7 @@ impl Emitter {
             Emitter::Directional(e) => e.sphere = sphere,
             Emitter::Constant(e) => e.sphere = sphere,
             Emitter::Envmap(e) => e.sphere = sphere,
+            Emitter::Sunsky(e) => e.sphere = sphere,
             _ => {}
         }
     }
@@ -166,6 +175,7 @@ impl Emitter {
             Emitter::Directional(e) => e.sample_direct(),
             Emitter::Constant(e) => e.sample_direct(u),
             Emitter::Envmap(e) => e.sample_direct(u),
+            Emitter::Sunsky(e) => e.sample_direct(u),
         }
     }
 
@@ -186,6 +196,7 @@ impl Emitter {
             Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) => 0.0,
             Emitter::Constant(_) => ConstantEmitter::pdf_direct(),
             Emitter::Envmap(e) => e.pdf_direct(dir),
+            Emitter::Sunsky(e) => e.pdf_direct(dir),
         }
     }
 
@@ -195,6 +206,7 @@ impl Emitter {
         match self {
             Emitter::Constant(e) => e.radiance,
             Emitter::Envmap(e) => e.eval(dir),
+            Emitter::Sunsky(e) => e.eval(dir),
             _ => Rgb::ZERO,
         }
     }
@@ -217,6 +229,7 @@ impl Emitter {
             Emitter::Directional(e) => e.sample_emission(u_pos),
             Emitter::Constant(e) => e.sample_emission(u_pos, u_dir),
             Emitter::Envmap(e) => e.sample_emission(u_pos, u_dir),
+            Emitter::Sunsky(e) => e.sample_emission(u_pos, u_dir),
         }
     }
 
@@ -229,6 +242,7 @@ impl Emitter {
             Emitter::Directional(e) => e.power(),
             Emitter::Constant(e) => e.power(),
             Emitter::Envmap(e) => e.power(),
+            Emitter::Sunsky(e) => e.power(),
         }
     }
 }
@@ -306,7 +320,12 @@ impl EmitterSet {
         let environments = emitters
             .iter()
             .enumerate()
-            .filter(|(_, e)| matches!(e, Emitter::Constant(_) | Emitter::Envmap(_)))
+            .filter(|(_, e)| {
+                matches!(
+                    e,
+                    Emitter::Constant(_) | Emitter::Envmap(_) | Emitter::Sunsky(_)
+                )
+            })
             .map(|(i, _)| i as u32)
             .collect();
         Self {

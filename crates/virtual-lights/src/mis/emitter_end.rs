@@ -83,7 +83,7 @@ pub fn nee_pdf(
             solid_angle_to_area(solid_angle, ref_p, p0, n0)
         }
         Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) => 1.0,
-        Emitter::Constant(_) | Emitter::Envmap(_) => {
+        Emitter::Constant(_) | Emitter::Envmap(_) | Emitter::Sunsky(_) => {
             emitter.pdf_direct(&scene.shapes, ref_p, dir, Vec3::ZERO, Vec3::ZERO)
         }
     }
