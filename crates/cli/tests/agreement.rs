@@ -159,3 +159,28 @@ fn living_room_matches_mitsuba() {
     // The 0.5 original: environment map through windows, textures, mask, roughplastic.
     check_shared("living-room", 160, 90, 256);
 }
+
+/// Mitsuba 3's `sunsky` (Hošek–Wilkie sky, sun disc at 35°, turbidity 4, coloured albedo) over
+/// diffuse, rough-plastic and rough-gold objects, with the sky in view.
+#[test]
+fn sunsky_matches_mitsuba() {
+    check_bundled("sunsky", 96, 72, 512);
+}
+
+/// The same scene read wrongly: turbidity left at Mitsuba's default 3 instead of the scene's
+/// 4, and the sun dropped (sky only); the block test must reject both.
+#[test]
+fn sunsky_wrong_turbidity_or_no_sun_is_rejected() {
+    let dir = repo_root().join("scenes/sunsky");
+    for defines in [[("turbidity", "3")], [("sun_scale", "0")]] {
+        let (r, ..) = render_and_compare(
+            &dir.join("scene.xml"),
+            &dir.join("reference"),
+            96,
+            72,
+            128,
+            &defines,
+        );
+        assert!(r.max_abs_z > r.z_critical, "{defines:?} passed: {r:?}");
+    }
+}

@@ -73,8 +73,8 @@ fn missing_mesh_file_names_the_file_and_line() {
 fn unsupported_plugin_is_named_with_its_line() {
     expect_scene_error(
         "plugin",
-        "<scene version=\"3.0.0\">\n\n  <emitter type=\"sunsky\"/>\n</scene>\n",
-        &["scene.xml:3:", "sunsky"],
+        "<scene version=\"3.0.0\">\n\n  <emitter type=\"projector\"/>\n</scene>\n",
+        &["scene.xml:3:", "projector"],
     );
 }
 

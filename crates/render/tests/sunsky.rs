@@ -39,6 +39,7 @@ fn check(e: &SunskyEmitter, cases: &[([f64; 3], [f64; 3])], what: &str) {
         let got = e.eval(v3(*d).normalize());
         for c in 0..3 {
             let (g, w) = (got[c] as f64, want[c]);
+            eprintln!("{what} {c}: rel {:.2e}", (g - w) / w);
             assert!(
                 (g - w).abs() <= 2e-3 * w.abs() + 1e-9,
                 "{what}: direction {d:?} channel {c}: ours {g}, Mitsuba {w}"

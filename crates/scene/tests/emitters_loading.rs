@@ -150,9 +150,9 @@ fn constant_and_envmap() {
 #[test]
 fn unsupported_and_misplaced_emitters() {
     err_line(
-        "<emitter type=\"sunsky\"/>",
+        "<emitter type=\"sun\"/>",
         2,
-        "unsupported emitter plugin 'sunsky'",
+        "unsupported emitter plugin 'sun'",
     );
     err_line(
         "\n\n<emitter type=\"projector\"/>",
@@ -225,4 +225,106 @@ fn an_emitter_without_a_bsdf_is_black() {
     };
     assert_eq!(reflectance(0), Rgb::ZERO);
     assert_eq!(reflectance(1), Rgb::splat(0.5));
+}
+
+fn sunsky(body: &str) -> render::emitter::SunskyEmitter {
+    let Emitter::Sunsky(e) = one(body) else {
+        panic!("not a sunsky emitter")
+    };
+    *e
+}
+
+/// `sunsky` with Mitsuba 3's names: the defaults put the sun where Mitsuba 3.9.1 puts it
+/// (Tokyo, 10 July 2010, 15:00: its `sun_direction` after loading, printed by
+/// scripts/sunsky_mitsuba_values.py), and turbidity, albedo, both scales and the aperture are
+/// read (the sky at the zenith and the disc's radiance are Mitsuba's values for those
+/// parameters, from the same script).
+#[test]
+fn sunsky_parameters_and_defaults() {
+    let d = sunsky("<emitter type=\"sunsky\"/>");
+    let mitsuba = Vec3::new(0.051_385_45, 0.691_747_96, 0.720_308_5);
+    assert!((d.sun_direction_local() - mitsuba).length() < 2e-4);
+
+    // The date and place are read: Paris, 21 March 2024, 09:12:30 UTC+1.
+    let paris = sunsky(
+        "<emitter type=\"sunsky\"><float name=\"latitude\" value=\"48.8566\"/><float name=\"longitude\" value=\"2.3522\"/><float name=\"timezone\" value=\"1\"/><integer name=\"year\" value=\"2024\"/><integer name=\"month\" value=\"3\"/><integer name=\"day\" value=\"21\"/><float name=\"hour\" value=\"9.5\"/><float name=\"minute\" value=\"12\"/><float name=\"second\" value=\"30\"/></emitter>",
+    );
+    let mitsuba = Vec3::new(0.490_957_6, -0.752_370_5, 0.439_203_05);
+    assert!((paris.sun_direction_local() - mitsuba).length() < 2e-4);
+
+    let e = sunsky(
+        "<emitter type=\"sunsky\"><vector name=\"sun_direction\" value=\"0.334546183, -0.919158082, 0.207911691\"/><float name=\"turbidity\" value=\"6.5\"/><rgb name=\"albedo\" value=\"0.1, 0.5, 0.9\"/><float name=\"sky_scale\" value=\"2\"/><float name=\"sun_scale\" value=\"0.5\"/><float name=\"sun_aperture\" value=\"2\"/></emitter>",
+    );
+    let rel = |a: Rgb, b: Rgb| ((a - b) / b).abs().max_element();
+    let zenith = e.eval(Vec3::Z);
+    assert!(
+        rel(
+            zenith,
+            Rgb::new(2.925_815_4e-2, 4.855_951_7e-2, 7.964_295e-2)
+        ) < 1e-4,
+        "{zenith}"
+    );
+    let s = Vec3::new(0.334_546_18, -0.919_158_1, 0.207_911_69);
+    assert!(rel(e.eval(s), Rgb::new(370.822_36, 230.286_06, 98.288_32)) < 1e-4);
+
+    // `to_world` turns the local frame; `sun_direction` stays a world direction.
+    let r = sunsky(
+        "<emitter type=\"sunsky\"><vector name=\"sun_direction\" value=\"0, 1, 0\"/><transform name=\"to_world\"><rotate x=\"1\" angle=\"-90\"/></transform></emitter>",
+    );
+    assert!((r.sun_direction_local() - Vec3::Z).length() < 1e-5);
+    assert!(r.eval(Vec3::Y).max_element() > 1000.0); // the sun, straight up in the world
+    assert!(r.eval(Vec3::Z).is_finite() && r.eval(Vec3::Z).min_element() > 0.0); // the sky
+    assert_eq!(r.eval(-Vec3::Y), Rgb::ZERO); // below the horizon
+}
+
+#[test]
+fn sunsky_errors_are_located() {
+    err_line(
+        "<emitter type=\"sunsky\">\n<float name=\"turbidity\" value=\"11\"/></emitter>",
+        3,
+        "'turbidity' must be in [1, 10]",
+    );
+    err_line(
+        "<emitter type=\"sunsky\">\n<rgb name=\"albedo\" value=\"0.2, 1.5, 0.2\"/></emitter>",
+        3,
+        "'albedo' must be in [0, 1]",
+    );
+    err_line(
+        "<emitter type=\"sunsky\">\n<float name=\"sun_aperture\" value=\"0\"/></emitter>",
+        3,
+        "'sun_aperture' must be in (0, 180)",
+    );
+    err_line(
+        "<emitter type=\"sunsky\">\n<float name=\"sky_scale\" value=\"-1\"/></emitter>",
+        3,
+        "'sky_scale' must be finite and non-negative",
+    );
+    err_line(
+        "<emitter type=\"sunsky\"><vector name=\"sun_direction\" value=\"0, 0, 1\"/>\n<float name=\"hour\" value=\"12\"/></emitter>",
+        3,
+        "either 'sun_direction' or the date",
+    );
+    err_line(
+        "<emitter type=\"sunsky\">\n<vector name=\"sun_direction\" value=\"0, 0, 0\"/></emitter>",
+        3,
+        "'sun_direction' must not be zero",
+    );
+    err_line(
+        "<emitter type=\"sunsky\">\n<integer name=\"month\" value=\"13\"/></emitter>",
+        3,
+        "'month' = 13 is out of range",
+    );
+    // A sun below the horizon loads, with a warning, and emits nothing.
+    let d = load(&scene(
+        "<emitter type=\"sunsky\"><vector name=\"sun_direction\" value=\"1, 0, -0.1\"/></emitter>",
+    ))
+    .unwrap();
+    assert!(
+        own_warnings(&d)
+            .iter()
+            .any(|w| w.contains("below the horizon")),
+        "{:?}",
+        d.warnings
+    );
+    assert_eq!(d.emitters[0].power(), Rgb::ZERO);
 }

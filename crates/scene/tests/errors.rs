@@ -47,8 +47,8 @@ fn unknown_plugin() {
         "<shape type=\"sphere\">\n  <bsdf type=\"diffuse\">\n    <texture type=\"noise\" name=\"reflectance\"/>\n  </bsdf>\n</shape>",
     ));
     check(&e, "test.xml", 4, "unsupported texture plugin 'noise'");
-    let e = err(&scene("\n<emitter type=\"sunsky\"/>"));
-    check(&e, "test.xml", 3, "unsupported emitter plugin 'sunsky'");
+    let e = err(&scene("\n<emitter type=\"projector\"/>"));
+    check(&e, "test.xml", 3, "unsupported emitter plugin 'projector'");
     let e = err(&scene("<shape type=\"cylinder\"/>"));
     check(&e, "test.xml", 2, "unsupported shape plugin 'cylinder'");
     let e = err(&scene(
