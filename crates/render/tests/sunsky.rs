@@ -31,17 +31,17 @@ fn emitter(p: SunskyParams) -> SunskyEmitter {
     SunskyEmitter::new(&p).unwrap()
 }
 
-/// Relative agreement per channel: the datasets are the same f32 values, the arithmetic
-/// differs in order and precision (f64 interpolation here), so 2·10⁻³ (the disc's radiance
-/// also depends on 1 − cos α, which f32 resolves to about 10⁻³ near α = 0.27°).
-fn check(e: &SunskyEmitter, cases: &[([f64; 3], [f64; 3])], what: &str) {
+/// Relative agreement per channel within `tol`: the datasets are the same f32 values and only
+/// the arithmetic differs (f64 interpolation here, f32 in Mitsuba), which measured up to
+/// 2·10⁻⁶ for the sky and the uniform disc and 7·10⁻⁵ off the limb-darkened disc's centre
+/// (where the f32 cos ψ of a direction 0.8 radii out is sensitive to rounding).
+fn check(e: &SunskyEmitter, cases: &[([f64; 3], [f64; 3])], what: &str, tol: f64) {
     for (d, want) in cases {
         let got = e.eval(v3(*d).normalize());
         for c in 0..3 {
             let (g, w) = (got[c] as f64, want[c]);
-            eprintln!("{what} {c}: rel {:.2e}", (g - w) / w);
             assert!(
-                (g - w).abs() <= 2e-3 * w.abs() + 1e-9,
+                (g - w).abs() <= tol * w.abs() + 1e-12,
                 "{what}: direction {d:?} channel {c}: ours {g}, Mitsuba {w}"
             );
         }
@@ -80,6 +80,7 @@ fn sky_and_sun_radiance_match_mitsuba() {
             ([0.3, 0.1, -0.2], [0.0, 0.0, 0.0]),
         ],
         "default",
+        2e-5,
     );
     // Turbidity between two tabulated levels, coloured albedo, both scales, a 2° sun: the disc
     // edge lies between the last two directions (0.9° and 1.1° off the sun's centre).
@@ -121,6 +122,7 @@ fn sky_and_sun_radiance_match_mitsuba() {
             ),
         ],
         "turbid",
+        2e-5,
     );
     // The limb-darkened sun: the centre, 0.8 of the radius off it, and the sky.
     let complex = emitter(SunskyParams {
@@ -146,6 +148,7 @@ fn sky_and_sun_radiance_match_mitsuba() {
             ),
         ],
         "complex",
+        2e-4,
     );
 }
 
@@ -207,7 +210,8 @@ fn sun_position_from_date_and_place_matches_mitsuba() {
     for (t, want) in cases {
         let got = sun_direction_from_time(&t);
         let err = (got - v3(want)).length();
-        assert!(err < 2e-4, "{t:?}: ours {got}, Mitsuba {want:?} ({err})");
+        eprintln!("sun position error {err:.2e}");
+        assert!(err < 1e-4, "{t:?}: ours {got}, Mitsuba {want:?} ({err})");
     }
 }
 
@@ -233,7 +237,7 @@ fn direct_sampling_chi2() {
         });
         let em = Emitter::Sunsky(Box::new(e.clone()));
         let mut rng = Pcg32::new(seed, 3);
-        chi2(name).assert(
+        let report = chi2(name).assert(
             || rng.next_f32() as f64,
             |_, u| {
                 let ds =
@@ -246,6 +250,7 @@ fn direct_sampling_chi2() {
             },
             |w| e.pdf_direct(v3(w).normalize()) as f64,
         );
+        eprintln!("{name}: {report:?}");
     }
 }
 
