@@ -33,7 +33,7 @@ def plugins():
         out.append(("bsdf", p, dict(type=p, **base), []))
     out.append(("emitter", "area", {"type": "rectangle", "e": {"type": "area"}}, ["e"]))
     for p, base in [("point", {}), ("spot", {}), ("directional", {}), ("constant", {}),
-                    ("envmap", {"filename": f"{FIX}/tex.exr"})]:
+                    ("envmap", {"filename": f"{FIX}/tex.exr"}), ("sunsky", {})]:
         out.append(("emitter", p, dict(type=p, **base), []))
     for p, base in [("bitmap", {"filename": f"{FIX}/tex.png"}), ("checkerboard", {})]:
         out.append(("texture", p, dict(type=p, **base), []))

@@ -314,6 +314,12 @@ fn sunsky_errors_are_located() {
         3,
         "'month' = 13 is out of range",
     );
+    // A misspelt name is Mitsuba's "unreferenced property" error (mitsuba_names.rs).
+    err_line(
+        "<emitter type=\"sunsky\">\n<float name=\"turbidty\" value=\"4\"/></emitter>",
+        3,
+        "unreferenced property 'turbidty'",
+    );
     // A sun below the horizon loads, with a warning, and emits nothing.
     let d = load(&scene(
         "<emitter type=\"sunsky\"><vector name=\"sun_direction\" value=\"1, 0, -0.1\"/></emitter>",
