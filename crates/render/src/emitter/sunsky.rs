@@ -209,6 +209,8 @@ impl Default for DateTimePlace {
 
 /// The sun's direction in the emitter's local frame (+z up) at the given date, time and place:
 /// Blanco-Muriel et al. 2001 with Mitsuba 3's constants and conventions (see the module doc).
+// The paper's constants are kept as published; f32 rounds them as Mitsuba's f32 literals do.
+#[allow(clippy::excessive_precision)]
 pub fn sun_direction_from_time(t: &DateTimePlace) -> Vec3 {
     // Elapsed days since JD 2451545.0 (noon, 1 January 2000 UT); integer part as the paper's
     // Julian day formula (truncating division), the rest in f32 as Mitsuba computes it.
