@@ -1,8 +1,8 @@
 //! The `sunsky` emitter: radiance against values printed by Mitsuba 3.9.1's plugin
 //! (`scripts/sunsky_mitsuba_values.py`, scalar_rgb, `emitter.eval` along each direction), the
 //! sun position from date and place against Mitsuba's, χ² of direct sampling against
-//! `pdf_direct`, the default (tiny) sun's cone samples, and the mean direct-sample weight
-//! against an independent quadrature of the radiance.
+//! `pdf_direct`, and the mean direct-sample and emission weights against an independent
+//! quadrature of the radiance (∫ L dω and the power through the bounding disc).
 
 use render::emitter::sunsky::{DateTimePlace, sun_direction_from_time};
 use render::emitter::{Emitter, SunskyEmitter, SunskyParams};
@@ -260,6 +260,32 @@ fn direct_sampling_chi2() {
 /// samples, seed 7, within 4 standard errors.
 #[test]
 fn mean_direct_weight_is_the_radiance_integral() {
+    let (e, expected) = radiance_integral_y();
+    let em = Emitter::Sunsky(Box::new(e.clone()));
+    let mut rng = Pcg32::new(7, 1);
+    let n = 200_000;
+    let (mut sum, mut sum2) = (0.0f64, 0.0f64);
+    for _ in 0..n {
+        let Some(ds) = em.sample_direct(&[], Vec3::ZERO, rng.next_2d(), 0.0) else {
+            continue;
+        };
+        let w = ds.weight.y as f64;
+        sum += w;
+        sum2 += w * w;
+    }
+    let mean = sum / n as f64;
+    let se = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+    eprintln!("direct: mean {mean} ± {se}, expected {expected}");
+    assert!(
+        (mean - expected).abs() <= 4.0 * se,
+        "mean {mean} ± {se}, expected {expected}"
+    );
+}
+
+/// The default-aperture emitter of the two tests around and the luminance channel (y) of its
+/// ∫ L dω: the sky by adaptive quadrature of `eval` of the same emitter with `sun_scale` 0,
+/// plus L_sun·Ω for the disc (uniform radiance, Ω = 2π(1 − cos α) with Mitsuba's f32 cos α).
+fn radiance_integral_y() -> (SunskyEmitter, f64) {
     let s = sun(35.0, 40.0);
     let params = SunskyParams {
         sun_direction: s,
@@ -279,29 +305,48 @@ fn mean_direct_weight_is_the_radiance_integral() {
         64,
         1e-8,
     );
-    let expected = sky + sun_l * omega;
-    let em = Emitter::Sunsky(Box::new(e.clone()));
-    let mut rng = Pcg32::new(7, 1);
-    let n = 200_000;
+    (e, sky + sun_l * omega)
+}
+
+/// Light tracing: emitted rays start on the bounding disc (centre c − R·d, perpendicular to
+/// d) and their mean weight is the power through it, πR²·∫ L dω (100 000 samples, seed 9,
+/// within 4 standard errors); `power()` (the sky from the sampling grid's midpoint quadrature)
+/// is within 0.5% of it.
+#[test]
+fn mean_emission_weight_is_the_power() {
+    let (mut e, integral) = radiance_integral_y();
+    let (c, r) = (Vec3::new(1.0, -2.0, 0.5), 3.0f32);
+    let mut em = Emitter::Sunsky(Box::new(e.clone()));
+    em.set_scene_sphere(c, r);
+    e.sphere = render::emitter::SceneSphere::new(c, r);
+    let radius = e.sphere.radius;
+    let expected = integral * e.sphere.disc_area() as f64;
+    let mut rng = Pcg32::new(9, 2);
+    let n = 100_000;
     let (mut sum, mut sum2) = (0.0f64, 0.0f64);
     for _ in 0..n {
-        let Some(ds) = em.sample_direct(&[], Vec3::ZERO, rng.next_2d(), 0.0) else {
+        let Some(es) = em.sample_emission(&[], rng.next_2d(), 0.0, rng.next_2d()) else {
             continue;
         };
-        let w = ds.weight.y as f64;
+        // The origin lies on the disc of radius R around c − R·d, in its plane.
+        let rel = es.origin - (c - es.dir * radius);
+        assert!(rel.dot(es.dir).abs() < 1e-3 * r && rel.length() <= radius * 1.0001);
+        assert!((es.pdf_dir - e.pdf_direct(-es.dir)).abs() <= 1e-4 * es.pdf_dir);
+        let w = es.weight.y as f64;
         sum += w;
         sum2 += w * w;
     }
     let mean = sum / n as f64;
     let se = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+    let power = e.power().y as f64;
+    eprintln!("emission: mean {mean} ± {se}, expected {expected}, power() {power}");
     assert!(
         (mean - expected).abs() <= 4.0 * se,
-        "mean {mean} ± {se}, expected {expected} (sky {sky}, sun {})",
-        sun_l * omega
+        "mean {mean} ± {se}, expected {expected}"
     );
-    eprintln!(
-        "mean {mean} ± {se}, expected {expected} (sky {sky}, sun {})",
-        sun_l * omega
+    assert!(
+        (power - expected).abs() <= 5e-3 * expected,
+        "{power} vs {expected}"
     );
 }
 
