@@ -126,10 +126,18 @@ impl Scene {
         }
     }
 
-    /// Surface point of a hit.
+    /// Surface point of a hit, its shading frame perturbed when the shape's BSDF is a
+    /// `bumpmap` or `normalmap` ([`crate::bsdf::perturb`]): the one place every integrator's
+    /// hits pass through, so all of them see the same perturbed frame.
     #[inline]
     pub fn surface_point(&self, hit: &Hit) -> SurfacePoint {
-        self.shapes[hit.shape as usize].geometry.surface_point(hit)
+        let shape = &self.shapes[hit.shape as usize];
+        let mut sp = shape.geometry.surface_point(hit);
+        if let Some(p) = self.bsdfs[shape.bsdf].perturbation() {
+            let (dpdu, dpdv) = shape.geometry.uv_derivatives(hit);
+            p.apply(&mut sp, dpdu, dpdv);
+        }
+        sp
     }
 
     /// The BSDF of shape `shape`.

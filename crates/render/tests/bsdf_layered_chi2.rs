@@ -14,7 +14,7 @@ use render::sampling::Pcg32;
 use testkit::chi2::Chi2Test;
 
 const SUITE_TESTS: usize = 2 + 8 + 16 + 4 + 2 + 2 + 2;
-const C: ShadingContext = ShadingContext { uv: Vec2::ZERO };
+const C: ShadingContext = ShadingContext::new(Vec2::ZERO);
 
 fn wo_at(theta_deg: f64) -> Vec3 {
     let t = theta_deg.to_radians();

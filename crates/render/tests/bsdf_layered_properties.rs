@@ -13,7 +13,7 @@ use render::texture::{Checkerboard, Texture, UvTransform};
 use testkit::quadrature::integrate_sphere_adaptive;
 use testkit::stats::mean_and_stderr;
 
-const C: ShadingContext = ShadingContext { uv: Vec2::ZERO };
+const C: ShadingContext = ShadingContext::new(Vec2::ZERO);
 const MODE: TransportMode = TransportMode::Radiance;
 
 fn wo_at(theta_deg: f32, phi: f32) -> Vec3 {

@@ -11,7 +11,7 @@ use render::bsdf::{
 use render::math::{Rgb, Vec2, Vec3};
 
 /// Texture coordinates of every query (the models under test are untextured).
-const C: ShadingContext = ShadingContext { uv: Vec2::ZERO };
+const C: ShadingContext = ShadingContext::new(Vec2::ZERO);
 use render::sampling::Pcg32;
 use testkit::quadrature::integrate_sphere_adaptive;
 use testkit::stats::mean_and_stderr;

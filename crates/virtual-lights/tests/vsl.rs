@@ -277,6 +277,7 @@ fn surface(p: Vec3, n: Vec3) -> SurfacePoint {
         p,
         ng: n,
         shading: Frame::from_normal(n),
+        ns_base: n,
         uv: Vec2::ZERO,
     }
 }

@@ -31,6 +31,7 @@ pub mod dielectric;
 pub mod diffuse;
 pub mod fresnel;
 pub mod microfacet;
+pub mod perturb;
 pub mod plastic;
 pub mod quadrature;
 pub mod rough_conductor;
@@ -47,6 +48,7 @@ pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use microfacet::MicrofacetDistribution;
+pub use perturb::{Perturbation, Perturbed};
 pub use plastic::Plastic;
 pub use rough_conductor::RoughConductor;
 pub use rough_dielectric::RoughDielectric;
@@ -64,23 +66,46 @@ pub enum TransportMode {
     Importance,
 }
 
-/// Where on the surface a BSDF is queried: what textures need.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Where on the surface a BSDF is queried: what textures need, and what a perturbed frame
+/// ([`perturb`]) needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadingContext {
     /// Surface texture coordinates (Mitsuba's uv convention).
     pub uv: Vec2,
+    /// The unperturbed shading normal in the (perturbed) local shading frame the query's
+    /// directions are in; +z where the frame is not perturbed. Only [`Perturbed`] reads it.
+    pub base_n: Vec3,
+}
+
+impl Default for ShadingContext {
+    fn default() -> Self {
+        Self::new(Vec2::ZERO)
+    }
 }
 
 impl ShadingContext {
-    /// A context at texture coordinates `uv`.
-    pub fn new(uv: Vec2) -> Self {
-        Self { uv }
+    /// A context at texture coordinates `uv` in an unperturbed frame.
+    pub const fn new(uv: Vec2) -> Self {
+        Self {
+            uv,
+            base_n: Vec3::Z,
+        }
+    }
+
+    /// A context at `uv` whose frame `shading` was perturbed away from the shading normal
+    /// `ns_base` (world): the base normal is carried over into the local frame.
+    pub fn perturbed(uv: Vec2, shading: &crate::math::Frame, ns_base: Vec3) -> Self {
+        let b = shading.to_local(ns_base).normalize_or_zero();
+        Self {
+            uv,
+            base_n: if b == Vec3::ZERO { Vec3::Z } else { b },
+        }
     }
 }
 
 impl From<&SurfacePoint> for ShadingContext {
     fn from(sp: &SurfacePoint) -> Self {
-        Self { uv: sp.uv }
+        Self::perturbed(sp.uv, &sp.shading, sp.ns_base)
     }
 }
 
@@ -173,6 +198,20 @@ pub enum BsdfModel {
     Blend(Blend),
     /// `twosided` with two BSDFs.
     TwoSided(TwoSided),
+    /// `bumpmap` or `normalmap`: the nested BSDF in a perturbed frame (set up by
+    /// [`crate::scene::Scene::surface_point`], see [`perturb`]).
+    Perturbed(Perturbed),
+}
+
+impl Bsdf {
+    /// The frame perturbation of a `bumpmap` or `normalmap` at the top of this BSDF, which
+    /// [`crate::scene::Scene::surface_point`] applies to the points of its shapes.
+    pub fn perturbation(&self) -> Option<&Perturbation> {
+        match &self.model {
+            BsdfModel::Perturbed(p) => Some(&p.perturbation),
+            _ => None,
+        }
+    }
 }
 
 /// A BSDF as attached to a shape.
@@ -234,6 +273,7 @@ impl Bsdf {
                     t.back.eval(ctx, flip_z(wo, -1.0), flip_z(wi, -1.0), mode)
                 }
             }
+            BsdfModel::Perturbed(p) => p.eval(ctx, wo, wi, mode),
         }
     }
 
@@ -267,6 +307,7 @@ impl Bsdf {
                         .pdf_solid_angle(ctx, flip_z(wo, -1.0), flip_z(wi, -1.0))
                 }
             }
+            BsdfModel::Perturbed(p) => p.pdf_solid_angle(ctx, wo, wi),
         }
     }
 
@@ -359,6 +400,7 @@ impl Bsdf {
                     Some(bs)
                 }
             }
+            BsdfModel::Perturbed(p) => p.sample(ctx, wo, u_lobe, u, mode),
         }?;
         bs.wi = flip_z(bs.wi, s);
         Some(bs)
@@ -381,6 +423,13 @@ impl Bsdf {
             BsdfModel::TwoSided(t) => {
                 format!("twosided({}, {})", t.front.describe(), t.back.describe())
             }
+            BsdfModel::Perturbed(p) => {
+                let name = match p.perturbation {
+                    Perturbation::Bump { .. } => "bumpmap",
+                    Perturbation::NormalMap { .. } => "normalmap",
+                };
+                format!("{name}({})", p.nested.describe())
+            }
         };
         if self.two_sided {
             format!("twosided {inner}")
@@ -396,6 +445,7 @@ impl Bsdf {
                 true
             }
             BsdfModel::Mask(m) => m.nested.is_delta(),
+            BsdfModel::Perturbed(p) => p.nested.is_delta(),
             BsdfModel::Blend(b) => b.a.is_delta() && b.b.is_delta(),
             BsdfModel::TwoSided(t) => t.front.is_delta() && t.back.is_delta(),
             _ => false,
@@ -403,7 +453,8 @@ impl Bsdf {
     }
 
     /// True when the non-delta part is a plain Lambertian lobe (sampling it adds nothing to
-    /// cone sampling of a virtual spherical light).
+    /// cone sampling of a virtual spherical light). Never for a perturbed frame: its
+    /// shadowing term and side rules are not Lambertian.
     pub fn is_lambertian(&self) -> bool {
         match &self.model {
             BsdfModel::Diffuse(_) => true,
@@ -418,6 +469,7 @@ impl Bsdf {
         match &self.model {
             BsdfModel::RoughDielectric(_) => true,
             BsdfModel::Mask(m) => m.nested.transmits(),
+            BsdfModel::Perturbed(p) => p.nested.transmits(),
             BsdfModel::Blend(b) => b.a.transmits() || b.b.transmits(),
             BsdfModel::TwoSided(t) => t.front.transmits() || t.back.transmits(),
             _ => false,
@@ -440,6 +492,8 @@ impl Bsdf {
             BsdfModel::Mask(m) => {
                 m.nested.diffuse_reflectance(ctx, w) * clamp01(m.opacity.eval_f(uv))
             }
+            // Mitsuba's adapters report the nested BSDF's (`eval_diffuse_reflectance`).
+            BsdfModel::Perturbed(p) => p.nested.diffuse_reflectance(ctx, w),
             BsdfModel::Blend(bl) => {
                 let t = clamp01(bl.weight.eval_f(uv));
                 bl.a.diffuse_reflectance(ctx, w) * (1.0 - t) + bl.b.diffuse_reflectance(ctx, w) * t

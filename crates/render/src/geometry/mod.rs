@@ -61,7 +61,12 @@ pub struct SurfacePoint {
     /// Geometric normal (unit, oriented as the shape defines it, not towards the ray).
     pub ng: Vec3,
     /// Shading frame: `shading.n` is the shading normal, `shading.s` follows dp/du where defined.
+    /// A `bumpmap` or `normalmap` BSDF replaces it by its perturbed frame
+    /// ([`crate::bsdf::perturb`]).
     pub shading: Frame,
+    /// The shading normal before any perturbation (world, unit): `shading.n` unless the frame
+    /// was perturbed.
+    pub ns_base: Vec3,
     pub uv: Vec2,
 }
 

@@ -21,6 +21,14 @@ impl ShapeGeometry {
             ShapeGeometry::Sphere(s) => s.surface_point(hit),
         }
     }
+
+    /// dp/du and dp/dv (world) at a hit on this shape, for frame perturbations.
+    pub fn uv_derivatives(&self, hit: &Hit) -> (Vec3, Vec3) {
+        match self {
+            ShapeGeometry::Mesh(m) => m.uv_derivatives(hit.prim as usize),
+            ShapeGeometry::Sphere(s) => s.uv_derivatives(hit.bary),
+        }
+    }
     /// Axis-aligned bounds (min, max); empty (min > max) for a mesh without finite vertices.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         match self {

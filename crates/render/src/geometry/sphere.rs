@@ -82,13 +82,29 @@ impl Sphere {
         let w = Vec3::new(st * cp, st * sp, ct);
         let p = self.center + w * self.radius;
         let n = if self.flip_normals { -w } else { w };
-        let dpdphi = Vec3::new(-w.y, w.x, 0.0) * (2.0 * PI * self.radius);
+        let (dpdu, _) = self.uv_derivatives(uv);
         SurfacePoint {
             p,
             ng: n,
-            shading: Frame::from_normal_tangent(n, dpdphi),
+            shading: Frame::from_normal_tangent(n, dpdu),
+            ns_base: n,
             uv,
         }
+    }
+
+    /// dp/du and dp/dv at Mitsuba uv `(φ/2π, θ/π)`: 2πr·(−sin θ sin φ, sin θ cos φ, 0) and
+    /// πr·(cos θ cos φ, cos θ sin φ, −sin θ) (Mitsuba's sphere; it too takes (1, 0, 0) for dp/dv
+    /// on the axis, where φ is undefined).
+    pub fn uv_derivatives(&self, uv: Vec2) -> (Vec3, Vec3) {
+        let (sp, cp) = (uv.x * (2.0 * PI)).sin_cos();
+        let (st, ct) = (uv.y * PI).sin_cos();
+        let dpdu = Vec3::new(-st * sp, st * cp, 0.0) * (2.0 * PI * self.radius);
+        let dpdv = if st == 0.0 {
+            Vec3::X
+        } else {
+            Vec3::new(ct * cp, ct * sp, -st) * (PI * self.radius)
+        };
+        (dpdu, dpdv)
     }
 
     /// The surface point of a hit on this sphere (see the module docs for `hit.bary`).

@@ -184,28 +184,50 @@ impl TriangleMesh {
             ng = -ng;
             ns = -ns;
         }
-        let mut dpdu = dp1;
+        let (dpdu, _) = self.uv_derivatives(prim);
         let uv = if self.uvs.is_empty() {
             bary
         } else {
             let (t0, t1, t2) = (self.uvs[i0], self.uvs[i1], self.uvs[i2]);
-            let duv1 = t1 - t0;
-            let duv2 = t2 - t0;
-            let det = duv1.x * duv2.y - duv1.y * duv2.x;
-            if det != 0.0 {
-                let d = (dp1 * duv2.y - dp2 * duv1.y) / det;
-                if d.is_finite() && d.length_squared() > 0.0 {
-                    dpdu = d;
-                }
-            }
             t0 * b0 + t1 * b1 + t2 * b2
         };
         SurfacePoint {
             p,
             ng,
             shading: Frame::from_normal_tangent(ns, dpdu),
+            ns_base: ns,
             uv,
         }
+    }
+
+    /// dp/du and dp/dv of triangle `prim` (constant over it): from its texture coordinates
+    /// (Mitsuba's `Mesh::compute_surface_interaction`), or the edges p1 − p0 and p2 − p0 when the
+    /// mesh has no uvs (uv is then the barycentric (b1, b2), so these are its derivatives too).
+    /// A degenerate uv parameterisation keeps an edge for each (Mitsuba takes an arbitrary basis
+    /// around the normal there).
+    pub fn uv_derivatives(&self, prim: usize) -> (Vec3, Vec3) {
+        let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
+        let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
+        let dp1 = p1 - p0;
+        let dp2 = p2 - p0;
+        let (mut dpdu, mut dpdv) = (dp1, dp2);
+        if !self.uvs.is_empty() {
+            let (t0, t1, t2) = (self.uvs[i0], self.uvs[i1], self.uvs[i2]);
+            let duv1 = t1 - t0;
+            let duv2 = t2 - t0;
+            let det = duv1.x * duv2.y - duv1.y * duv2.x;
+            if det != 0.0 {
+                let du = (dp1 * duv2.y - dp2 * duv1.y) / det;
+                let dv = (dp2 * duv1.x - dp1 * duv2.x) / det;
+                if du.is_finite() && du.length_squared() > 0.0 {
+                    dpdu = du;
+                }
+                if dv.is_finite() && dv.length_squared() > 0.0 {
+                    dpdv = dv;
+                }
+            }
+        }
+        (dpdu, dpdv)
     }
 
     /// The surface point of a hit on this mesh.

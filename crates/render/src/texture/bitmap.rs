@@ -189,6 +189,41 @@ impl BitmapImage {
         }
     }
 
+    /// The derivative of [`Self::lookup`] with respect to the continuous pixel coordinates
+    /// (x, y) = uv·(W, H) − ½ at `uv` (already mapped by `to_uv`): the derivative of the bilinear
+    /// interpolation inside the texel cell around `uv`, per channel, as `(∂/∂x, ∂/∂y)`; zero for
+    /// nearest lookups (piecewise constant). On a cell boundary it is the derivative of the cell
+    /// above/right of the boundary (the one `lookup` interpolates in), as Mitsuba 3's
+    /// `BitmapTexture::eval_1_grad` takes it.
+    #[inline]
+    pub fn lookup_pixel_gradient(
+        &self,
+        uv: Vec2,
+        filter: FilterType,
+        wrap_mode: WrapMode,
+    ) -> (Rgb, Rgb) {
+        if filter == FilterType::Nearest {
+            return (Rgb::ZERO, Rgb::ZERO);
+        }
+        let uv = if uv.is_finite() { uv } else { Vec2::ZERO };
+        let lim = 1.6e7f32;
+        let fx = (uv.x * self.width as f32).clamp(-lim, lim) - 0.5;
+        let fy = (uv.y * self.height as f32).clamp(-lim, lim) - 0.5;
+        let (x0, y0) = (fx.floor(), fy.floor());
+        let (wx, wy) = (fx - x0, fy - y0);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let xa = wrap(x0, self.width, wrap_mode);
+        let xb = wrap(x0 + 1, self.width, wrap_mode);
+        let ya = wrap(y0, self.height, wrap_mode);
+        let yb = wrap(y0 + 1, self.height, wrap_mode);
+        let (f00, f10) = (self.texel(xa, ya), self.texel(xb, ya));
+        let (f01, f11) = (self.texel(xa, yb), self.texel(xb, yb));
+        // f = (1−wy)·[(1−wx)f00 + wx·f10] + wy·[(1−wx)f01 + wx·f11], differentiated in wx, wy.
+        let d_dx = (f10 - f00) * (1.0 - wy) + (f11 - f01) * wy;
+        let d_dy = (f01 - f00) * (1.0 - wx) + (f11 - f10) * wx;
+        (d_dx, d_dy)
+    }
+
     /// The filtered value at `uv` (already mapped by `to_uv`).
     #[inline]
     pub fn lookup(&self, uv: Vec2, filter: FilterType, wrap_mode: WrapMode) -> Rgb {

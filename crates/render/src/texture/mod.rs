@@ -164,6 +164,38 @@ impl Texture {
         }
     }
 
+    /// The gradient (∂/∂u, ∂/∂v) of [`Self::eval_f`] with respect to the surface uv (before
+    /// `to_uv`), as Mitsuba 3's `eval_1_grad` that `bumpmap` reads: zero for constants and
+    /// checkerboards (piecewise constant) and for nearest-filtered bitmaps; for a bilinear bitmap
+    /// the exact derivative of its interpolation, in texels scaled by the resolution and carried
+    /// through the linear part of `to_uv` (chain rule: ∂f/∂u = W·m00·∂f/∂x + H·m10·∂f/∂y).
+    /// Mitsuba 3.9.1 scales by (W, H) after the transpose instead, which differs only for a
+    /// non-square image under a rotating or shearing `to_uv`.
+    #[inline]
+    pub fn eval_f_grad(&self, uv: Vec2) -> Vec2 {
+        match self {
+            Texture::Constant(_) | Texture::Checkerboard(_) => Vec2::ZERO,
+            Texture::Bitmap(b) => {
+                let (dx, dy) = b
+                    .image
+                    .lookup_pixel_gradient(b.to_uv.apply(uv), b.filter, b.wrap);
+                let scalar = |c: Rgb| {
+                    if b.image.channels() == 1 {
+                        c.x
+                    } else {
+                        luminance(c)
+                    }
+                };
+                // ∂f/∂u' and ∂f/∂v' in the mapped coordinates, then through the linear part.
+                let du = scalar(dx) * b.image.width() as f32;
+                let dv = scalar(dy) * b.image.height() as f32;
+                let [r0, r1] = b.to_uv.m;
+                let g = Vec2::new(r0[0] * du + r1[0] * dv, r0[1] * du + r1[1] * dv);
+                if g.is_finite() { g } else { Vec2::ZERO }
+            }
+        }
+    }
+
     /// Mean luminance over the texture's domain (Mitsuba's `Texture::mean`).
     pub fn mean(&self) -> f32 {
         match self {
@@ -178,6 +210,116 @@ impl Texture {
         match self {
             Texture::Constant(c) => Some(*c),
             _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 5×3 RGB and a 4×4 grey image of arbitrary values (fixed, not smooth).
+    fn images() -> Vec<(Arc<BitmapImage>, u32)> {
+        let mut x = 0.37f32;
+        let mut next = || {
+            x = (x * 3.7 + 0.13).fract();
+            x
+        };
+        let rgb: Vec<f32> = (0..5 * 3 * 3).map(|_| next()).collect();
+        let grey: Vec<f32> = (0..16).map(|_| next()).collect();
+        vec![
+            (Arc::new(BitmapImage::from_linear(5, 3, 3, rgb).unwrap()), 0),
+            (
+                Arc::new(BitmapImage::from_linear(4, 4, 1, grey).unwrap()),
+                1,
+            ),
+        ]
+    }
+
+    #[test]
+    fn bitmap_gradient_matches_finite_differences_of_its_own_lookup() {
+        let transforms = [
+            UvTransform::IDENTITY,
+            UvTransform::scale_translate(Vec2::new(2.0, 0.5), Vec2::new(0.1, -0.3)),
+            // A rotation and shear: the chain rule through the full linear part.
+            UvTransform {
+                m: [[0.8, -0.6, 0.2], [0.7, 1.1, 0.05]],
+            },
+        ];
+        let h = 1e-3f32;
+        let mut checked = 0;
+        for (image, _) in images() {
+            for wrap in [WrapMode::Repeat, WrapMode::Mirror, WrapMode::Clamp] {
+                for to_uv in transforms {
+                    let t = Texture::Bitmap(BitmapTexture {
+                        image: image.clone(),
+                        filter: FilterType::Bilinear,
+                        wrap,
+                        to_uv,
+                    });
+                    for k in 0..40 {
+                        let uv = Vec2::new(
+                            (k as f32 * 0.1234).fract() * 1.6 - 0.3,
+                            (k as f32 * 0.3779).fract() * 1.6 - 0.3,
+                        );
+                        // Central differences in f64 of the f32 lookup, inside one texel cell
+                        // (skip points whose stencil crosses a cell boundary: the gradient
+                        // jumps there).
+                        let cell = |p: Vec2| {
+                            let q = to_uv.apply(p);
+                            (
+                                (q.x * image.width() as f32 - 0.5).floor(),
+                                (q.y * image.height() as f32 - 0.5).floor(),
+                            )
+                        };
+                        let stencil = [
+                            uv + Vec2::new(h, 0.0),
+                            uv - Vec2::new(h, 0.0),
+                            uv + Vec2::new(0.0, h),
+                            uv - Vec2::new(0.0, h),
+                        ];
+                        if stencil.iter().any(|&p| cell(p) != cell(uv)) {
+                            continue;
+                        }
+                        let f = |p: Vec2| t.eval_f(p) as f64;
+                        let fd = Vec2::new(
+                            ((f(stencil[0]) - f(stencil[1])) / (2.0 * h as f64)) as f32,
+                            ((f(stencil[2]) - f(stencil[3])) / (2.0 * h as f64)) as f32,
+                        );
+                        let g = t.eval_f_grad(uv);
+                        // f32 lookups of values ≤ 1 differ by ~1e-7; over 2h that is ~1e-4,
+                        // times the texel scale (≤ 10 here).
+                        let tol = 2e-3 * (1.0 + g.length());
+                        assert!(
+                            (g - fd).length() < tol,
+                            "{wrap:?} {to_uv:?} at {uv:?}: {g:?} vs {fd:?}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 300, "{checked} points checked");
+    }
+
+    #[test]
+    fn piecewise_constant_textures_have_zero_gradient() {
+        let (image, _) = images().remove(0);
+        let nearest = Texture::Bitmap(BitmapTexture {
+            image,
+            filter: FilterType::Nearest,
+            wrap: WrapMode::Repeat,
+            to_uv: UvTransform::IDENTITY,
+        });
+        let checker = Texture::Checkerboard(Checkerboard {
+            color0: Rgb::splat(0.4),
+            color1: Rgb::splat(0.2),
+            to_uv: UvTransform::IDENTITY,
+        });
+        for t in [Texture::from(0.3), checker, nearest] {
+            for uv in [Vec2::new(0.3, 0.7), Vec2::new(-2.2, 5.1)] {
+                assert_eq!(t.eval_f_grad(uv), Vec2::ZERO);
+            }
         }
     }
 }
