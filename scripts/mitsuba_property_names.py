@@ -29,7 +29,9 @@ def plugins():
                     ("plastic", {}), ("roughplastic", {}),
                     ("twosided", {"a": diffuse}), ("mask", {"a": diffuse}),
                     ("blendbsdf", {"weight": 0.5, "a": diffuse, "b": dict(diffuse)}),
-                    ("bumpmap", {"a": diffuse, "t": {"type": "bitmap", "filename": f"{FIX}/tex.png"}})]:
+                    ("bumpmap", {"a": diffuse, "t": {"type": "bitmap", "filename": f"{FIX}/tex.png"}}),
+                    ("normalmap", {"a": diffuse, "normalmap": {"type": "bitmap", "raw": True,
+                                                               "filename": f"{FIX}/tex.png"}})]:
         out.append(("bsdf", p, dict(type=p, **base), []))
     out.append(("emitter", "area", {"type": "rectangle", "e": {"type": "area"}}, ["e"]))
     for p, base in [("point", {}), ("spot", {}), ("directional", {}), ("constant", {}),

@@ -136,39 +136,6 @@ fn dielectrics_ward_mask_blend_twosided_pairs() {
         w.iter().any(|w| w.contains("roughdiffuse")) && !w.iter().any(|w| w.contains("unused")),
         "{w:?}"
     );
-    let (m, _, w) = model(
-        &d,
-        r#"<bsdf type="bumpmap"><texture type="checkerboard"/><bsdf type="diffuse"/></bsdf>"#,
-    );
-    assert!(matches!(m, BsdfModel::Diffuse(_)));
-    assert!(w.iter().any(|w| w.contains("bump")), "{w:?}");
-    std::fs::remove_dir_all(&d).ok();
-}
-
-/// An ignored bump map is one located warning saying what happens, not a warning per property
-/// of its texture.
-#[test]
-fn an_ignored_bumpmap_is_one_warning() {
-    let d = dir("bumpmap");
-    let (m, _, w) = model(
-        &d,
-        r#"<bsdf type="bumpmap">
-<texture name="arbitrary" type="bitmap"><boolean name="raw" value="true"/><string name="filename" value="t.png"/></texture>
-<float name="scale" value="0.5"/>
-<bsdf type="roughplastic"/>
-</bsdf>"#,
-    );
-    assert!(matches!(m, BsdfModel::RoughPlastic(_)), "{m:?}");
-    let w: Vec<&String> = w.iter().filter(|w| !w.contains("no sensor")).collect();
-    assert_eq!(w.len(), 1, "{w:#?}");
-    assert!(
-        w[0].starts_with(&format!("{}:3:1: warning: ", d.join("scene.xml").display())),
-        "{w:?}"
-    );
-    assert!(
-        w[0].contains("bump map") && w[0].contains("ignored") && w[0].contains("roughplastic"),
-        "{w:?}"
-    );
     std::fs::remove_dir_all(&d).ok();
 }
 

@@ -484,7 +484,11 @@ impl Bsdf {
         let w = flip_z(w, self.side(w));
         let uv = ctx.uv;
         match &self.model {
-            _ if !(w.z > 0.0) && !matches!(self.model, BsdfModel::TwoSided(_)) => Rgb::ZERO,
+            _ if !(w.z > 0.0)
+                && !matches!(self.model, BsdfModel::TwoSided(_) | BsdfModel::Perturbed(_)) =>
+            {
+                Rgb::ZERO
+            }
             BsdfModel::Diffuse(b) => b.reflectance.eval(uv),
             BsdfModel::Plastic(b) => b.diffuse_reflectance.eval(uv),
             BsdfModel::RoughPlastic(b) => b.diffuse_reflectance.eval(uv),
@@ -493,7 +497,7 @@ impl Bsdf {
                 m.nested.diffuse_reflectance(ctx, w) * clamp01(m.opacity.eval_f(uv))
             }
             // Mitsuba's adapters report the nested BSDF's (`eval_diffuse_reflectance`).
-            BsdfModel::Perturbed(p) => p.nested.diffuse_reflectance(ctx, w),
+            BsdfModel::Perturbed(p) => p.diffuse_reflectance(ctx, w),
             BsdfModel::Blend(bl) => {
                 let t = clamp01(bl.weight.eval_f(uv));
                 bl.a.diffuse_reflectance(ctx, w) * (1.0 - t) + bl.b.diffuse_reflectance(ctx, w) * t

@@ -48,6 +48,11 @@
 //! |cos θ| in the rotated frame over |cos θ| in the point's frame; samples carry the nested weight
 //! unchanged (times G), which is the same product.
 //!
+//! Under a one-BSDF `twosided` (outside the adapter) a query from below the unperturbed surface
+//! is mirrored in its plane first, as Mitsuba's `twosided` mirrors both directions in the
+//! unperturbed frame before calling the adapter ([`Perturbed::two_sided`]); the cosine ratio
+//! then covers the mirror too.
+//!
 //! The rules make the adapter non-reciprocal, as in Mitsuba: the flip follows `wo`, the shadowing
 //! follows `wi`, in either transport mode.
 
@@ -82,6 +87,10 @@ pub struct Perturbed {
     pub flip_invalid_normals: bool,
     /// Apply the bump-terminator shadowing term (`use_shadowing_function`).
     pub use_shadowing_function: bool,
+    /// Mitsuba's one-BSDF `twosided` around the adapter: a query arriving from below the
+    /// unperturbed surface is first mirrored in its plane to the upper side (as Mitsuba's
+    /// `twosided` mirrors `si.wi` and `wo` in the unperturbed frame before calling the adapter).
+    pub two_sided: bool,
     /// The BSDF that sees the perturbed frame.
     pub nested: Box<Bsdf>,
 }
@@ -151,11 +160,44 @@ fn rotate_pi(b: Vec3, v: Vec3) -> Vec3 {
     b * (2.0 * b.dot(v)) - v
 }
 
+/// The mirror image of `v` in the plane normal to the unit vector `b` (an involution).
+#[inline]
+fn mirror(b: Vec3, v: Vec3) -> Vec3 {
+    v - b * (2.0 * b.dot(v))
+}
+
 /// tan²θ of unit `v` from unit `b`.
 #[inline]
 fn tan2(b: Vec3, v: Vec3) -> f32 {
     let c2 = b.dot(v).powi(2);
     (1.0 - c2).max(0.0) / c2
+}
+
+/// The isometries one query applies (module docs): the `twosided` mirror, then the flip.
+#[derive(Clone, Copy)]
+struct Moves {
+    b: Vec3,
+    mirror: bool,
+    flip: bool,
+}
+
+impl Moves {
+    /// From the point's frame to the unperturbed upper side (undoes `twosided`'s mirror).
+    #[inline]
+    fn to_upper(&self, v: Vec3) -> Vec3 {
+        if self.mirror { mirror(self.b, v) } else { v }
+    }
+
+    /// From the upper side to the frame the nested BSDF is queried in.
+    #[inline]
+    fn to_nested(&self, v: Vec3) -> Vec3 {
+        if self.flip { rotate_pi(self.b, v) } else { v }
+    }
+
+    #[inline]
+    fn moved(&self) -> bool {
+        self.mirror || self.flip
+    }
 }
 
 impl Perturbed {
@@ -165,13 +207,17 @@ impl Perturbed {
         ShadingContext::new(ctx.uv)
     }
 
-    /// Whether rule 1 (module docs) rotates the frame for arriving direction `wo`.
+    /// The moves for arriving direction `wo`: `twosided` mirrors a query from below the
+    /// unperturbed surface to its upper side, then rule 1 may rotate the frame.
     #[inline]
-    fn flips(&self, b: Vec3, wo: Vec3) -> bool {
-        self.flip_invalid_normals && b.dot(wo) * wo.z <= 0.0
+    fn moves(&self, b: Vec3, wo: Vec3) -> Moves {
+        let mirror = self.two_sided && b.dot(wo) < 0.0;
+        let wo_up = if mirror { self::mirror(b, wo) } else { wo };
+        let flip = self.flip_invalid_normals && b.dot(wo_up) * wo_up.z <= 0.0;
+        Moves { b, mirror, flip }
     }
 
-    /// Rule 3's shadowing term for the evaluated direction `wi`.
+    /// Rule 3's shadowing term for the evaluated direction `wi` (upper side).
     #[inline]
     fn shadowing(&self, b: Vec3, wi: Vec3) -> f32 {
         if !self.use_shadowing_function {
@@ -188,38 +234,39 @@ impl Perturbed {
     /// f(wo, wi) without the cosine of the point's frame (see the module docs).
     pub fn eval(&self, ctx: &ShadingContext, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         let b = ctx.base_n;
-        let flip = self.flips(b, wo);
-        let (wo_n, wi_n) = if flip {
-            (rotate_pi(b, wo), rotate_pi(b, wi))
-        } else {
-            (wo, wi)
-        };
-        if !(b.dot(wi) * wi_n.z > 0.0) {
+        let mv = self.moves(b, wo);
+        let wi_up = mv.to_upper(wi);
+        let wi_n = mv.to_nested(wi_up);
+        if !(b.dot(wi_up) * wi_n.z > 0.0) {
             return Rgb::ZERO;
         }
+        let wo_n = mv.to_nested(mv.to_upper(wo));
         let f = self.nested.eval(&Self::nested_ctx(ctx), wo_n, wi_n, mode);
-        let ratio = if flip { (wi_n.z / wi.z).abs() } else { 1.0 };
-        let v = f * (ratio * self.shadowing(b, wi));
+        let ratio = if mv.moved() {
+            (wi_n.z / wi.z).abs()
+        } else {
+            1.0
+        };
+        let v = f * (ratio * self.shadowing(b, wi_up));
         if v.is_finite() { v } else { Rgb::ZERO }
     }
 
-    /// The nested BSDF's sampling density of `wi` (in the frame rule 1 chooses), zero where
+    /// The nested BSDF's sampling density of `wi` (in the frame the moves choose), zero where
     /// rule 2 fails.
     pub fn pdf_solid_angle(&self, ctx: &ShadingContext, wo: Vec3, wi: Vec3) -> f32 {
         let b = ctx.base_n;
-        let (wo_n, wi_n) = if self.flips(b, wo) {
-            (rotate_pi(b, wo), rotate_pi(b, wi))
-        } else {
-            (wo, wi)
-        };
-        if !(b.dot(wi) * wi_n.z > 0.0) {
+        let mv = self.moves(b, wo);
+        let wi_up = mv.to_upper(wi);
+        let wi_n = mv.to_nested(wi_up);
+        if !(b.dot(wi_up) * wi_n.z > 0.0) {
             return 0.0;
         }
+        let wo_n = mv.to_nested(mv.to_upper(wo));
         self.nested
             .pdf_solid_angle(&Self::nested_ctx(ctx), wo_n, wi_n)
     }
 
-    /// Samples the nested BSDF in the frame rule 1 chooses; `None` where rule 2 fails.
+    /// Samples the nested BSDF in the frame the moves choose; `None` where rule 2 fails.
     pub fn sample(
         &self,
         ctx: &ShadingContext,
@@ -229,18 +276,27 @@ impl Perturbed {
         mode: TransportMode,
     ) -> Option<BsdfSample> {
         let b = ctx.base_n;
-        let flip = self.flips(b, wo);
-        let wo_n = if flip { rotate_pi(b, wo) } else { wo };
+        let mv = self.moves(b, wo);
+        let wo_n = mv.to_nested(mv.to_upper(wo));
         let mut bs = self
             .nested
             .sample(&Self::nested_ctx(ctx), wo_n, u_lobe, u, mode)?;
-        let wi = if flip { rotate_pi(b, bs.wi) } else { bs.wi };
-        if !(b.dot(wi) * bs.wi.z > 0.0) {
+        // Both moves are involutions: applying them in reverse order goes back.
+        let wi_up = mv.to_nested(bs.wi);
+        if !(b.dot(wi_up) * bs.wi.z > 0.0) {
             return None;
         }
-        bs.wi = wi;
-        bs.weight *= self.shadowing(b, wi);
+        bs.wi = mv.to_upper(wi_up);
+        bs.weight *= self.shadowing(b, wi_up);
         (bs.weight.is_finite() && bs.weight != Rgb::ZERO).then_some(bs)
+    }
+
+    /// The nested BSDF's diffuse reflectance, seen from the side of `w` (mirrored to the upper
+    /// side under `twosided`).
+    pub fn diffuse_reflectance(&self, ctx: &ShadingContext, w: Vec3) -> Rgb {
+        let mv = self.moves(ctx.base_n, w);
+        self.nested
+            .diffuse_reflectance(&Self::nested_ctx(ctx), mv.to_nested(mv.to_upper(w)))
     }
 }
 
@@ -355,6 +411,7 @@ mod tests {
             },
             flip_invalid_normals: flip,
             use_shadowing_function: shadow,
+            two_sided: false,
             nested: Box::new(Bsdf::new(BsdfModel::Diffuse(Diffuse {
                 reflectance: Texture::from(0.5),
             }))),
@@ -404,6 +461,32 @@ mod tests {
             perturbed(false, false).eval(&ctx, wo_grazing, wi2, m),
             Rgb::ZERO
         );
+    }
+
+    #[test]
+    fn twosided_mirrors_a_query_from_below_the_unperturbed_plane() {
+        use std::f32::consts::FRAC_1_PI;
+        let t = 20f32.to_radians();
+        let b = Vec3::new(t.sin(), 0.0, t.cos());
+        let ctx = ShadingContext {
+            uv: Vec2::ZERO,
+            base_n: b,
+        };
+        let m = TransportMode::Radiance;
+        let mut p = perturbed(false, false);
+        let (wo, wi) = (
+            Vec3::new(0.1, 0.2, -0.9).normalize(),
+            Vec3::new(-0.3, 0.1, -0.8).normalize(),
+        );
+        assert!(b.dot(wo) < 0.0 && b.dot(wi) < 0.0);
+        assert_eq!(p.eval(&ctx, wo, wi, m), Rgb::ZERO, "one-sided: black below");
+        p.two_sided = true;
+        // Mirrored in the unperturbed plane, Lambert in the perturbed frame with its cosine,
+        // over the cosine of the point's frame.
+        let wi_m = mirror(b, wi);
+        let want = 0.5 * FRAC_1_PI * (wi_m.z / wi.z).abs();
+        let v = p.eval(&ctx, wo, wi, m).x;
+        assert!((v - want).abs() < 1e-6, "{v} vs {want}");
     }
 
     #[test]

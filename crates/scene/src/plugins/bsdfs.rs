@@ -1,7 +1,8 @@
 //! BSDF plugins with Mitsuba 3's parameter names and defaults: `diffuse`, `twosided` (one BSDF,
 //! or a front and a back BSDF), `conductor`, `roughconductor`, `dielectric`, `thindielectric`,
-//! `roughdielectric`, `plastic`, `roughplastic`, `mask`, `blendbsdf`, `bumpmap` (the nested BSDF;
-//! bump mapping is ignored with a warning), `ward` (Ward 1992; not a Mitsuba 3 plugin:
+//! `roughdielectric`, `plastic`, `roughplastic`, `mask`, `blendbsdf`, `bumpmap` and `normalmap`
+//! (a frame perturbation, [`render::bsdf::perturb`]; at the top of a shape's BSDF or inside a
+//! one-BSDF `twosided`), `ward` (Ward 1992; not a Mitsuba 3 plugin:
 //! `alpha_u`, `alpha_v`, `diffuse_reflectance`, `specular_reflectance`) and Mitsuba 0.5's
 //! `roughdiffuse` (mapped to `diffuse` with a warning: Mitsuba 3 has no Oren–Nayar model and the
 //! references were rendered with `diffuse`).
@@ -12,8 +13,9 @@
 
 use glam::DVec3;
 use render::bsdf::{
-    Blend, Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, Mask, MicrofacetDistribution, Plastic,
-    RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric, TwoSided, Ward,
+    Blend, Bsdf, BsdfModel, Conductor, Dielectric, Diffuse, Mask, MicrofacetDistribution,
+    Perturbation, Perturbed, Plastic, RoughConductor, RoughDielectric, RoughPlastic,
+    ThinDielectric, TwoSided, Ward,
 };
 use render::texture::Texture;
 
@@ -115,7 +117,7 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
             let opacity = texture(b, i, "opacity", DVec3::splat(0.5))?;
             BsdfModel::Mask(Mask {
                 opacity,
-                nested: Box::new(b.bsdf_model(nested)?),
+                nested: Box::new(unperturbed(b, i, nested)?),
             })
         }
         "blendbsdf" => {
@@ -129,34 +131,11 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
             let weight = texture(b, i, "weight", DVec3::splat(0.5))?;
             BsdfModel::Blend(Blend {
                 weight,
-                a: Box::new(b.bsdf_model(first)?),
-                b: Box::new(b.bsdf_model(second)?),
+                a: Box::new(unperturbed(b, i, first)?),
+                b: Box::new(unperturbed(b, i, second)?),
             })
         }
-        "bumpmap" => {
-            let o = b.object(i)?;
-            let mut nested = None;
-            for (c, ci, co) in b.children(i)? {
-                match co.kind {
-                    Kind::Bsdf if nested.is_none() => nested = Some((ci, co)),
-                    // The height map is ignored with the bump map, which the warning says.
-                    Kind::Texture => b.ignore(ci),
-                    _ => return Err(b.reject_child(o, c, co)),
-                }
-            }
-            let Some((nested, nested_object)) = nested else {
-                return Err(LoadError::new(&o.loc, "bumpmap needs a nested BSDF"));
-            };
-            let _ = o.props.get("scale");
-            b.warn(
-                &o.loc,
-                format!(
-                    "bump map ignored (not supported): the nested {} is rendered without it",
-                    nested_object.describe()
-                ),
-            );
-            return b.bsdf_model(nested);
-        }
+        "bumpmap" | "normalmap" => return perturbed(b, i),
         "diffuse" | "roughdiffuse" => {
             children(b, i, &["reflectance"], 0)?;
             if o.plugin == "roughdiffuse" {
@@ -291,6 +270,134 @@ pub fn build(b: &mut Builder, i: usize) -> Result<Bsdf> {
     Ok(Bsdf::new(model))
 }
 
+/// Whether a `bumpmap` or `normalmap` sits anywhere in `bsdf`.
+fn has_perturbation(bsdf: &Bsdf) -> bool {
+    match &bsdf.model {
+        BsdfModel::Perturbed(_) => true,
+        BsdfModel::Mask(m) => has_perturbation(&m.nested),
+        BsdfModel::Blend(bl) => has_perturbation(&bl.a) || has_perturbation(&bl.b),
+        BsdfModel::TwoSided(t) => has_perturbation(&t.front) || has_perturbation(&t.back),
+        _ => false,
+    }
+}
+
+/// Nested BSDF `ci` of object `i`, which must not contain a frame perturbation: the perturbed
+/// frame belongs to the surface point ([`render::bsdf::perturb`]), so one BSDF of a mixture or of
+/// a two-BSDF `twosided` cannot have its own.
+fn unperturbed(b: &mut Builder, i: usize, ci: usize) -> Result<Bsdf> {
+    let bsdf = b.bsdf_model(ci)?;
+    if has_perturbation(&bsdf) {
+        let (o, c) = (b.object(i)?, b.object(ci)?);
+        return Err(LoadError::new(
+            &c.loc,
+            format!(
+                "{} inside {} is not supported: a bumpmap or normalmap must be the shape's BSDF \
+                 or the one BSDF of a twosided",
+                c.describe(),
+                o.describe()
+            ),
+        ));
+    }
+    Ok(bsdf)
+}
+
+/// `bumpmap` (one nested texture of any name, Mitsuba's "arbitrary", and `scale`, default 1) and
+/// `normalmap` (the texture `normalmap`), each with one nested BSDF and Mitsuba 3's
+/// `flip_invalid_normals` and `use_shadowing_function` (both default true).
+fn perturbed(b: &mut Builder, i: usize) -> Result<Bsdf> {
+    let o = b.object(i)?;
+    let bump = o.plugin == "bumpmap";
+    let mut nested = None;
+    let mut tex = None;
+    for (c, ci, co) in b.children(i)? {
+        match co.kind {
+            Kind::Bsdf if nested.is_none() => nested = Some(ci),
+            Kind::Bsdf => {
+                return Err(LoadError::new(
+                    &co.loc,
+                    format!("{} takes one nested BSDF; this is a second", o.plugin),
+                ));
+            }
+            Kind::Texture if bump && tex.is_none() => tex = Some(ci),
+            Kind::Texture if bump => {
+                return Err(LoadError::new(
+                    &co.loc,
+                    "bumpmap takes one height texture; this is a second",
+                ));
+            }
+            Kind::Texture if c.name.as_deref() == Some("normalmap") => {}
+            _ => return Err(b.reject_child(o, c, co)),
+        }
+    }
+    let Some(nested) = nested else {
+        return Err(LoadError::new(
+            &o.loc,
+            format!("{} needs a nested BSDF", o.plugin),
+        ));
+    };
+    let p = &o.props;
+    let flip_invalid_normals = p.boolean("flip_invalid_normals", true)?;
+    let use_shadowing_function = p.boolean("use_shadowing_function", true)?;
+    let perturbation = if bump {
+        let scale = p.float("scale", 1.0)?;
+        if !scale.is_finite() {
+            let loc = p.get("scale").map_or(&o.loc, |q| &q.loc);
+            return Err(LoadError::new(loc, "bumpmap: scale must be finite"));
+        }
+        let Some(ti) = tex else {
+            return Err(LoadError::new(
+                &o.loc,
+                "bumpmap needs a nested height texture",
+            ));
+        };
+        Perturbation::Bump {
+            height: textures::build(b, ti)?,
+            scale: scale as f32,
+        }
+    } else {
+        if !p.has("normalmap")
+            && !b.children(i)?.iter().any(|(c, _, co)| {
+                co.kind == Kind::Texture && c.name.as_deref() == Some("normalmap")
+            })
+        {
+            return Err(LoadError::new(
+                &o.loc,
+                "normalmap needs a texture named 'normalmap'",
+            ));
+        }
+        let normals = texture(b, i, "normalmap", DVec3::new(0.5, 0.5, 1.0))?;
+        if let Texture::Bitmap(bm) = &normals
+            && bm.image.channels() != 3
+        {
+            // Mitsuba's `eval_3` refuses a monochrome bitmap too.
+            return Err(LoadError::new(
+                &o.loc,
+                "normalmap: the 'normalmap' texture must be an RGB image (this one has one channel)",
+            ));
+        }
+        Perturbation::NormalMap { normals }
+    };
+    let nested_bsdf = b.bsdf_model(nested)?;
+    if has_perturbation(&nested_bsdf) {
+        let c = b.object(nested)?;
+        return Err(LoadError::new(
+            &c.loc,
+            format!(
+                "{} inside {} is not supported: one bumpmap or normalmap per surface",
+                c.describe(),
+                o.describe()
+            ),
+        ));
+    }
+    Ok(Bsdf::new(BsdfModel::Perturbed(Perturbed {
+        perturbation,
+        flip_invalid_normals,
+        use_shadowing_function,
+        two_sided: false,
+        nested: Box::new(nested_bsdf),
+    })))
+}
+
 /// `twosided`: one nested BSDF used on both sides, or a front and a back BSDF.
 fn twosided(b: &mut Builder, i: usize) -> Result<Bsdf> {
     let o = b.object(i)?;
@@ -298,6 +405,14 @@ fn twosided(b: &mut Builder, i: usize) -> Result<Bsdf> {
     match ch.bsdfs[..] {
         [ci] => {
             let mut bsdf = b.bsdf_model(ci)?;
+            if let BsdfModel::Perturbed(p) = &mut bsdf.model {
+                // Mirrored in the unperturbed frame, before the perturbation (Mitsuba's order).
+                if p.two_sided {
+                    b.warn(&o.loc, "twosided of a twosided BSDF");
+                }
+                p.two_sided = true;
+                return Ok(bsdf);
+            }
             if bsdf.two_sided {
                 b.warn(&o.loc, "twosided of a twosided BSDF");
             }
@@ -305,8 +420,8 @@ fn twosided(b: &mut Builder, i: usize) -> Result<Bsdf> {
             Ok(bsdf)
         }
         [front, back] => Ok(Bsdf::new(BsdfModel::TwoSided(TwoSided {
-            front: Box::new(b.bsdf_model(front)?),
-            back: Box::new(b.bsdf_model(back)?),
+            front: Box::new(unperturbed(b, i, front)?),
+            back: Box::new(unperturbed(b, i, back)?),
         }))),
         _ => Err(LoadError::new(&o.loc, "twosided needs a nested BSDF")),
     }

@@ -182,6 +182,11 @@ const REFERENCED: &[(&str, &str, &[&str])] = &[
         &["flip_invalid_normals", "scale", "use_shadowing_function"],
     ),
     (
+        "bsdf",
+        "normalmap",
+        &["flip_invalid_normals", "use_shadowing_function"],
+    ),
+    (
         "emitter",
         "area",
         &["radiance", "sampling_weight", "to_world"],

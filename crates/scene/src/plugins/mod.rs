@@ -43,6 +43,7 @@ pub fn is_supported(kind: Kind, plugin: &str) -> bool {
                 | "mask"
                 | "blendbsdf"
                 | "bumpmap"
+                | "normalmap"
                 | "ward"
         ),
         Kind::Sensor => plugin == "perspective",
