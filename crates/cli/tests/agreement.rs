@@ -153,6 +153,29 @@ fn textured_light_matches_mitsuba() {
     check_bundled("textured-light", 96, 96, 512);
 }
 
+/// `bumpmap` (bilinear height-map gradient on a rough conductor) and `normalmap` (tangent-space
+/// tiles on a diffuse panel, inside `twosided`) under a grazing area light, where the
+/// bump-terminator shadowing term and the side rules of Mitsuba's adapters show.
+#[test]
+fn bumpmap_matches_mitsuba() {
+    check_bundled("bumpmap", 128, 64, 256);
+}
+
+/// The bump map switched off (`scale` 0: the flat rough conductor) must be rejected.
+#[test]
+fn bumpmap_flat_is_rejected() {
+    let dir = repo_root().join("scenes/bumpmap");
+    let (r, ..) = render_and_compare(
+        &dir.join("scene.xml"),
+        &dir.join("reference"),
+        128,
+        64,
+        256,
+        &[("bump_scale", "0")],
+    );
+    assert!(r.max_abs_z > r.z_critical, "a flat panel passed: {r:?}");
+}
+
 #[test]
 #[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn living_room_matches_mitsuba() {
