@@ -6,7 +6,7 @@
 use crate::vpl::Vpl;
 use render::bsdf::{Bsdf, ShadingContext, TransportMode};
 use render::geometry::SurfacePoint;
-use render::math::{Frame, Rgb, Vec3};
+use render::math::{Rgb, Vec3};
 
 /// Which BSDF the VPL emits with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,10 +61,10 @@ pub fn pair_terms(
     if f_x == Rgb::ZERO {
         return None;
     }
-    let frame_y = Frame::from_normal_tangent(v.normal_shading, v.tangent_shading);
+    let frame_y = v.shading_frame();
     let out_y = frame_y.to_local(-dir);
     let in_y = frame_y.to_local(v.w_in);
-    let ctx_y = ShadingContext::new(v.uv);
+    let ctx_y = v.shading_context(&frame_y);
     let f_y = match emission {
         // As the light tracer sampled it: fixed direction ω_in, adjoint (importance) mode.
         VplEmission::Full => bsdf_y.eval(&ctx_y, in_y, out_y, TransportMode::Importance),

@@ -90,6 +90,7 @@ fn trace_one(scene: &Scene, tracer: &LightTracer, path: u32, rng: &mut Pcg32, ou
                 normal_geometric: sp.ng,
                 normal_shading: sp.shading.n,
                 tangent_shading: sp.shading.s,
+                normal_base: sp.ns_base,
                 uv: sp.uv,
                 w_in,
                 power,

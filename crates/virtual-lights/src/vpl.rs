@@ -17,6 +17,9 @@ pub struct VplSet {
     pub normal_shading: Vec<Vec3>,
     /// Shading tangent (first axis of the shading frame), for anisotropic BSDFs.
     pub tangent_shading: Vec<Vec3>,
+    /// The shading normal before a `bumpmap`/`normalmap` perturbed the frame (equal to
+    /// `normal_shading` otherwise; [`render::geometry::SurfacePoint::ns_base`]).
+    pub normal_base: Vec<Vec3>,
     pub uv: Vec<Vec2>,
     pub w_in: Vec<Vec3>,
     pub power: Vec<Rgb>,
@@ -37,12 +40,29 @@ pub struct Vpl {
     pub normal_geometric: Vec3,
     pub normal_shading: Vec3,
     pub tangent_shading: Vec3,
+    /// See [`VplSet::normal_base`].
+    pub normal_base: Vec3,
     pub uv: Vec2,
     pub w_in: Vec3,
     pub power: Rgb,
     pub shape: u32,
     pub bounce: u16,
     pub path: u32,
+}
+
+impl Vpl {
+    /// The VPL's shading frame (normal and tangent as stored).
+    #[inline]
+    pub fn shading_frame(&self) -> render::math::Frame {
+        render::math::Frame::from_normal_tangent(self.normal_shading, self.tangent_shading)
+    }
+
+    /// The context for querying its BSDF in `frame` (its shading frame): uv and, for a
+    /// perturbed frame, the unperturbed normal.
+    #[inline]
+    pub fn shading_context(&self, frame: &render::math::Frame) -> render::bsdf::ShadingContext {
+        render::bsdf::ShadingContext::perturbed(self.uv, frame, self.normal_base)
+    }
 }
 
 impl VplSet {
@@ -59,6 +79,7 @@ impl VplSet {
         self.normal_geometric.push(v.normal_geometric);
         self.normal_shading.push(v.normal_shading);
         self.tangent_shading.push(v.tangent_shading);
+        self.normal_base.push(v.normal_base);
         self.uv.push(v.uv);
         self.w_in.push(v.w_in);
         self.power.push(v.power);
@@ -74,6 +95,7 @@ impl VplSet {
             normal_geometric: self.normal_geometric[i],
             normal_shading: self.normal_shading[i],
             tangent_shading: self.tangent_shading[i],
+            normal_base: self.normal_base[i],
             uv: self.uv[i],
             w_in: self.w_in[i],
             power: self.power[i],
@@ -89,6 +111,7 @@ impl VplSet {
         self.normal_geometric.extend(other.normal_geometric);
         self.normal_shading.extend(other.normal_shading);
         self.tangent_shading.extend(other.tangent_shading);
+        self.normal_base.extend(other.normal_base);
         self.uv.extend(other.uv);
         self.w_in.extend(other.w_in);
         self.power.extend(other.power);

@@ -289,6 +289,7 @@ fn vpl_at(p: Vec3, n: Vec3, w_in: Vec3) -> Vpl {
         normal_geometric: n,
         normal_shading: n,
         tangent_shading: f.s,
+        normal_base: n,
         uv: Vec2::ZERO,
         w_in,
         power: Rgb::ONE,

@@ -406,6 +406,7 @@ impl MisCamera<'_> {
             normal_geometric: v.ng,
             normal_shading: v.shading.n,
             tangent_shading: v.shading.s,
+            normal_base: v.ns_base,
             uv: v.uv,
             w_in: v.w_in,
             power: v.beta,
@@ -440,7 +441,7 @@ impl MisCamera<'_> {
         }
         let to_v = (v.p - sp.p).normalize_or_zero();
         let ctx = ShadingContext::from(sp);
-        let ctx_v = ShadingContext::new(v.uv);
+        let ctx_v = ShadingContext::perturbed(v.uv, &v.shading, v.ns_base);
         let mut pdfs = Scratch::take(&PDFS);
         pdfs.extend(light.iter().map(LightVertex::pdfs));
         pdfs.extend(cam.iter().rev().map(CameraVertex::pdfs));

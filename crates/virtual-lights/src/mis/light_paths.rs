@@ -24,6 +24,8 @@ pub struct LightVertex {
     pub ng: Vec3,
     /// Shading frame (unused at vertex 0).
     pub shading: Frame,
+    /// The shading normal before a frame perturbation ([`render::geometry::SurfacePoint::ns_base`]).
+    pub ns_base: Vec3,
     pub uv: Vec2,
     /// Shape hit (vertex 0: the emitter's index in the scene's emitter list).
     pub shape: u32,
@@ -166,6 +168,7 @@ fn trace_one(
         p: es.origin,
         ng: n0,
         shading: Frame::from_normal(if n0 == Vec3::ZERO { Vec3::Z } else { n0 }),
+        ns_base: if n0 == Vec3::ZERO { Vec3::Z } else { n0 },
         uv: Vec2::ZERO,
         shape: e as u32,
         w_in: Vec3::ZERO,
@@ -206,6 +209,7 @@ fn trace_one(
             p: sp.p,
             ng: sp.ng,
             shading: sp.shading,
+            ns_base: sp.ns_base,
             uv: sp.uv,
             shape: hit.shape,
             w_in,

@@ -207,7 +207,7 @@ fn connect(
         return None;
     }
     let bsdf = scene.bsdf_of(v.shape);
-    let ctx = ShadingContext::new(v.uv);
+    let ctx = ShadingContext::perturbed(v.uv, &v.shading, v.ns_base);
     let w_in = v.shading.to_local(v.w_in);
     let w_cam = v.shading.to_local(proj.to_camera);
     let f = bsdf.eval(&ctx, w_in, w_cam, TransportMode::Importance);

@@ -87,7 +87,7 @@ pub struct LightEnd<'a> {
 impl<'a> LightEnd<'a> {
     /// `None` when ω_in grazes the geometric surface (no light can leave).
     pub fn new(v: &Vpl, bsdf: &'a Bsdf) -> Option<Self> {
-        let shading = Frame::from_normal_tangent(v.normal_shading, v.tangent_shading);
+        let shading = v.shading_frame();
         let w_in_local = shading.to_local(v.w_in);
         let in_ng = v.w_in.dot(v.normal_geometric);
         if in_ng == 0.0 || !in_ng.is_finite() {
@@ -95,7 +95,7 @@ impl<'a> LightEnd<'a> {
         }
         Some(Self {
             bsdf,
-            ctx: ShadingContext::new(v.uv),
+            ctx: v.shading_context(&shading),
             shading,
             ng: v.normal_geometric,
             w_in_local,
