@@ -184,18 +184,18 @@ struct Moves {
 impl Moves {
     /// From the point's frame to the unperturbed upper side (undoes `twosided`'s mirror).
     #[inline]
-    fn to_upper(&self, v: Vec3) -> Vec3 {
+    fn to_upper(self, v: Vec3) -> Vec3 {
         if self.mirror { mirror(self.b, v) } else { v }
     }
 
     /// From the upper side to the frame the nested BSDF is queried in.
     #[inline]
-    fn to_nested(&self, v: Vec3) -> Vec3 {
+    fn to_nested(self, v: Vec3) -> Vec3 {
         if self.flip { rotate_pi(self.b, v) } else { v }
     }
 
     #[inline]
-    fn moved(&self) -> bool {
+    fn moved(self) -> bool {
         self.mirror || self.flip
     }
 }
