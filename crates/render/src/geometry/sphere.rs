@@ -168,6 +168,31 @@ mod tests {
     }
 
     #[test]
+    fn uv_derivatives_match_finite_differences_of_the_parameterisation() {
+        let s = unit();
+        let h = 1e-3f32;
+        for uv in [
+            Vec2::new(0.1, 0.3),
+            Vec2::new(0.62, 0.71),
+            Vec2::new(0.9, 0.5),
+        ] {
+            let (du, dv) = s.uv_derivatives(uv);
+            let p = |u: f32, v: f32| s.surface_point_at(Vec2::new(u, v)).p;
+            let fd_u = (p(uv.x + h, uv.y) - p(uv.x - h, uv.y)) / (2.0 * h);
+            let fd_v = (p(uv.x, uv.y + h) - p(uv.x, uv.y - h)) / (2.0 * h);
+            // |dp/du| ≤ 2πr ≈ 3.1: f32 positions near 3 differ by ~2e-7 over 2h = 2e-3.
+            assert!(
+                (du - fd_u).length() < 2e-3 * du.length().max(1.0),
+                "{du} vs {fd_u}"
+            );
+            assert!(
+                (dv - fd_v).length() < 2e-3 * dv.length().max(1.0),
+                "{dv} vs {fd_v}"
+            );
+        }
+    }
+
+    #[test]
     fn surface_point_round_trips_uv_and_orients_normals() {
         let mut s = unit();
         let d = Vec3::new(-0.3, 0.4, -0.5).normalize();

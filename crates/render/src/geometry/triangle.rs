@@ -280,6 +280,38 @@ mod tests {
     }
 
     #[test]
+    fn uv_derivatives_are_those_of_the_uv_parameterisation() {
+        // p is affine in uv on a triangle: p(uv_k) = p_k for each vertex determines dp/du, dp/dv.
+        let mut mesh = TriangleMesh {
+            positions: vec![
+                Vec3::new(0.0, 0.0, 1.0),
+                Vec3::new(2.0, 0.5, 0.0),
+                Vec3::new(-0.5, 1.5, 0.3),
+            ],
+            uvs: vec![
+                Vec2::new(0.1, 0.2),
+                Vec2::new(0.9, 0.3),
+                Vec2::new(0.3, 0.8),
+            ],
+            indices: vec![[0, 1, 2]],
+            ..Default::default()
+        };
+        let (du, dv) = mesh.uv_derivatives(0);
+        let p = &mesh.positions;
+        for k in 1..3 {
+            let duv = mesh.uvs[k] - mesh.uvs[0];
+            let want = p[k] - p[0];
+            assert!(
+                (du * duv.x + dv * duv.y - want).length() < 1e-5,
+                "vertex {k}"
+            );
+        }
+        // Without uvs the parameterisation is barycentric: the edges.
+        mesh.uvs.clear();
+        assert_eq!(mesh.uv_derivatives(0), (p[1] - p[0], p[2] - p[0]));
+    }
+
+    #[test]
     fn surface_point_follows_mitsuba_conventions() {
         let mut mesh = TriangleMesh {
             positions: vec![
