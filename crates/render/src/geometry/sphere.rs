@@ -82,13 +82,29 @@ impl Sphere {
         let w = Vec3::new(st * cp, st * sp, ct);
         let p = self.center + w * self.radius;
         let n = if self.flip_normals { -w } else { w };
-        let dpdphi = Vec3::new(-w.y, w.x, 0.0) * (2.0 * PI * self.radius);
+        let (dpdu, _) = self.uv_derivatives(uv);
         SurfacePoint {
             p,
             ng: n,
-            shading: Frame::from_normal_tangent(n, dpdphi),
+            shading: Frame::from_normal_tangent(n, dpdu),
+            ns_base: n,
             uv,
         }
+    }
+
+    /// dp/du and dp/dv at Mitsuba uv `(φ/2π, θ/π)`: 2πr·(−sin θ sin φ, sin θ cos φ, 0) and
+    /// πr·(cos θ cos φ, cos θ sin φ, −sin θ) (Mitsuba's sphere; it too takes (1, 0, 0) for dp/dv
+    /// on the axis, where φ is undefined).
+    pub fn uv_derivatives(&self, uv: Vec2) -> (Vec3, Vec3) {
+        let (sp, cp) = (uv.x * (2.0 * PI)).sin_cos();
+        let (st, ct) = (uv.y * PI).sin_cos();
+        let dpdu = Vec3::new(-st * sp, st * cp, 0.0) * (2.0 * PI * self.radius);
+        let dpdv = if st == 0.0 {
+            Vec3::X
+        } else {
+            Vec3::new(ct * cp, ct * sp, -st) * (PI * self.radius)
+        };
+        (dpdu, dpdv)
     }
 
     /// The surface point of a hit on this sphere (see the module docs for `hit.bary`).
@@ -149,6 +165,31 @@ mod tests {
             far.intersect(Vec3::new(0.0, 1.001, 0.0), Vec3::Z, f32::INFINITY)
                 .is_none()
         );
+    }
+
+    #[test]
+    fn uv_derivatives_match_finite_differences_of_the_parameterisation() {
+        let s = unit();
+        let h = 1e-3f32;
+        for uv in [
+            Vec2::new(0.1, 0.3),
+            Vec2::new(0.62, 0.71),
+            Vec2::new(0.9, 0.5),
+        ] {
+            let (du, dv) = s.uv_derivatives(uv);
+            let p = |u: f32, v: f32| s.surface_point_at(Vec2::new(u, v)).p;
+            let fd_u = (p(uv.x + h, uv.y) - p(uv.x - h, uv.y)) / (2.0 * h);
+            let fd_v = (p(uv.x, uv.y + h) - p(uv.x, uv.y - h)) / (2.0 * h);
+            // |dp/du| ≤ 2πr ≈ 3.1: f32 positions near 3 differ by ~2e-7 over 2h = 2e-3.
+            assert!(
+                (du - fd_u).length() < 2e-3 * du.length().max(1.0),
+                "{du} vs {fd_u}"
+            );
+            assert!(
+                (dv - fd_v).length() < 2e-3 * dv.length().max(1.0),
+                "{dv} vs {fd_v}"
+            );
+        }
     }
 
     #[test]
