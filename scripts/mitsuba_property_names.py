@@ -22,11 +22,12 @@ def plugins():
     out = []
     for p, base in [("sphere", {}), ("rectangle", {}), ("cube", {}), ("disk", {}),
                     ("obj", {"filename": f"{FIX}/mesh.obj"}), ("ply", {"filename": f"{FIX}/mesh.ply"}),
-                    ("serialized", {"filename": f"{FIX}/mesh.serialized"})]:
+                    ("serialized", {"filename": f"{FIX}/mesh.serialized"}), ("cylinder", {})]:
         out.append(("shape", p, dict(type=p, **base), []))
     for p, base in [("diffuse", {}), ("roughdiffuse", {}), ("conductor", {}), ("roughconductor", {}),
                     ("dielectric", {}), ("thindielectric", {}), ("roughdielectric", {}),
                     ("plastic", {}), ("roughplastic", {}), ("principled", {}), ("principledthin", {}),
+                    ("null", {}),
                     ("twosided", {"a": diffuse}), ("mask", {"a": diffuse}),
                     ("blendbsdf", {"weight": 0.5, "a": diffuse, "b": dict(diffuse)}),
                     ("bumpmap", {"a": diffuse, "t": {"type": "bitmap", "filename": f"{FIX}/tex.png"}}),
@@ -60,7 +61,7 @@ to_world to_uv filter_type wrap_mode raw color0 color1 center radius flip_normal
 flip_tex_coords shape_index max_depth rr_depth hide_emitters sample_count seed stddev material
 sampling_weight mis_compensation texture bitmap format srf shutter_open shutter_close
 principal_point_offset_x principal_point_offset_y lambda up target origin value emitter bsdf
-exterior interior medium sensor film sampler integrator srgb accel mipmap B C lobes""".split()
+exterior interior medium sensor film sampler integrator srgb accel mipmap B C lobes p0 p1""".split()
 
 
 def names_in(paths):

@@ -57,6 +57,34 @@ fn mis_passes(
     (images, stats)
 }
 
+/// `mis` with the scene's depth settings and the fixed `mix`.
+fn config_with(desc: &render::scene::SceneDescription, mix: Mix) -> MisConfig {
+    MisConfig {
+        max_depth: desc.integrator.max_depth,
+        rr_depth: desc.integrator.rr_depth,
+        hide_emitters: desc.integrator.hide_emitters,
+        mix: Some(mix),
+        merge_radius: DEFAULT_RADIUS_FRACTION,
+    }
+}
+
+/// The block test and the 1% bound on the image means, for the render of `what`.
+fn assert_agrees(what: &str, r: &BlockReport) {
+    assert!(
+        r.max_abs_z < r.z_critical,
+        "{what}: block {:?} differs: |z| = {:.2} > {:.2}",
+        r.worst,
+        r.max_abs_z,
+        r.z_critical
+    );
+    assert!(
+        r.mean_rel_diff.abs() < 0.01,
+        "{what}: image means differ by {:.3}% (standard error {:.3}%)",
+        100.0 * r.mean_rel_diff,
+        100.0 * r.mean_rel_std_error
+    );
+}
+
 fn compare(
     scene: &Path,
     reference_dir: &Path,
@@ -71,13 +99,7 @@ fn compare(
     );
     desc.film.width = w;
     desc.film.height = h;
-    let config = MisConfig {
-        max_depth: desc.integrator.max_depth,
-        rr_depth: desc.integrator.rr_depth,
-        hide_emitters: desc.integrator.hide_emitters,
-        mix: Some(mix),
-        merge_radius: DEFAULT_RADIUS_FRACTION,
-    };
+    let config = config_with(&desc, mix);
     let scene_built = Scene::build(desc);
     let (passes, stats) = mis_passes(&scene_built, &config, (w, h), spp);
     assert!(
@@ -94,21 +116,7 @@ fn compare(
 
 fn check(scene: &Path, reference_dir: &Path, spp: u32, mix: Mix) {
     let r = compare(scene, reference_dir, (128, 128), spp, mix);
-    assert!(
-        r.max_abs_z < r.z_critical,
-        "{}: block {:?} differs: |z| = {:.2} > {:.2}",
-        scene.display(),
-        r.worst,
-        r.max_abs_z,
-        r.z_critical
-    );
-    assert!(
-        r.mean_rel_diff.abs() < 0.01,
-        "{}: image means differ by {:.3}% (standard error {:.3}%)",
-        scene.display(),
-        100.0 * r.mean_rel_diff,
-        100.0 * r.mean_rel_std_error
-    );
+    assert_agrees(&scene.display().to_string(), &r);
 }
 
 fn check_bundled(name: &str, spp: u32, mix: Mix) {
@@ -153,29 +161,12 @@ fn spot_reflector_mis_matches_path() {
     let mut path_var = render::film::Image::new(SIZE, SIZE);
     path_var.pixels = path.variance.clone();
     let desc = load_at_size();
-    let config = MisConfig {
-        max_depth: desc.integrator.max_depth,
-        rr_depth: desc.integrator.rr_depth,
-        hide_emitters: desc.integrator.hide_emitters,
-        mix: Some(MIX),
-        merge_radius: DEFAULT_RADIUS_FRACTION,
-    };
+    let config = config_with(&desc, MIX);
     let scene = Scene::build(desc);
     let (passes, _) = mis_passes(&scene, &config, (SIZE, SIZE), 256);
     let r = block_test_passes(&passes, &path, &path_var, 8).unwrap();
     println!("spot-reflector, mis against path: {r:?}");
-    assert!(
-        r.max_abs_z < r.z_critical,
-        "block {:?} differs: |z| = {:.2} > {:.2}",
-        r.worst,
-        r.max_abs_z,
-        r.z_critical
-    );
-    assert!(
-        r.mean_rel_diff.abs() < 0.01,
-        "image means differ by {:.3}%",
-        100.0 * r.mean_rel_diff
-    );
+    assert_agrees("spot-reflector, mis against path", &r);
 }
 
 #[test]
@@ -205,13 +196,7 @@ fn orthographic_mis_without_light_tracing_matches_mitsuba() {
     let (w, h) = (128u32, 96u32);
     let (ws, hs) = (w.to_string(), h.to_string());
     let desc = load(&dir.join("scene.xml"), &[("resx", &ws), ("resy", &hs)]);
-    let config = MisConfig {
-        max_depth: desc.integrator.max_depth,
-        rr_depth: desc.integrator.rr_depth,
-        hide_emitters: desc.integrator.hide_emitters,
-        mix: Some(MIX),
-        merge_radius: DEFAULT_RADIUS_FRACTION,
-    };
+    let config = config_with(&desc, MIX);
     let scene = Scene::build(desc);
     let (passes, stats) = mis_passes(&scene, &config, (w, h), 64);
     assert_eq!(
@@ -223,18 +208,7 @@ fn orthographic_mis_without_light_tracing_matches_mitsuba() {
     let ref_var = read_exr(&dir.join("reference/ref-128x96.var.exr")).unwrap();
     let r = block_test_passes(&passes, &reference, &ref_var, 8).unwrap();
     println!("orthographic, mis: {r:?}");
-    assert!(
-        r.max_abs_z < r.z_critical,
-        "block {:?} differs: |z| = {:.2} > {:.2}",
-        r.worst,
-        r.max_abs_z,
-        r.z_critical
-    );
-    assert!(
-        r.mean_rel_diff.abs() < 0.01,
-        "image means differ by {:.3}%",
-        100.0 * r.mean_rel_diff
-    );
+    assert_agrees("orthographic, mis", &r);
 }
 
 /// `mis` (connections and light paths; the thin lens takes no splats) against `path` on
@@ -261,13 +235,7 @@ fn thinlens_mis_matches_path() {
     let mut path_var = render::film::Image::new(SIZE, SIZE);
     path_var.pixels = path.variance.clone();
     let desc = load_at_size();
-    let config = MisConfig {
-        max_depth: desc.integrator.max_depth,
-        rr_depth: desc.integrator.rr_depth,
-        hide_emitters: desc.integrator.hide_emitters,
-        mix: Some(MIX),
-        merge_radius: DEFAULT_RADIUS_FRACTION,
-    };
+    let config = config_with(&desc, MIX);
     let scene = Scene::build(desc);
     let (passes, stats) = mis_passes(&scene, &config, (SIZE, SIZE), 256);
     assert_eq!(stats.splats, 0, "light tracing reached the thin lens");
@@ -317,13 +285,7 @@ fn signed_filters_light_tracing_matches_path() {
         let mut path_var = render::film::Image::new(SIZE, SIZE);
         path_var.pixels = path.variance.clone();
         let desc = load_at_size();
-        let config = MisConfig {
-            max_depth: desc.integrator.max_depth,
-            rr_depth: desc.integrator.rr_depth,
-            hide_emitters: desc.integrator.hide_emitters,
-            mix: Some(LIGHT_TRACING),
-            merge_radius: DEFAULT_RADIUS_FRACTION,
-        };
+        let config = config_with(&desc, LIGHT_TRACING);
         let scene = Scene::build(desc);
         let (passes, stats) = mis_passes(&scene, &config, (SIZE, SIZE), 256);
         assert!(stats.splats > 0);

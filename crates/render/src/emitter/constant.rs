@@ -6,8 +6,8 @@
 //! `L / ((1/4π)(1/πR²)) = 4π·πR²·L`, the power that crosses the bounding disc:
 //! Φ = ∫_{S²} ∫_disc L dA dω = 4π²R²·L.
 
-use super::{DirectSample, DirectTarget, EmissionSample, SceneSphere};
-use crate::math::{Rgb, Vec2, Vec3};
+use super::{DirectSample, EmissionSample, SceneSphere};
+use crate::math::{Rgb, Vec2};
 use crate::sampling::warp::{UNIFORM_SPHERE_PDF_SOLID_ANGLE, square_to_uniform_sphere};
 use std::f32::consts::PI;
 
@@ -37,31 +37,22 @@ impl ConstantEmitter {
     /// Direct-light sample: a uniform direction, weight `4π·L`.
     pub fn sample_direct(&self, u: Vec2) -> Option<DirectSample> {
         let dir = square_to_uniform_sphere(u);
-        Some(DirectSample {
+        Some(DirectSample::infinite(
             dir,
-            dist: f32::INFINITY,
-            p: Vec3::ZERO,
-            n: Vec3::ZERO,
-            weight: self.radiance * (4.0 * PI),
-            pdf: UNIFORM_SPHERE_PDF_SOLID_ANGLE,
-            is_delta: false,
-            target: DirectTarget::Infinite,
-        })
+            self.radiance,
+            UNIFORM_SPHERE_PDF_SOLID_ANGLE,
+        ))
     }
 
     /// An emitted ray entering the scene; weight `4π·πR²·L`.
     pub fn sample_emission(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionSample> {
         let towards_light = square_to_uniform_sphere(u_dir);
-        let d = -towards_light;
-        let area = self.sphere.disc_area();
-        Some(EmissionSample {
-            origin: self.sphere.disc_origin(d, u_pos),
-            surface_normal: None,
-            dir: d,
-            weight: self.radiance * (4.0 * PI * area),
-            pdf_pos: 1.0 / area,
-            pdf_dir: UNIFORM_SPHERE_PDF_SOLID_ANGLE,
-        })
+        Some(self.sphere.emission(
+            towards_light,
+            self.radiance,
+            UNIFORM_SPHERE_PDF_SOLID_ANGLE,
+            u_pos,
+        ))
     }
 
     /// Power through the bounding disc: Φ = 4π·πR²·L.

@@ -298,6 +298,46 @@ impl SceneSphere {
         let offset = Frame::from_normal(d).to_world(Vec3::new(q.x, q.y, 0.0));
         self.center + (offset - d) * self.radius
     }
+
+    /// The emitted ray of an infinite emitter whose radiance `radiance` arrives from unit
+    /// direction `towards_light`, drawn with solid-angle density `pdf_dir`: it travels along
+    /// `−towards_light` from a point of the disc ([`disc_origin`](Self::disc_origin) with `u_pos`),
+    /// weight `L·πR²/pdf_dir`.
+    pub fn emission(
+        &self,
+        towards_light: Vec3,
+        radiance: Rgb,
+        pdf_dir: f32,
+        u_pos: Vec2,
+    ) -> EmissionSample {
+        let d = -towards_light;
+        let area = self.disc_area();
+        EmissionSample {
+            origin: self.disc_origin(d, u_pos),
+            surface_normal: None,
+            dir: d,
+            weight: radiance * (area / pdf_dir),
+            pdf_pos: 1.0 / area,
+            pdf_dir,
+        }
+    }
+}
+
+impl DirectSample {
+    /// The sample of an infinite emitter: radiance `radiance` from unit direction `dir`, drawn
+    /// with solid-angle density `pdf`; weight `L/pdf`.
+    pub fn infinite(dir: Vec3, radiance: Rgb, pdf: f32) -> Self {
+        Self {
+            dir,
+            dist: f32::INFINITY,
+            p: Vec3::ZERO,
+            n: Vec3::ZERO,
+            weight: radiance / pdf,
+            pdf,
+            is_delta: false,
+            target: DirectTarget::Infinite,
+        }
+    }
 }
 
 /// All emitters of a scene, with the distribution used to pick one (proportional to the

@@ -56,7 +56,7 @@
 //! extracted from Mitsuba 3's `data/sunsky/` by `scripts/sunsky_data.py`.
 
 use super::distribution2d::Distribution2D;
-use super::{DirectSample, DirectTarget, EmissionSample, SceneSphere};
+use super::{DirectSample, EmissionSample, SceneSphere};
 use crate::math::{Frame, Mat3, Mat4, Rgb, Vec2, Vec3, luminance};
 use std::f32::consts::PI;
 use std::sync::OnceLock;
@@ -606,31 +606,13 @@ impl SunskyEmitter {
     /// Direct-light sample (sky grid or sun cone, see the module doc); weight `L/pdf`.
     pub fn sample_direct(&self, u: Vec2) -> Option<DirectSample> {
         let (dir, radiance, pdf) = self.sample_dir(u)?;
-        Some(DirectSample {
-            dir,
-            dist: f32::INFINITY,
-            p: Vec3::ZERO,
-            n: Vec3::ZERO,
-            weight: radiance / pdf,
-            pdf,
-            is_delta: false,
-            target: DirectTarget::Infinite,
-        })
+        Some(DirectSample::infinite(dir, radiance, pdf))
     }
 
     /// An emitted ray entering the scene through the bounding disc; weight `L·πR²/pdf_dir`.
     pub fn sample_emission(&self, u_pos: Vec2, u_dir: Vec2) -> Option<EmissionSample> {
         let (towards_light, radiance, pdf) = self.sample_dir(u_dir)?;
-        let d = -towards_light;
-        let area = self.sphere.disc_area();
-        Some(EmissionSample {
-            origin: self.sphere.disc_origin(d, u_pos),
-            surface_normal: None,
-            dir: d,
-            weight: radiance * (area / pdf),
-            pdf_pos: 1.0 / area,
-            pdf_dir: pdf,
-        })
+        Some(self.sphere.emission(towards_light, radiance, pdf, u_pos))
     }
 
     /// Power through the bounding disc: πR²·(∫ L_sky dω + L_sun·Ω(α)).

@@ -90,6 +90,18 @@ const REFERENCED: &[(&str, &str, &[&str])] = &[
             "to_world",
         ],
     ),
+    (
+        "shape",
+        "cylinder",
+        &[
+            "flip_normals",
+            "p0",
+            "p1",
+            "radius",
+            "silhouette_sampling_weight",
+            "to_world",
+        ],
+    ),
     ("bsdf", "diffuse", &["reflectance"]),
     (
         "bsdf",
@@ -215,6 +227,7 @@ const REFERENCED: &[(&str, &str, &[&str])] = &[
             "specular_transmittance_sampling_rate",
         ],
     ),
+    ("bsdf", "null", &[]),
     ("bsdf", "twosided", &["allow_transmission"]),
     ("bsdf", "mask", &["opacity"]),
     ("bsdf", "blendbsdf", &["weight"]),
