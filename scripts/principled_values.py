@@ -7,7 +7,7 @@ in the local frame; Mitsuba's eval (f·|cos θi|, three channels, radiance trans
 The directions are drawn with a fixed-seed NumPy generator, half of them below the surface.
 The configurations are listed in CONFIGS (the same list is in the Rust test, by index).
 
-    DRJIT_LIBLLVM_PATH=... /tmp/mi-venv/bin/python scripts/principled_values.py \
+    DRJIT_LIBLLVM_PATH=... python3 scripts/principled_values.py \
         > crates/render/tests/data/principled_mitsuba.csv
 """
 import numpy as np

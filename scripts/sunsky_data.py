@@ -3,8 +3,8 @@
 wheel, mitsuba/data/sunsky/) into crates/render/data/sunsky_rgb.bin, which
 crates/render/src/emitter/sunsky.rs embeds.
 
-    /tmp/mi-venv/bin/python scripts/sunsky_data.py \
-        /tmp/mi-venv/lib/python3.11/site-packages/mitsuba/data/sunsky \
+    python3 scripts/sunsky_data.py \
+        "$(python3 -c 'import mitsuba, os; print(os.path.dirname(mitsuba.__file__))')/data/sunsky" \
         crates/render/data/sunsky_rgb.bin
 
 The inputs are Mitsuba's "tensor_file" containers (magic "tensor_file\\0", u16 version, u32 field

@@ -3,7 +3,7 @@
 and directions, and the sun direction it derives from dates and places; the values in
 crates/render/tests/sunsky.rs were printed by this script with the mitsuba 3.9.1 wheel.
 
-    /tmp/mi-venv/bin/python scripts/sunsky_mitsuba_values.py
+    python3 scripts/sunsky_mitsuba_values.py
 """
 import math
 
