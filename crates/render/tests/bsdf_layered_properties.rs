@@ -524,3 +524,150 @@ fn degenerate_inputs_do_not_panic_or_produce_nan() {
         }
     }
 }
+
+/// The configurations of `scripts/roughplastic_values.py`, in its order (η = int_ior/ext_ior
+/// with Mitsuba's polypropylene 1.49 and air 1.000277 as the defaults).
+fn plastic_configs() -> Vec<(&'static str, Bsdf)> {
+    const AIR: f32 = 1.000277;
+    let rough = |d, alpha, visible, eta: f32, diffuse: Rgb, specular: f32, nonlinear| {
+        Bsdf::new(BsdfModel::RoughPlastic(RoughPlastic::new(
+            d,
+            alpha,
+            visible,
+            eta,
+            diffuse.into(),
+            Rgb::splat(specular).into(),
+            nonlinear,
+        )))
+    };
+    let smooth = |eta: f32, diffuse: Rgb, nonlinear| {
+        Bsdf::new(BsdfModel::Plastic(Plastic::new(
+            eta,
+            diffuse.into(),
+            Rgb::ONE.into(),
+            nonlinear,
+        )))
+    };
+    let pp = 1.49 / AIR;
+    vec![
+        (
+            "ggx 0.2",
+            rough(Ggx, 0.2, true, pp, Rgb::new(0.1, 0.25, 0.6), 1.0, false),
+        ),
+        (
+            "defaults",
+            rough(Beckmann, 0.1, true, pp, Rgb::splat(0.5), 1.0, false),
+        ),
+        (
+            "ggx 0.5 nonlinear",
+            rough(Ggx, 0.5, true, pp, Rgb::new(0.8, 0.3, 0.1), 1.0, true),
+        ),
+        (
+            "beckmann 0.3 1.7/1.33 specular 0.7",
+            rough(
+                Beckmann,
+                0.3,
+                true,
+                1.7 / 1.33,
+                Rgb::new(0.2, 0.6, 0.4),
+                0.7,
+                false,
+            ),
+        ),
+        (
+            "ggx 0.3 not visible",
+            rough(Ggx, 0.3, false, pp, Rgb::new(0.6, 0.6, 0.2), 1.0, false),
+        ),
+        (
+            "ggx 0.25 eta < 1",
+            rough(
+                Ggx,
+                0.25,
+                true,
+                1.0 / 1.4,
+                Rgb::new(0.3, 0.5, 0.7),
+                1.0,
+                false,
+            ),
+        ),
+        (
+            "beckmann 0.8 nonlinear 2.0",
+            rough(Beckmann, 0.8, true, 2.0 / AIR, Rgb::splat(0.9), 1.0, true),
+        ),
+        ("plastic", smooth(pp, Rgb::new(0.1, 0.25, 0.6), false)),
+        (
+            "plastic 1.6 nonlinear",
+            smooth(1.6 / AIR, Rgb::new(0.7, 0.4, 0.2), true),
+        ),
+    ]
+}
+
+/// `roughplastic` and `plastic` against Mitsuba 3.9.1's own eval (f·cos θi) and pdf at 200
+/// direction pairs per configuration (`data/roughplastic_mitsuba.csv`, made by
+/// `scripts/roughplastic_values.py`; its docstring has the command). The value's tolerance,
+/// 3·10⁻³ relative, covers single-precision arithmetic (Mitsuba sums its 32² or 128² quadrature
+/// nodes in f32) and, for Beckmann, the two implementations' different node placements (Mitsuba
+/// samples visible normals by numerical inversion, manylight samples D cos θm; both converge to
+/// the same integral). The density depends on P(coating), which is proportional to 1 − T(cos θo):
+/// near normal incidence T ≈ 0.96, so a table difference of 3·10⁻⁴ in T is ~1 % of the density;
+/// its tolerance is 10⁻². Beckmann's densities are not compared: manylight samples D cos θm, not
+/// Mitsuba's visible normals (a documented deviation, microfacet.rs), so only the value agrees.
+/// The old 1 − R(μ) transmittance was 10–30 % off in the value at grazing angles.
+#[test]
+fn rough_plastic_matches_mitsuba_values() {
+    let configs = plastic_configs();
+    let data = include_str!("data/roughplastic_mitsuba.csv");
+    let (mut rows, mut nonzero) = (0, 0);
+    // Per configuration, the worst relative difference of the value and of the density.
+    let mut worst = vec![[(0.0f64, String::new()), (0.0f64, String::new())]; configs.len()];
+    for line in data.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let k = v[0] as usize;
+        let (name, bsdf) = &configs[k];
+        let wo = Vec3::new(v[1] as f32, v[2] as f32, v[3] as f32);
+        let wi = Vec3::new(v[4] as f32, v[5] as f32, v[6] as f32);
+        let want = [v[7], v[8], v[9]];
+        let f = bsdf.eval(&C, wo, wi, MODE) * wi.z.abs();
+        let pdf = bsdf.pdf_solid_angle(&C, wo, wi) as f64;
+        let beckmann = name.starts_with("beckmann") || *name == "defaults";
+        for (a, b, what) in [
+            (f.x as f64, want[0], "f_r"),
+            (f.y as f64, want[1], "f_g"),
+            (f.z as f64, want[2], "f_b"),
+            (pdf, v[10], "pdf"),
+        ] {
+            if what == "pdf" && beckmann {
+                continue;
+            }
+            // Relative, with a floor far below the values that matter (f·cos ≳ 10⁻³).
+            let rel = (a - b).abs() / (b.abs() + 1e-4);
+            let rel = if what == "pdf" { rel * 0.3 } else { rel };
+            let slot = &mut worst[k][(what == "pdf") as usize];
+            if rel > slot.0 {
+                *slot = (
+                    rel,
+                    format!("{name} {what}: wo {wo} wi {wi}: {a} vs Mitsuba {b}"),
+                );
+            }
+        }
+        rows += 1;
+        nonzero += (want[1] > 0.0) as usize;
+    }
+    // Densities are scaled by 0.3 above, so one bound of 3·10⁻³ checks 10⁻² for them.
+    for w in worst.iter().flatten().filter(|w| w.0 > 0.0) {
+        println!("{:.3e}  {}", w.0, w.1);
+    }
+    assert_eq!(rows, 9 * 200);
+    assert!(nonzero > 1200, "only {nonzero} rows with a nonzero value");
+    let max = worst
+        .iter()
+        .flatten()
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
+    assert!(
+        max.0 <= 3e-3,
+        "worst relative difference {:.3e}: {}",
+        max.0,
+        max.1
+    );
+}

@@ -19,7 +19,7 @@
 //!   mixture of both. The sample weight is f·cos θi / pdf of the whole BSDF (as Mitsuba).
 
 use super::BsdfSample;
-use super::fresnel::fresnel_dielectric;
+use super::fresnel::{fresnel_dielectric, fresnel_dielectric64};
 use super::microfacet::{Microfacet, MicrofacetDistribution};
 use super::microfacet::{dot3, dv, half_vector};
 use super::quadrature::gauss_legendre;
@@ -50,10 +50,58 @@ pub struct RoughPlastic {
     specular_sampling_weight: f32,
 }
 
-/// Albedo ∫ F D G / (4 cos θo) dωi of a rough dielectric interface with relative index `eta`
-/// reflecting light for a direction at cosine `mu` (in the xz plane), by Gauss–Legendre
-/// quadrature of the normal sampler's weight over the unit square.
-pub fn coating_albedo(mf: &Microfacet, mu: f64, eta: f32, nodes: &(Vec<f64>, Vec<f64>)) -> f64 {
+/// Smith's G1 of Beckmann in its exact form 2 / (1 + erf(a) + e^{−a²}/(a√π)), a = 1/(α tan θ)
+/// (Walter et al. 2007 eq. 27), for an isotropic α and a direction at cosine `mu` (v·m > 0).
+fn beckmann_g1_exact(alpha: f64, mu: f64) -> f64 {
+    let tan = (1.0 - mu * mu).max(0.0).sqrt() / mu;
+    if !(tan > 0.0) {
+        return 1.0;
+    }
+    let a = 1.0 / (alpha * tan);
+    // Abramowitz & Stegun 7.1.26 (absolute error below 1.5·10⁻⁷), a > 0.
+    let t = 1.0 / (1.0 + 0.3275911 * a);
+    let poly = t
+        * (0.254829592
+            + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    let erf = 1.0 - poly * (-a * a).exp();
+    2.0 / (1.0 + erf + (-a * a).exp() / (a * std::f64::consts::PI.sqrt()))
+}
+
+/// What [`coating_quadrature`] integrates over the visible normals.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CoatingFlux {
+    /// Reflected: F(o·m) G1(i, m) with i the mirror direction (Mitsuba's `eval_reflectance`).
+    Reflected,
+    /// Refracted: (1 − F(o·m)) G1(t, m) with t the refracted direction, below the surface
+    /// (Mitsuba's `eval_transmittance`).
+    Refracted,
+}
+
+/// The single-scattering energy a rough dielectric interface of relative index `eta` reflects or
+/// refracts for light arriving at cosine `mu` (in the xz plane): the mean, over the visible
+/// normals m of direction o (density D_o(m) = G1(o, m) (o·m) D(m) / cos θo, Heitz & d'Eon 2014
+/// eq. 2), of the Fresnel fraction leaving along that facet times the Smith masking of the
+/// outgoing direction. This is what Mitsuba 3 tabulates for `roughplastic`
+/// (`include/mitsuba/render/microfacet.h`, `eval_reflectance` / `eval_transmittance`), by the
+/// same tensor-product Gauss–Legendre rule over the unit square of the normal sampler.
+///
+/// The refracted flux is not 1 − the reflected one: the energy masked after one scattering is
+/// lost from both. Our Beckmann sampler draws D(m) cos θm (not visible normals), so each node is
+/// weighted by D_o(m) / pdf(m) with the exact Beckmann G1 in D_o — the density of Mitsuba's
+/// numerically inverted visible-normal sampler — so that both quadratures converge to the same
+/// integral (GGX samples visible normals and the weight is 1 up to rounding).
+pub fn coating_quadrature(
+    mf: &Microfacet,
+    mu: f64,
+    eta: f32,
+    nodes: &(Vec<f64>, Vec<f64>),
+    flux: CoatingFlux,
+) -> f64 {
+    // Mitsuba's tables always sample visible normals, whatever the BSDF's `sample_visible`.
+    let mf = Microfacet {
+        sample_visible: true,
+        ..*mf
+    };
     let o = [(1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu];
     let (x, w) = nodes;
     let mut acc = 0.0;
@@ -64,21 +112,45 @@ pub fn coating_albedo(mf: &Microfacet, mu: f64, eta: f32, nodes: &(Vec<f64>, Vec
                 continue;
             };
             let om = dot3(o, m);
-            if !(om > 0.0) {
+            if !(om > 0.0 && pdf_m > 0.0) {
                 continue;
             }
-            let i = [
-                2.0 * om * m[0] - o[0],
-                2.0 * om * m[1] - o[1],
-                2.0 * om * m[2] - o[2],
-            ];
-            if !(i[2] > 0.0) {
-                continue;
-            }
-            // f cos θi / pdf = F D G (o·m) / (cos θo pdf_m).
-            let f = fresnel_dielectric(om as f32, eta).reflectance as f64;
-            let g = mf.g1_64(o, m) * mf.g1_64(i, m);
-            let v = f * mf.d64(m) * g * om / (o[2] * pdf_m);
+            let g1_o = match mf.distribution {
+                MicrofacetDistribution::Ggx => mf.g1_64(o, m),
+                MicrofacetDistribution::Beckmann => {
+                    // The projected cosine of o about the facet's tilt plane is o's own.
+                    beckmann_g1_exact(mf.alpha_u as f64, o[2])
+                }
+            };
+            let visible = g1_o * om * mf.d64(m) / (o[2] * pdf_m);
+            let (f, cos_t, _, eta_ti) = fresnel_dielectric64(om, eta as f64);
+            let v = match flux {
+                CoatingFlux::Reflected => {
+                    let i = [
+                        2.0 * om * m[0] - o[0],
+                        2.0 * om * m[1] - o[1],
+                        2.0 * om * m[2] - o[2],
+                    ];
+                    if !(i[2] > 0.0) {
+                        continue;
+                    }
+                    f * mf.g1_64(i, m)
+                }
+                CoatingFlux::Refracted => {
+                    // t = m (o·m η_ti + cos θt) − o η_ti, cos θt ≤ 0 on the far side of m.
+                    let k = om * eta_ti + cos_t;
+                    let t = [
+                        m[0] * k - o[0] * eta_ti,
+                        m[1] * k - o[1] * eta_ti,
+                        m[2] * k - o[2] * eta_ti,
+                    ];
+                    if !(t[2] < 0.0) {
+                        continue;
+                    }
+                    (1.0 - f) * mf.g1_64(t, m)
+                }
+            };
+            let v = v * visible;
             if v.is_finite() {
                 acc += v * wa * wb;
             }
@@ -105,8 +177,15 @@ impl RoughPlastic {
         let mut internal = 0.0f64;
         for (k, t) in external_transmittance.iter_mut().enumerate() {
             let mu = (k as f64 / (TRANSMITTANCE_RES - 1) as f64).max(1e-6);
-            *t = (1.0 - coating_albedo(&microfacet, mu, eta, &nodes_ext)) as f32;
-            internal += coating_albedo(&microfacet, mu, 1.0 / eta, &nodes_int) * mu;
+            *t =
+                coating_quadrature(&microfacet, mu, eta, &nodes_ext, CoatingFlux::Refracted) as f32;
+            internal += coating_quadrature(
+                &microfacet,
+                mu,
+                1.0 / eta,
+                &nodes_int,
+                CoatingFlux::Reflected,
+            ) * mu;
         }
         let internal_reflectance = (2.0 * internal / TRANSMITTANCE_RES as f64) as f32;
         let (d, s) = (diffuse_reflectance.mean(), specular_reflectance.mean());
