@@ -55,7 +55,7 @@ fn compare_edited(
     r
 }
 
-fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
+fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) -> BlockReport {
     let (r, ..) = render_and_compare(scene, reference_dir, w, h, spp, &[]);
     assert!(
         r.max_abs_z < r.z_critical,
@@ -72,17 +72,18 @@ fn check(scene: &Path, reference_dir: &Path, w: u32, h: u32, spp: u32) {
         100.0 * r.mean_rel_diff,
         100.0 * r.mean_rel_std_error
     );
+    r
 }
 
 /// `check` for a scene bundled in scenes/ with its reference in `reference/`.
-fn check_bundled(name: &str, w: u32, h: u32, spp: u32) {
+fn check_bundled(name: &str, w: u32, h: u32, spp: u32) -> BlockReport {
     let dir = repo_root().join("scenes").join(name);
-    check(&dir.join("scene.xml"), &dir.join("reference"), w, h, spp);
+    check(&dir.join("scene.xml"), &dir.join("reference"), w, h, spp)
 }
 
 /// `check` for a scene of ../shared with its reference there (tests calling it are ignored
 /// when ../shared is absent).
-fn check_shared(name: &str, w: u32, h: u32, spp: u32) {
+fn check_shared(name: &str, w: u32, h: u32, spp: u32) -> BlockReport {
     let shared = shared_dir();
     check(
         &shared.join(format!("scenes/{name}/scene.xml")),
@@ -90,6 +91,21 @@ fn check_shared(name: &str, w: u32, h: u32, spp: u32) {
         w,
         h,
         spp,
+    )
+}
+
+/// The image means agree within 4 standard errors of their difference (both images' noise): a
+/// tighter check than `check`'s 1 % for scenes whose mean is known to within 0.1 %. Four, not
+/// two or three, because the standard error sums per-pixel variances and ignores the positive
+/// correlation the reconstruction filter puts between neighbouring pixels, so it understates
+/// the noise of the mean.
+fn assert_mean_within_4_sigma(name: &str, r: &BlockReport) {
+    assert!(
+        r.mean_rel_diff.abs() < 4.0 * r.mean_rel_std_error,
+        "{name}: image means differ by {:.3}% = {:.1} standard errors ({:.3}%)",
+        100.0 * r.mean_rel_diff,
+        r.mean_rel_diff / r.mean_rel_std_error,
+        100.0 * r.mean_rel_std_error
     );
 }
 
@@ -200,8 +216,19 @@ fn bumpmap_flat_is_rejected() {
 #[test]
 #[cfg_attr(no_shared, ignore = "needs ../shared/scenes beside the repository")]
 fn living_room_matches_mitsuba() {
-    // The 0.5 original: environment map through windows, textures, mask, roughplastic.
-    check_shared("living-room", 160, 90, 256);
+    // The 0.5 original: environment map through windows, textures, mask, roughplastic. Its mean
+    // was +0.53 % (8.8σ) off while roughplastic's transmittance table was 1 − R.
+    let r = check_shared("living-room", 160, 90, 256);
+    assert_mean_within_4_sigma("living-room", &r);
+}
+
+/// `roughplastic` (GGX α 0.2; Beckmann nonlinear with a checkerboard; GGX α 0.45 with other
+/// indices and a specular_reflectance) and a smooth `plastic` control on spheres under a white
+/// `constant` sky: the diffuse lobe's weighting by Mitsuba 3's tabulated rough transmittance.
+#[test]
+fn roughplastic_matches_mitsuba() {
+    let r = check_bundled("roughplastic", 96, 64, 1024);
+    assert_mean_within_4_sigma("roughplastic", &r);
 }
 
 /// Cylinders (tessellated, with the analytic normals) placed by p0/p1/radius and by to_world,
