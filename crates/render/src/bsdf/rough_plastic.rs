@@ -7,12 +7,18 @@
 //!   (Walter et al. 2007 eq. 20 with dielectric Fresnel);
 //! * base: f_d = ρ' T(cos θo) T(cos θi) / (η² π), with ρ' = ρ / (1 − R_int) or, with `nonlinear`,
 //!   ρ / (1 − ρ R_int);
-//! * T(μ) = 1 − R(μ, η) where R(μ, η) = ∫ f_s cos θi dωi is the albedo of the coating alone
-//!   (specular_reflectance 1) for a direction at cosine μ, and R_int = 2·mean_k R(μ_k, 1/η) μ_k
-//!   is the coating's diffuse reflectance seen from inside. As in Mitsuba, R is tabulated at 64
-//!   cosines μ_k = max(10⁻⁶, k/63) and T is interpolated linearly between them; each R(μ) is a
-//!   tensor-product Gauss–Legendre quadrature (32² nodes for η > 1, 128² for η < 1) of the
-//!   coating's sample weight over the unit square of its normal sampler.
+//! * T(μ) is the single-scattering energy the coating alone refracts into the layer for a
+//!   direction at cosine μ: the mean over visible normals m of (1 − F(o·m)) G1(t, m), t the
+//!   refracted direction ([`coating_quadrature`], Mitsuba's `eval_transmittance`). It is *not*
+//!   1 − R(μ) with R the coating's albedo: the energy masked after one scattering is lost from
+//!   both, and 1 − R counted it as transmitted (the diffuse lobe of GGX α 0.2 was then up to
+//!   31 % too bright at grazing angles against Mitsuba 3's values).
+//!   R_int = 2·mean_k R(μ_k, 1/η) μ_k is the coating's diffuse reflectance seen from inside, R the
+//!   mean over visible normals of F(o·m) G1(i, m) (Mitsuba's `eval_reflectance`). As in
+//!   Mitsuba, both use 64 cosines μ_k = max(10⁻⁶, k/63), T is interpolated linearly between
+//!   them, and each value is a tensor-product Gauss–Legendre quadrature (32² nodes for η > 1,
+//!   128² for η < 1) over the unit square of a visible-normal sampler, whatever
+//!   `sample_visible` says.
 //! * lobe choice: with s = mean(specular)/(mean(diffuse) + mean(specular)), P(coating) =
 //!   (1 − T(cos θo)) s / ((1 − T(cos θo)) s + T(cos θo)(1 − s)); the coating samples a microfacet
 //!   normal ([`Microfacet`]) and reflects, the base samples cos θi/π, and the density is the
