@@ -10,8 +10,10 @@ index): distributions, roughnesses, `sample_visible`, `nonlinear`, int_ior/ext_i
 below 1) and a specular_reflectance. For `plastic` only the base layer has a value (the coating
 is a delta lobe, 0 in eval).
 
-    DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so /tmp/mi-venv/bin/python \
-        scripts/roughplastic_values.py > crates/render/tests/data/roughplastic_mitsuba.csv
+    python3 scripts/roughplastic_values.py > crates/render/tests/data/roughplastic_mitsuba.csv
+
+(`python3` with the `mitsuba` 3.9.1 wheel installed; the `scalar_rgb` variant needs no LLVM.
+The CSV in the repository was made with Mitsuba 3.9.1 and NumPy's PCG64 default_rng.)
 """
 import numpy as np
 import mitsuba as mi

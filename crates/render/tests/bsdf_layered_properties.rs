@@ -1,6 +1,7 @@
 //! Property tests of the BSDFs added with textures: sample/eval/pdf consistency, white-furnace
 //! energy, reciprocity, the mask and blend mixtures, thin dielectric energy, textured parameters
-//! and degenerate inputs. Fixed-seed `Pcg32` streams; Monte Carlo bounds are 5 standard errors.
+//! and degenerate inputs; `roughplastic` and `plastic` against Mitsuba 3's own values. Fixed-seed
+//! `Pcg32` streams; Monte Carlo bounds are 5 standard errors.
 
 use render::bsdf::fresnel::{fresnel_dielectric, fresnel_diffuse_reflectance};
 use render::bsdf::{
