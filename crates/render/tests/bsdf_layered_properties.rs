@@ -613,7 +613,8 @@ fn plastic_configs() -> Vec<(&'static str, Bsdf)> {
 /// near normal incidence T ≈ 0.96, so a table difference of 3·10⁻⁴ in T is ~1 % of the density;
 /// its tolerance is 10⁻². Beckmann's densities are not compared: manylight samples D cos θm, not
 /// Mitsuba's visible normals (a documented deviation, microfacet.rs), so only the value agrees.
-/// The old 1 − R(μ) transmittance was 10–30 % off in the value at grazing angles.
+/// The old 1 − R(μ) transmittance was off by up to 31 % (GGX α 0.2) and 112 % (GGX α 0.5)
+/// in the value at grazing angles, and by a factor 22 for η < 1.
 #[test]
 fn rough_plastic_matches_mitsuba_values() {
     let configs = plastic_configs();
