@@ -27,6 +27,7 @@ pub const INTEGRATOR_OPTIONS: &[(&str, bool)] = &[
     ("gather", false),
     ("rows", false),
     ("columns", false),
+    ("unseen_rows", false),
     ("progressive", true),
     ("emission", false),
     ("clamp", false),

@@ -346,7 +346,7 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
         ),
         (
             &["--integrator", "vpl", "--columns", "8"][..],
-            "--columns: integrator 'vpl': rows and columns are options of gather = mrcs",
+            "--columns: integrator 'vpl': rows, columns and unseen_rows are options of gather = mrcs",
         ),
         (
             &["--integrator", "vsl", "--gather-fraction", "0"][..],

@@ -72,6 +72,7 @@ fn main() {
     let config = MrcsConfig {
         rows: env_or("MRCS_ROWS", defaults.rows),
         columns: env_or("MRCS_COLUMNS", defaults.columns),
+        unseen_rows: env_or("MRCS_UNSEEN_ROWS", defaults.unseen_rows),
     };
     println!(
         "threads {}; {side}² at 1 spp; MRCS {} rows, {} columns, median of {runs}; brute force under every {STRIDE}th reference pixel, scaled",

@@ -132,6 +132,7 @@ impl VplRenderConfig {
                 let gather = Gather::Mrcs(MrcsConfig {
                     rows: p.integer("rows", d.rows, 1)?,
                     columns: p.integer("columns", d.columns, 1)?,
+                    unseen_rows: p.integer("unseen_rows", d.unseen_rows, 0)?,
                 });
                 if let LightModel::Points(PointOptions {
                     compensate: true, ..
@@ -145,11 +146,12 @@ impl VplRenderConfig {
                 gather
             }
             _ => {
-                for name in ["rows", "columns"] {
+                for name in ["rows", "columns", "unseen_rows"] {
                     if p.contains(name) {
-                        return Err(
-                            p.error_at(name, "rows and columns are options of gather = mrcs")
-                        );
+                        return Err(p.error_at(
+                            name,
+                            "rows, columns and unseen_rows are options of gather = mrcs",
+                        ));
                     }
                 }
                 Gather::Brute

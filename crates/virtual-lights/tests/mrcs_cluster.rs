@@ -3,7 +3,9 @@
 //! `mrcs_images.rs`).
 
 use render::sampling::Pcg32;
-use virtual_lights::mrcs::cluster::{ReducedColumns, cluster_columns, dot, pick_representatives};
+use virtual_lights::mrcs::cluster::{
+    ReducedColumns, cluster_columns, cluster_unseen, dot, pick_representatives,
+};
 
 /// `n` columns of length `dim` with entries from `entry(light, k)`.
 fn columns(n: usize, dim: usize, mut entry: impl FnMut(usize, usize) -> f32) -> ReducedColumns {
@@ -210,4 +212,103 @@ fn dot_matches_a_plain_sum() {
     let b: Vec<f32> = (0..37).map(|i| (i as f32 * 0.7).cos()).collect();
     let plain: f64 = a.iter().zip(&b).map(|(x, y)| *x as f64 * *y as f64).sum();
     assert!((dot(&a, &b) as f64 - plain).abs() < 1e-5);
+}
+
+/// Lights no row sees are kept: 300 lights whose full columns have 12 entries, of which the rows
+/// see the first 8; lights 240–299 are zero there and light only the 4 hidden entries (pixels no
+/// row sampled). The seen lights are clustered by their reduced columns (20 clusters), the unseen
+/// ones by position (6 clusters of a k-d split) and drawn by a power proxy; together the clusters
+/// partition all 300 lights, and the mean of the scaled representatives' *full* columns over
+/// 4000 draws (seeds 0…3999) matches the sum of all full columns in every entry, hidden ones
+/// included, within 4 standard errors (12 entries: a false alarm has probability < 10⁻³). Left
+/// out, as before, the unseen lights would make the hidden entries' mean 0.
+#[test]
+fn unseen_lights_are_clustered_by_position_and_the_estimate_stays_unbiased() {
+    let (n, seen_dim, dim) = (300usize, 8usize, 12usize);
+    let family = family_columns(n, dim, 5, 17);
+    let full = columns(n, dim, |j, k| {
+        let x = family.column(j)[k];
+        match (j >= 240, k >= seen_dim) {
+            (false, false) => x,
+            (false, true) => 0.3 * x,
+            (true, false) => 0.0,
+            (true, true) => x,
+        }
+    });
+    let seen_part = columns(n, seen_dim, |j, k| full.column(j)[k]);
+    let norm = seen_part.norms();
+    let unseen: Vec<u32> = (0..n as u32)
+        .filter(|&j| !(norm[j as usize] > 0.0))
+        .collect();
+    assert_eq!(unseen, (240..300).collect::<Vec<u32>>());
+    // Unseen lights along a line, in a shuffled order of index; power proxy from the hidden rows.
+    let position: Vec<[f32; 3]> = (0..n)
+        .map(|j| [((j * 37) % 61) as f32, 0.5 * (j % 3) as f32, 0.0])
+        .collect();
+    let mut clusters = cluster_columns(&seen_part, &norm, 20, &mut Pcg32::new(2, 2));
+    let unseen_clusters = cluster_unseen(&position, &unseen, 6);
+    assert_eq!(unseen_clusters.len(), 6);
+    for c in &unseen_clusters {
+        assert!((9..=11).contains(&c.len()), "unbalanced k-d split: {c:?}");
+    }
+    clusters.extend(unseen_clusters);
+    let mut all: Vec<u32> = clusters.iter().flatten().copied().collect();
+    all.sort_unstable();
+    assert_eq!(all, (0..n as u32).collect::<Vec<u32>>(), "not a partition");
+    let mut weight = norm.clone();
+    for &j in &unseen {
+        weight[j as usize] = full.column(j as usize)[seen_dim..].iter().sum::<f32>();
+    }
+    let exact = total(&full, 0..n);
+    let draws = 4000u64;
+    let mut sum = vec![0.0f64; dim];
+    let mut sum_sq = vec![0.0f64; dim];
+    for d in 0..draws {
+        let reps = pick_representatives(&weight, &clusters, &mut Pcg32::new(d, 3));
+        assert_eq!(reps.len(), clusters.len());
+        let mut est = vec![0.0f64; dim];
+        for r in &reps {
+            for (e, &x) in est.iter_mut().zip(full.column(r.light as usize)) {
+                *e += r.scale as f64 * x as f64;
+            }
+        }
+        for k in 0..dim {
+            sum[k] += est[k];
+            sum_sq[k] += est[k] * est[k];
+        }
+    }
+    let m = draws as f64;
+    for k in 0..dim {
+        let mean = sum[k] / m;
+        let se = ((sum_sq[k] / m - mean * mean).max(0.0) / (m - 1.0)).sqrt();
+        assert!(
+            se > 0.0,
+            "entry {k}: draws do not vary, the test would be empty"
+        );
+        let z = (mean - exact[k]) / se;
+        eprintln!(
+            "entry {k}: mean {mean:.4}, exact {:.4}, z = {z:.2}",
+            exact[k]
+        );
+        assert!(
+            z.abs() < 4.0,
+            "entry {k}: mean {mean}, exact {}, z = {z}",
+            exact[k]
+        );
+    }
+}
+
+/// A cluster whose selection weights are all zero (unseen lights of zero power proxy) is drawn
+/// uniformly rather than dropped: one representative, scale = its size.
+#[test]
+fn zero_weight_clusters_are_drawn_uniformly() {
+    let clusters = vec![vec![3u32, 5, 8, 9]];
+    let reps = pick_representatives(&[0.0; 10], &clusters, &mut Pcg32::new(1, 1));
+    assert_eq!(reps.len(), 1);
+    assert!(clusters[0].contains(&reps[0].light));
+    assert!(
+        (reps[0].scale - 4.0).abs() < 1e-5,
+        "scale {}",
+        reps[0].scale
+    );
 }

@@ -87,12 +87,14 @@ fn as_many_columns_as_lights_is_brute_force() {
             Gather::Mrcs(MrcsConfig {
                 rows: 256,
                 columns: 10_000,
+                ..MrcsConfig::default()
             }),
             16,
         );
         let stats = mrcs.mrcs;
         assert_eq!((stats.rows, stats.passes), (256, 1));
-        assert_eq!(stats.columns as u64, stats.lights - stats.unseen_lights);
+        // Every light is a column of its own, seen or not (unseen ones light no pixel).
+        assert_eq!(stats.columns as u64, stats.lights);
         assert!(stats.lights > 50, "{} lights", stats.lights);
         assert_eq!(
             mrcs.output.image.pixels, brute.output.image.pixels,
@@ -130,6 +132,7 @@ fn one_light_and_coincident_copies_are_exact_with_one_column() {
     let config = MrcsConfig {
         rows: 64,
         columns: 1,
+        ..MrcsConfig::default()
     };
     for (set, label) in [(&single, "one light"), (&copies, "40 copies")] {
         for vsl in [false, true] {
@@ -189,7 +192,11 @@ fn error_against_brute_force_falls_as_columns_grow() {
                 &scene,
                 400,
                 true,
-                Gather::Mrcs(MrcsConfig { rows: 100, columns }),
+                Gather::Mrcs(MrcsConfig {
+                    rows: 100,
+                    columns,
+                    ..MrcsConfig::default()
+                }),
                 40,
             );
             assert!(out.mrcs.lights > 600, "{} lights", out.mrcs.lights);

@@ -254,6 +254,7 @@ fn configs() -> Vec<(&'static str, Option<(VplRenderConfig, u32)>)> {
     let mrcs = Gather::Mrcs(MrcsConfig {
         rows: 16,
         columns: 12,
+        ..MrcsConfig::default()
     });
     let knn = Some(RadiusRule::default());
     let global = Some(RadiusRule::Global { fraction: 0.05 });

@@ -29,6 +29,10 @@ pub struct IntegratorFlags {
     /// mrcs: clusters, i.e. representative lights gathered at every pixel (default 1024).
     #[arg(long, help_heading = "vpl and vsl")]
     columns: Option<String>,
+    /// mrcs: most second-round rows, at the pixels of lights the first rows did not see
+    /// (default 64; 0 turns the round off).
+    #[arg(long, help_heading = "vpl and vsl")]
+    unseen_rows: Option<String>,
     /// vpl: relax the clamp per pass, B_t = B_0 · t^β; vsl: shrink the radii per pass.
     #[arg(long, help_heading = "vpl and vsl")]
     progressive: bool,
@@ -89,6 +93,7 @@ impl IntegratorFlags {
             ("gather", &self.gather),
             ("rows", &self.rows),
             ("columns", &self.columns),
+            ("unseen_rows", &self.unseen_rows),
             ("emission", &self.emission),
             ("clamp", &self.clamp),
             ("clamp_value", &self.clamp_value),

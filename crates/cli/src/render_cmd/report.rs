@@ -66,12 +66,14 @@ pub fn summary(s: &Summary) -> Result<()> {
     }
     if let Some(m) = &s.extras.mrcs {
         eprintln!(
-            "mrcs: {} rows and {} columns per pass, {} pass(es); {} of {} lights seen by no row (left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
+            "mrcs: {} + {} rows and {} columns per pass, {} pass(es); {} of {} lights unseen by the first rows, {} by all (clustered by position); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
             m.rows,
+            m.unseen_rows,
             m.columns,
             m.passes,
-            m.unseen_lights,
+            m.first_round_unseen,
             m.lights,
+            m.unseen_lights,
             m.rows_s,
             m.cluster_s,
             m.columns_s,
@@ -114,6 +116,8 @@ pub fn summary(s: &Summary) -> Result<()> {
             "rows": m.rows,
             "columns": m.columns,
             "lights": m.lights,
+            "unseen_rows": m.unseen_rows,
+            "first_round_unseen": m.first_round_unseen,
             "unseen_lights": m.unseen_lights,
             "rows_s": m.rows_s,
             "cluster_s": m.cluster_s,

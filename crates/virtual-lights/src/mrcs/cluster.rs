@@ -13,8 +13,12 @@
 //! columns on a random line, and cuts the sorted order where the two halves' costs sum lowest,
 //! until there are c clusters. Nothing is quadratic in the number of lights.
 //!
-//! Columns of zero norm (lights no sampled row sees) are left out of every cluster: the caller
-//! counts them; they are MRCS's bias.
+//! Columns of zero norm (lights no sampled row sees) are not evidence that a light lights
+//! nothing: [`cluster_unseen`] groups them by position (a VSL lights the surfaces near itself, so
+//! near lights have overlapping footprints) into clusters of their own, which get a share of the
+//! representatives, drawn by power instead of norm ([`pick_representatives`] takes any
+//! selection weight). Every light is then in some cluster and the estimate is unbiased over the
+//! representative draws, for a fixed clustering.
 
 use rayon::prelude::*;
 use render::sampling::Pcg32;
@@ -53,6 +57,22 @@ impl ReducedColumns {
     #[inline]
     pub fn column_mut(&mut self, j: usize) -> &mut [f32] {
         &mut self.data[j * self.dim..(j + 1) * self.dim]
+    }
+
+    /// The columns of `self` followed, in each, by the same light's column of `other` (more rows).
+    pub fn stacked(&self, other: &ReducedColumns) -> ReducedColumns {
+        assert_eq!(
+            self.len(),
+            other.len(),
+            "stacking columns of different lights"
+        );
+        let dim = self.dim + other.dim;
+        let mut data = Vec::with_capacity(dim * self.len());
+        for j in 0..self.len() {
+            data.extend_from_slice(self.column(j));
+            data.extend_from_slice(other.column(j));
+        }
+        ReducedColumns { dim, data }
     }
 
     /// Euclidean norm of every column.
@@ -332,11 +352,13 @@ pub struct Representative {
     pub scale: f32,
 }
 
-/// Picks one light per cluster with probability ‖ρ_j‖ / Σ_C‖ρ_i‖ and scales it by the inverse
-/// of that probability, so that for a fixed clustering the expected sum of scaled columns is the
-/// sum of all clustered columns. Sorted by light index.
+/// Picks one light per cluster with probability w_j / Σ_C w_i (`weight` is the reduced-column
+/// norm for seen lights, as the paper, and a power proxy for unseen ones; uniform where a
+/// cluster's weights are all zero) and scales it by the inverse of that probability, so that for
+/// a fixed clustering the expected sum of scaled columns is the sum of all clustered columns.
+/// Sorted by light index.
 pub fn pick_representatives(
-    norm: &[f32],
+    weight: &[f32],
     clusters: &[Vec<u32>],
     rng: &mut Pcg32,
 ) -> Vec<Representative> {
@@ -350,7 +372,14 @@ pub fn pick_representatives(
                     scale: 1.0,
                 });
             }
-            let weights: Vec<f32> = members.iter().map(|&j| norm[j as usize]).collect();
+            let mut weights: Vec<f32> = members
+                .iter()
+                .map(|&j| weight[j as usize].max(0.0))
+                .map(|w| if w.is_finite() { w } else { 0.0 })
+                .collect();
+            if !(weights.iter().sum::<f32>() > 0.0) {
+                weights.fill(1.0);
+            }
             let dist = Distribution1D::new(&weights)?;
             let (k, pmf, _) = dist.sample(u);
             Some(Representative {
@@ -360,5 +389,51 @@ pub fn pick_representatives(
         })
         .collect();
     out.sort_unstable_by_key(|r| r.light);
+    out
+}
+
+/// Splits the lights `members` (positions `position`) into `k` clusters of about equal size by
+/// recursive median cuts along the longest side of their bounding box (a k-d tree with `k`
+/// leaves). Used for lights no row saw: their reduced columns say nothing, but a VSL lights the
+/// surfaces within a few radii of itself, so lights close together light about the same pixels.
+/// Each cluster lists light indices in increasing order.
+pub fn cluster_unseen(position: &[[f32; 3]], members: &[u32], k: usize) -> Vec<Vec<u32>> {
+    fn split(position: &[[f32; 3]], mut members: Vec<u32>, k: usize, out: &mut Vec<Vec<u32>>) {
+        if k <= 1 || members.len() <= 1 {
+            members.sort_unstable();
+            out.push(members);
+            return;
+        }
+        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+        for &j in &members {
+            for a in 0..3 {
+                lo[a] = lo[a].min(position[j as usize][a]);
+                hi[a] = hi[a].max(position[j as usize][a]);
+            }
+        }
+        let axis = (0..3)
+            .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+            .unwrap_or(0);
+        members.sort_unstable_by(|&a, &b| {
+            position[a as usize][axis]
+                .total_cmp(&position[b as usize][axis])
+                .then(a.cmp(&b))
+        });
+        // Cluster counts proportional to the member counts on each side.
+        let k_left = k / 2;
+        let cut = (members.len() * k_left / k).clamp(1, members.len() - 1);
+        let right = members.split_off(cut);
+        split(position, members, k_left, out);
+        split(position, right, k - k_left, out);
+    }
+    let mut out = Vec::with_capacity(k);
+    if !members.is_empty() {
+        split(
+            position,
+            members.to_vec(),
+            k.clamp(1, members.len()),
+            &mut out,
+        );
+    }
     out
 }

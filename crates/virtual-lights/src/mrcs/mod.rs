@@ -9,6 +9,12 @@
 //!   camera sample of the render (same film position, same generator), computed by
 //!   [`VplIntegrator::add_light_contributions`] — the same code as the brute-force gather,
 //!   visibility included.
+//! - **Rows for unseen lights**: lights whose reduced column is all zero after those rows get a
+//!   second round of up to `unseen_rows` rows, at the film pixels their VPL projects to (a VSL
+//!   lights the surface around itself, so the pixel that sees its position is where it is most
+//!   likely to be seen). Lights still unseen are clustered by position
+//!   ([`cluster::cluster_unseen`]) with a share of the columns proportional to their count, and
+//!   their representatives are drawn by power: no light is left out of the estimate.
 //! - **Columns**: the representatives with their scales become a reduced light set, which the
 //!   ordinary render driver gathers at every pixel (in parallel over pixels). Emission and direct
 //!   light are not matrix terms and are computed as without MRCS.
@@ -23,10 +29,11 @@ use crate::vpl_integrator::{LightShape, SphereLights, VplIntegrator};
 use cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
 use rayon::prelude::*;
 use render::integrator::{RayCounters, camera_sample};
-use render::math::Rgb;
+use render::math::{Rgb, luminance};
 use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
+use std::collections::HashSet;
 use std::time::Instant;
 
 /// Rows and columns of matrix row-column sampling.
@@ -36,16 +43,20 @@ pub struct MrcsConfig {
     pub rows: u32,
     /// Clusters, hence representative columns, per pass.
     pub columns: u32,
+    /// Most second-round rows, placed at the film pixels of lights the first rows did not see.
+    pub unseen_rows: u32,
 }
 
 impl Default for MrcsConfig {
     /// 256 rows (a 16 × 16 grid on a square image) and 1024 columns: the 2007 paper's 300 / 900
     /// rounded to a square grid, with a few more columns because VSL columns of glossy receivers
     /// differ more than shadow-mapped point lights.
+    /// A second round of at most 64 rows for lights the first 256 did not see.
     fn default() -> Self {
         Self {
             rows: 256,
             columns: 1024,
+            unseen_rows: 64,
         }
     }
 }
@@ -57,8 +68,12 @@ pub struct MrcsStats {
     /// Rows and representative columns of the last pass.
     pub rows: u32,
     pub columns: u32,
-    /// Lights over all passes, and those of them no row saw (left out: MRCS's bias).
+    /// Second-round rows of the last pass (at the pixels of lights the first rows missed).
+    pub unseen_rows: u32,
+    /// Lights over all passes; those the first rows did not see; those no row saw (clustered by
+    /// position and drawn by power).
     pub lights: u64,
+    pub first_round_unseen: u64,
     pub unseen_lights: u64,
     pub rows_s: f64,
     pub cluster_s: f64,
@@ -74,7 +89,9 @@ impl MrcsStats {
         self.passes += o.passes;
         self.rows = o.rows;
         self.columns = o.columns;
+        self.unseen_rows = o.unseen_rows;
         self.lights += o.lights;
+        self.first_round_unseen += o.first_round_unseen;
         self.unseen_lights += o.unseen_lights;
         self.rows_s += o.rows_s;
         self.cluster_s += o.cluster_s;
@@ -153,6 +170,48 @@ pub fn reduced_matrix(
     (columns, counters)
 }
 
+/// Up to `max` film pixels, not already rows, that lights with zero `norm` project to (their VPL
+/// positions through the pinhole camera), taken in a random order of those lights so that the
+/// rows spread over them. Empty for cameras without a projection.
+fn unseen_light_pixels(
+    scene: &Scene,
+    integrator: &VplIntegrator,
+    norm: &[f32],
+    (width, height): (u32, u32),
+    rows: &[(u32, u32)],
+    max: usize,
+    rng: &mut Pcg32,
+) -> Vec<(u32, u32)> {
+    let camera = scene.camera.prepare(width, height);
+    let mut unseen: Vec<u32> = (0..norm.len() as u32)
+        .filter(|&j| !(norm[j as usize] > 0.0))
+        .collect();
+    // Fisher–Yates.
+    for i in (1..unseen.len()).rev() {
+        let k = ((rng.next_f32() * (i + 1) as f32) as usize).min(i);
+        unseen.swap(i, k);
+    }
+    let mut taken: HashSet<(u32, u32)> = rows.iter().copied().collect();
+    let mut out = Vec::new();
+    for j in unseen {
+        if out.len() >= max {
+            break;
+        }
+        let Some(p) = camera.project(integrator.vpls.position[j as usize]) else {
+            continue;
+        };
+        let (x, y) = (p.film_px.x.floor(), p.film_px.y.floor());
+        if !(x >= 0.0 && y >= 0.0 && x < width as f32 && y < height as f32) {
+            continue;
+        }
+        let pixel = (x as u32, y as u32);
+        if taken.insert(pixel) {
+            out.push(pixel);
+        }
+    }
+    out
+}
+
 /// The reduced light set of one pass: representatives with their radii and scales.
 pub struct ReducedLights {
     pub vpls: VplSet,
@@ -196,21 +255,74 @@ pub fn reduce_lights(
 ) -> ReducedLights {
     let t0 = Instant::now();
     let mut rng = Pcg32::new(mix64(render_seed ^ 0x6d72_6373), 0x00c0_1a55);
-    let pixels = row_pixels(width, height, config.rows, &mut rng);
-    let (columns, row_counters) =
+    let n = integrator.vpls.len();
+    let mut pixels = row_pixels(width, height, config.rows, &mut rng);
+    let first_rows = pixels.len();
+    let (mut columns, mut row_counters) =
         reduced_matrix(scene, integrator, (width, height), &pixels, render_seed);
-    let norm = columns.norms();
+    let mut norm = columns.norms();
+    let first_round_unseen = norm.iter().filter(|&&x| !(x > 0.0)).count() as u64;
+    if first_round_unseen > 0 && config.unseen_rows > 0 {
+        let extra = unseen_light_pixels(
+            scene,
+            integrator,
+            &norm,
+            (width, height),
+            &pixels,
+            config.unseen_rows as usize,
+            &mut rng,
+        );
+        if !extra.is_empty() {
+            let (more, counters) =
+                reduced_matrix(scene, integrator, (width, height), &extra, render_seed);
+            row_counters.add(&counters);
+            columns = columns.stacked(&more);
+            pixels.extend(extra);
+            norm = columns.norms();
+        }
+    }
     let rows_s = t0.elapsed().as_secs_f64();
 
     let t1 = Instant::now();
-    let clusters = cluster_columns(&columns, &norm, config.columns as usize, &mut rng);
+    let unseen: Vec<u32> = (0..n as u32)
+        .filter(|&j| !(norm[j as usize] > 0.0))
+        .collect();
+    // Unseen lights get columns in proportion to their count (at least one, so that none is
+    // left out), the seen ones the rest.
+    let target = config.columns.max(1) as usize;
+    let unseen_columns = if unseen.is_empty() {
+        0
+    } else {
+        ((target as f64 * unseen.len() as f64 / n as f64).round() as usize)
+            .clamp(1, unseen.len())
+            .min(target.saturating_sub(1).max(1))
+    };
+    let mut clusters = cluster_columns(
+        &columns,
+        &norm,
+        target.saturating_sub(unseen_columns).max(1),
+        &mut rng,
+    );
     let matrix_bytes = (columns.data.len() * std::mem::size_of::<f32>()) as u64;
     drop(columns);
-    let representatives: Vec<Representative> = pick_representatives(&norm, &clusters, &mut rng);
+    let position: Vec<[f32; 3]> = integrator
+        .vpls
+        .position
+        .iter()
+        .map(|p| p.to_array())
+        .collect();
+    clusters.extend(cluster::cluster_unseen(&position, &unseen, unseen_columns));
+    // Selection weight: the reduced-column norm where a row saw the light (the paper), its
+    // power's luminance where none did.
+    let mut weight = norm;
+    for &j in &unseen {
+        weight[j as usize] = luminance(integrator.vpls.power[j as usize]);
+    }
+    let representatives: Vec<Representative> = pick_representatives(&weight, &clusters, &mut rng);
     let cluster_s = t1.elapsed().as_secs_f64();
 
     let chosen: Vec<u32> = representatives.iter().map(|r| r.light).collect();
-    let unseen = norm.iter().filter(|&&x| !(x > 0.0)).count() as u64;
+    let unseen = unseen.len() as u64;
     ReducedLights {
         vpls: integrator.vpls.subset(&chosen),
         radius: if radius.is_empty() {
@@ -221,9 +333,11 @@ pub fn reduce_lights(
         scale: representatives.iter().map(|r| r.scale).collect(),
         stats: MrcsStats {
             passes: 1,
-            rows: pixels.len() as u32,
+            rows: first_rows as u32,
             columns: representatives.len() as u32,
-            lights: integrator.vpls.len() as u64,
+            unseen_rows: (pixels.len() - first_rows) as u32,
+            lights: n as u64,
+            first_round_unseen,
             unseen_lights: unseen,
             rows_s,
             cluster_s,
