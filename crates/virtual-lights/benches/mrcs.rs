@@ -1,31 +1,30 @@
-//! Brute force against matrix row-column sampling for virtual spherical lights:
+//! Brute force against matrix row-column sampling for virtual spherical lights, on every scene:
 //! `cargo bench -p virtual-lights --bench mrcs [-- SCENE...]`.
 //!
-//! For the glossy spot-reflector (scenes/) and staircase2 (../shared/scenes) at 512² and 1 spp,
-//! at about 10³, 10⁴ and 10⁵ VSLs (one light-path set each, 10-NN radii, the CLI's default 64
-//! cone samples per strategy), it prints
-//! - brute force: the time to gather every light at a subset of pixels (the 4 × 4 film pixels
-//!   under every 8th reference pixel in x and y: 4096 of 262 144), exactly as the full render
-//!   computes those pixels (`integrator::render_pixels`), and that time scaled to the whole film
-//!   — a full brute-force render at 10⁵ lights would take hours here;
-//! - MRCS with the CLI defaults (256 rows, 1024 columns): rows, clustering and column times of a
-//!   full-film render, median of `MRCS_RUNS` runs (default 3; the image is the same each run);
-//! - relMSE of the MRCS image against brute force on the subset pixels; against the path-traced
-//!   reference (128²) for both on the 256 reference pixels the subset covers (film pixels
-//!   averaged 4 × 4), and for MRCS on the whole film averaged to 128²;
-//! - the speed-up: brute force (scaled) / MRCS (median).
+//! For every `scene.xml` under scenes/ and ../shared/scenes (or those whose name contains one of
+//! the arguments), at `MRCS_SIDE`² (default 64) and 1 spp, seed 11, at each light count of
+//! `MRCS_TARGETS` (default 10⁴; one light-path set each, seed 7, 10-NN radii, the CLI's default
+//! 64 cone samples per strategy), it prints
+//! - brute force: the time to gather every light at the pixels of every `MRCS_STRIDE`-th row and
+//!   column of the film (default 1: the whole film), exactly as the full render computes them
+//!   (`integrator::render_pixels`), and that time scaled to the whole film;
+//! - MRCS (rows, second-round rows, clustering, columns) on the whole film, median of `MRCS_RUNS`
+//!   runs (default 1; the image is the same each run), with the CLI defaults unless
+//!   `MRCS_ROWS`, `MRCS_UNSEEN_ROWS`, `MRCS_PROXY_ROWS`, `MRCS_DEFENSIVE`, `MRCS_COLUMNS`
+//!   say otherwise;
+//! - the speed-up, brute force (scaled) / MRCS, both measured in this run;
+//! - relMSE of the MRCS image against brute force on the brute-force pixels, and the relative
+//!   difference of their means;
+//! - the lights the first rows did not see, and those no row saw (clustered by position).
 //!
-//! Environment: `MRCS_RUNS`, `MRCS_SIDE` (film side, default 512), `MRCS_TARGETS` (comma-separated
-//! light counts), `MRCS_ROWS` and `MRCS_COLUMNS` (instead of the CLI defaults),
-//! `RAYON_NUM_THREADS`.
+//! `RAYON_NUM_THREADS` sets the threads.
 
 mod common;
 
 use common::{median, vpls_per_path};
 use render::film::Image;
-use render::image_io::read_exr;
 use render::integrator::{self, RenderSettings, render_pixels};
-use render::math::Rgb;
+use render::math::{Rgb, luminance};
 use render::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -35,8 +34,6 @@ use virtual_lights::passes::max_bounce_for_depth;
 use virtual_lights::vsl::radius::{RadiusRule, radii};
 use virtual_lights::{LightShape, LightTracer, SphereLights, VplIntegrator, trace_vpls};
 
-/// Every STRIDE-th reference pixel in x and y is covered by the brute-force subset.
-const STRIDE: u32 = 8;
 const VSL_SAMPLES: u32 = 64;
 
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
@@ -62,54 +59,63 @@ fn main() {
         .skip(1)
         .filter(|a| !a.starts_with('-'))
         .collect();
-    let runs: usize = env_or("MRCS_RUNS", 3).max(1);
-    let side: u32 = env_or("MRCS_SIDE", 512);
+    let runs: usize = env_or("MRCS_RUNS", 1).max(1);
+    let side: u32 = env_or("MRCS_SIDE", 64);
+    let stride: u32 = env_or("MRCS_STRIDE", 1).max(1);
     let targets: Vec<u32> = std::env::var("MRCS_TARGETS")
         .ok()
         .map(|s| s.split(',').filter_map(|t| t.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![1_000, 10_000, 100_000]);
+        .unwrap_or_else(|| vec![10_000]);
     let defaults = MrcsConfig::default();
     let config = MrcsConfig {
         rows: env_or("MRCS_ROWS", defaults.rows),
         columns: env_or("MRCS_COLUMNS", defaults.columns),
         unseen_rows: env_or("MRCS_UNSEEN_ROWS", defaults.unseen_rows),
+        proxy_rows: env_or("MRCS_PROXY_ROWS", defaults.proxy_rows),
+        defensive: env_or("MRCS_DEFENSIVE", defaults.defensive),
     };
     println!(
-        "threads {}; {side}² at 1 spp; MRCS {} rows, {} columns, median of {runs}; brute force under every {STRIDE}th reference pixel, scaled",
+        "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
         rayon::current_num_threads(),
         config.rows,
+        config.unseen_rows,
         config.columns
     );
     println!(
-        "{:<15} {:>7} {:>11} {:>11} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10} {:>10} {:>9} {:>9} {:>8}",
+        "{:<22} {:>7} {:>9} {:>9} {:>7} {:>7} {:>7} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",
         "scene",
         "VSLs",
-        "brute sub s",
-        "brute full",
+        "brute s",
+        "full s",
         "rows s",
         "clust s",
         "cols s",
         "MRCS s",
         "speed-up",
         "vs brute",
-        "MRCS v ref",
-        "brute v ref",
-        "MRCS film",
+        "mean",
+        "unseen1",
         "unseen"
     );
-    let scenes: [(&str, PathBuf, PathBuf); 2] = [
-        (
-            "spot-reflector",
-            root.join("scenes/spot-reflector/scene.xml"),
-            root.join("scenes/spot-reflector/reference/ref-128x128.exr"),
-        ),
-        (
-            "staircase2",
-            root.join("../shared/scenes/staircase2/scene.xml"),
-            root.join("../shared/references/staircase2/ref-128x128.exr"),
-        ),
-    ];
-    for (name, path, reference_path) in scenes {
+    let mut scenes: Vec<(String, PathBuf)> = Vec::new();
+    for (dir, label) in [("scenes", ""), ("../shared/scenes", "shared/")] {
+        let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
+            eprintln!("{}: not found", root.join(dir).display());
+            continue;
+        };
+        let mut found: Vec<(String, PathBuf)> = entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.join("scene.xml").is_file())
+            .map(|p| {
+                let name = p.file_name().unwrap_or_default().to_string_lossy();
+                (format!("{label}{name}"), p.join("scene.xml"))
+            })
+            .collect();
+        found.sort();
+        scenes.extend(found);
+    }
+    for (name, path) in scenes {
         if !wanted.is_empty() && !wanted.iter().any(|w| name.contains(w.as_str())) {
             continue;
         }
@@ -119,14 +125,7 @@ fn main() {
         let desc = match scene::load_file(&path, &options) {
             Ok(d) => d,
             Err(e) => {
-                eprintln!("{e}");
-                continue;
-            }
-        };
-        let reference = match read_exr(&reference_path) {
-            Ok(r) => r,
-            Err(e) => {
-                eprintln!("{}: {e}", reference_path.display());
+                eprintln!("{name}: {e}");
                 continue;
             }
         };
@@ -141,40 +140,10 @@ fn main() {
             seed: 11,
             spp_per_pass: 1,
         };
-        // Film pixels per reference pixel, in x and y (512 / 128 = 4).
-        let (fx, fy) = (side / reference.width, side / reference.height);
-        let covered: Vec<(u32, u32)> = (0..reference.height / STRIDE)
-            .flat_map(|j| {
-                (0..reference.width / STRIDE)
-                    .map(move |i| (i * STRIDE + STRIDE / 2, j * STRIDE + STRIDE / 2))
-            })
+        let subset: Vec<(u32, u32)> = (0..side)
+            .step_by(stride as usize)
+            .flat_map(|y| (0..side).step_by(stride as usize).map(move |x| (x, y)))
             .collect();
-        let subset: Vec<(u32, u32)> = covered
-            .iter()
-            .flat_map(|&(rx, ry)| {
-                (0..fy).flat_map(move |dy| (0..fx).map(move |dx| (rx * fx + dx, ry * fy + dy)))
-            })
-            .collect();
-        let reference_at: Vec<Rgb> = covered
-            .iter()
-            .map(|&(rx, ry)| reference.pixels[(ry * reference.width + rx) as usize])
-            .collect();
-        // Means of consecutive runs of fx·fy subset pixels: the covered reference pixels.
-        let downsample_subset = |px: &[Rgb]| -> Vec<Rgb> {
-            px.chunks_exact((fx * fy) as usize)
-                .map(|c| c.iter().fold(Rgb::ZERO, |a, &b| a + b) / c.len() as f32)
-                .collect()
-        };
-        let downsample_film = |img: &Image| -> Vec<Rgb> {
-            let mut out = vec![Rgb::ZERO; (reference.width * reference.height) as usize];
-            for y in 0..side {
-                for x in 0..side {
-                    let r = ((y / fy) * reference.width + x / fx) as usize;
-                    out[r] += img.pixels[(y * side + x) as usize] / (fx * fy) as f32;
-                }
-            }
-            out
-        };
         for &target in &targets {
             let tracer = LightTracer {
                 n_paths: ((target as f64 / per_path).round() as u32).max(1),
@@ -205,7 +174,7 @@ fn main() {
             let (mut rows_s, mut cluster_s, mut columns_s, mut total_s) =
                 (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             let mut image = None;
-            let mut unseen = 0;
+            let (mut unseen, mut first_unseen) = (0, 0);
             for _ in 0..runs {
                 let t0 = Instant::now();
                 let reduced = reduce_lights(
@@ -230,6 +199,7 @@ fn main() {
                 rows_s.push(reduced.stats.rows_s);
                 cluster_s.push(reduced.stats.cluster_s);
                 unseen = reduced.stats.unseen_lights;
+                first_unseen = reduced.stats.first_round_unseen;
                 image = Some(out.image);
             }
             let image = image.expect("at least one run");
@@ -237,9 +207,11 @@ fn main() {
                 .iter()
                 .map(|&(x, y)| image.pixels[(y * side + x) as usize])
                 .collect();
+            let mean = |p: &[Rgb]| p.iter().map(|c| luminance(*c) as f64).sum::<f64>();
+            let (brute_mean, mrcs_mean) = (mean(&brute_subset), mean(&mrcs_subset));
             let mrcs_s = median(total_s);
             println!(
-                "{:<15} {:>7} {:>11.2} {:>11.1} {:>8.2} {:>8.2} {:>8.2} {:>9.2} {:>8.1}× {:>10.5} {:>10.4} {:>9.4} {:>9.4} {:>8}",
+                "{:<22} {:>7} {:>9.2} {:>9.1} {:>7.2} {:>7.2} {:>7.2} {:>8.2} {:>8.1}× {:>9.5} {:>+8.2}% {:>7} {:>7}",
                 name,
                 vpls.len(),
                 brute_subset_s,
@@ -250,9 +222,8 @@ fn main() {
                 mrcs_s,
                 brute_full_s / mrcs_s,
                 rel_mse(&mrcs_subset, &brute_subset),
-                rel_mse(&downsample_subset(&mrcs_subset), &reference_at),
-                rel_mse(&downsample_subset(&brute_subset), &reference_at),
-                rel_mse(&downsample_film(&image), &reference.pixels),
+                100.0 * (mrcs_mean / brute_mean - 1.0),
+                first_unseen,
                 unseen,
             );
         }

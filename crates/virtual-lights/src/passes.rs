@@ -133,6 +133,7 @@ impl VplRenderConfig {
                     rows: p.integer("rows", d.rows, 1)?,
                     columns: p.integer("columns", d.columns, 1)?,
                     unseen_rows: p.integer("unseen_rows", d.unseen_rows, 0)?,
+                    ..d
                 });
                 if let LightModel::Points(PointOptions {
                     compensate: true, ..

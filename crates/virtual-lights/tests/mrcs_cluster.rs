@@ -75,7 +75,7 @@ fn clusters_partition_the_seen_columns_into_the_requested_count() {
     // As many clusters as seen columns (or more): singletons, each its own representative.
     let clusters = cluster_columns(&c, &norm, 300, &mut Pcg32::new(9, 0));
     assert!(clusters.iter().all(|m| m.len() == 1));
-    let reps = pick_representatives(&norm, &clusters, &mut Pcg32::new(1, 1));
+    let reps = pick_representatives(&norm, &clusters, 0.0, &mut Pcg32::new(1, 1));
     assert_eq!(reps.len(), 257);
     assert!(reps.iter().all(|r| r.scale == 1.0));
 }
@@ -97,7 +97,7 @@ fn parallel_columns_are_reproduced_by_one_representative() {
     let clusters = cluster_columns(&c, &norm, 3, &mut Pcg32::new(4, 4));
     let exact = total(&c, 0..90);
     for draw in 0..20 {
-        let reps = pick_representatives(&norm, &clusters, &mut Pcg32::new(draw, 7));
+        let reps = pick_representatives(&norm, &clusters, 0.0, &mut Pcg32::new(draw, 7));
         let mut estimate = [0.0f64; 4];
         for r in &reps {
             for (e, &x) in estimate.iter_mut().zip(c.column(r.light as usize)) {
@@ -128,7 +128,7 @@ fn representative_draws_are_unbiased_for_a_fixed_clustering() {
     let mut sum = vec![0.0f64; c.dim];
     let mut sum_sq = vec![0.0f64; c.dim];
     for d in 0..draws {
-        let reps = pick_representatives(&norm, &clusters, &mut Pcg32::new(d, 3));
+        let reps = pick_representatives(&norm, &clusters, 0.0, &mut Pcg32::new(d, 3));
         let mut est = vec![0.0f64; c.dim];
         for r in &reps {
             for (e, &x) in est.iter_mut().zip(c.column(r.light as usize)) {
@@ -169,7 +169,7 @@ fn error_falls_as_clusters_grow_and_clustering_beats_arbitrary_groups() {
     let mean_sq_error = |clusters: &[Vec<u32>]| {
         let mut acc = 0.0;
         for d in 0..200u64 {
-            let reps = pick_representatives(&norm, clusters, &mut Pcg32::new(d, 5));
+            let reps = pick_representatives(&norm, clusters, 0.0, &mut Pcg32::new(d, 5));
             let mut est = vec![0.0f64; c.dim];
             for r in &reps {
                 for (e, &x) in est.iter_mut().zip(c.column(r.light as usize)) {
@@ -264,7 +264,7 @@ fn unseen_lights_are_clustered_by_position_and_the_estimate_stays_unbiased() {
     let mut sum = vec![0.0f64; dim];
     let mut sum_sq = vec![0.0f64; dim];
     for d in 0..draws {
-        let reps = pick_representatives(&weight, &clusters, &mut Pcg32::new(d, 3));
+        let reps = pick_representatives(&weight, &clusters, 0.2, &mut Pcg32::new(d, 3));
         assert_eq!(reps.len(), clusters.len());
         let mut est = vec![0.0f64; dim];
         for r in &reps {
@@ -303,7 +303,7 @@ fn unseen_lights_are_clustered_by_position_and_the_estimate_stays_unbiased() {
 #[test]
 fn zero_weight_clusters_are_drawn_uniformly() {
     let clusters = vec![vec![3u32, 5, 8, 9]];
-    let reps = pick_representatives(&[0.0; 10], &clusters, &mut Pcg32::new(1, 1));
+    let reps = pick_representatives(&[0.0; 10], &clusters, 0.2, &mut Pcg32::new(1, 1));
     assert_eq!(reps.len(), 1);
     assert!(clusters[0].contains(&reps[0].light));
     assert!(

@@ -352,16 +352,22 @@ pub struct Representative {
     pub scale: f32,
 }
 
-/// Picks one light per cluster with probability w_j / Σ_C w_i (`weight` is the reduced-column
-/// norm for seen lights, as the paper, and a power proxy for unseen ones; uniform where a
-/// cluster's weights are all zero) and scales it by the inverse of that probability, so that for
-/// a fixed clustering the expected sum of scaled columns is the sum of all clustered columns.
+/// Picks one light per cluster with probability p_j = (1 − δ) w_j / Σ_C w_i + δ / |C| (`weight`
+/// is the reduced-column norm for seen lights, as the paper, and a power proxy for unseen ones;
+/// uniform where a cluster's weights are all zero; δ = `defensive`, 0 for the paper's estimator)
+/// and scales it by 1/p_j, so that for a fixed clustering the expected sum of scaled columns is
+/// the sum of all clustered columns, whatever δ. δ > 0 is defensive mixing (Hesterberg 1995):
+/// it caps every scale at |C|/δ, so that a light the rows saw faintly but that is bright at
+/// pixels no row sampled cannot be drawn with a huge scale and paint a splotch; it gives up the
+/// paper's zero variance for exactly parallel columns of unequal norm.
 /// Sorted by light index.
 pub fn pick_representatives(
     weight: &[f32],
     clusters: &[Vec<u32>],
+    defensive: f32,
     rng: &mut Pcg32,
 ) -> Vec<Representative> {
+    let defensive = defensive.clamp(0.0, 1.0);
     let mut out: Vec<Representative> = clusters
         .iter()
         .filter_map(|members| {
@@ -377,8 +383,14 @@ pub fn pick_representatives(
                 .map(|&j| weight[j as usize].max(0.0))
                 .map(|w| if w.is_finite() { w } else { 0.0 })
                 .collect();
-            if !(weights.iter().sum::<f32>() > 0.0) {
+            let total: f32 = weights.iter().sum();
+            if !(total > 0.0) {
                 weights.fill(1.0);
+            } else {
+                let m = members.len() as f32;
+                weights
+                    .iter_mut()
+                    .for_each(|w| *w = (1.0 - defensive) * *w / total + defensive / m);
             }
             let dist = Distribution1D::new(&weights)?;
             let (k, pmf, _) = dist.sample(u);

@@ -29,7 +29,7 @@ use crate::vpl_integrator::{LightShape, SphereLights, VplIntegrator};
 use cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
 use rayon::prelude::*;
 use render::integrator::{RayCounters, camera_sample};
-use render::math::{Rgb, luminance};
+use render::math::{Rgb, Vec3, luminance};
 use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
@@ -45,18 +45,26 @@ pub struct MrcsConfig {
     pub columns: u32,
     /// Most second-round rows, placed at the film pixels of lights the first rows did not see.
     pub unseen_rows: u32,
+    /// Unshadowed proxy rows appended to the reduced columns for clustering only (0: none).
+    pub proxy_rows: u32,
+    /// Defensive share δ of the representative probabilities: p_j = (1 − δ)‖ρ_j‖/Σ‖ρ‖ + δ/|C|
+    /// (0: the paper's).
+    pub defensive: f32,
 }
 
 impl Default for MrcsConfig {
     /// 256 rows (a 16 × 16 grid on a square image) and 1024 columns: the 2007 paper's 300 / 900
     /// rounded to a square grid, with a few more columns because VSL columns of glossy receivers
     /// differ more than shadow-mapped point lights.
-    /// A second round of at most 64 rows for lights the first 256 did not see.
+    /// No second round of rows (it finds few unseen lights for its cost: docs/results/mrcs.md),
+    /// 256 proxy rows and δ = 0.2 (both measured there).
     fn default() -> Self {
         Self {
             rows: 256,
             columns: 1024,
-            unseen_rows: 64,
+            unseen_rows: 0,
+            proxy_rows: 256,
+            defensive: 0.2,
         }
     }
 }
@@ -212,6 +220,78 @@ fn unseen_light_pixels(
     out
 }
 
+/// Surface points (position, geometric normal facing the camera) seen along the first camera
+/// samples of about `count` pixels, one per block of a grid as the rows.
+fn proxy_points(
+    scene: &Scene,
+    (width, height): (u32, u32),
+    count: u32,
+    seed: u64,
+    rng: &mut Pcg32,
+) -> Vec<(Vec3, Vec3)> {
+    let camera = scene.camera.prepare(width, height);
+    row_pixels(width, height, count, rng)
+        .par_iter()
+        .filter_map(|&(x, y)| {
+            let cs = camera_sample(scene, &camera, (x, y, width, height), seed, 0);
+            let hit = scene.accel.closest_hit(&cs.ray, cs.t_max)?;
+            let sp = scene.surface_point(&hit);
+            let n = if sp.ng.dot(cs.ray.dir) > 0.0 {
+                -sp.ng
+            } else {
+                sp.ng
+            };
+            Some((sp.p, n))
+        })
+        .collect()
+}
+
+/// For each light, the unshadowed, BSDF-free transfer to `points` — cos θ_light · cos θ_point /
+/// max(d², r²) with r the light's radius (0 for points) — scaled to the norm `norm` of its
+/// reduced column, so that where lights light the same rows alike the proxy rows still tell
+/// apart those whose footprints lie in different places (occluded interiors), and weigh as much
+/// as the true rows. Zero for lights of zero norm. One scalar per point.
+fn proxy_columns(
+    integrator: &VplIntegrator,
+    radius: &[f32],
+    points: &[(Vec3, Vec3)],
+    norm: &[f32],
+) -> ReducedColumns {
+    let n = integrator.vpls.len();
+    let dim = points.len();
+    let mut out = ReducedColumns::zeros(dim, n);
+    out.data
+        .par_chunks_mut(dim.max(1))
+        .enumerate()
+        .for_each(|(j, col)| {
+            if !(norm[j] > 0.0) || dim == 0 {
+                return;
+            }
+            let p = integrator.vpls.position[j];
+            let nl = integrator.vpls.normal_shading[j];
+            let r2 = radius.get(j).map_or(0.0, |r| r * r);
+            let mut sq = 0.0f32;
+            for (v, &(q, nq)) in col.iter_mut().zip(points) {
+                let d = q - p;
+                let d2 = d.length_squared();
+                if !(d2 > 0.0) {
+                    continue;
+                }
+                let w = d / d2.sqrt();
+                let g = nl.dot(w).abs() * nq.dot(-w).max(0.0) / d2.max(r2).max(1e-12);
+                *v = g;
+                sq += g * g;
+            }
+            if sq > 0.0 && sq.is_finite() {
+                let s = norm[j] / sq.sqrt();
+                col.iter_mut().for_each(|v| *v *= s);
+            } else {
+                col.fill(0.0);
+            }
+        });
+    out
+}
+
 /// The reduced light set of one pass: representatives with their radii and scales.
 pub struct ReducedLights {
     pub vpls: VplSet,
@@ -284,6 +364,23 @@ pub fn reduce_lights(
     let rows_s = t0.elapsed().as_secs_f64();
 
     let t1 = Instant::now();
+    // Clustering sees the rows and, if asked, unshadowed proxy rows; representatives are drawn
+    // by the rows' norm alone.
+    let (columns, cluster_norm) = if config.proxy_rows > 0 {
+        let points = proxy_points(
+            scene,
+            (width, height),
+            config.proxy_rows,
+            render_seed,
+            &mut rng,
+        );
+        let proxy = proxy_columns(integrator, radius, &points, &norm);
+        let c = columns.stacked(&proxy);
+        let cn = c.norms();
+        (c, cn)
+    } else {
+        (columns, norm.clone())
+    };
     let unseen: Vec<u32> = (0..n as u32)
         .filter(|&j| !(norm[j as usize] > 0.0))
         .collect();
@@ -299,7 +396,7 @@ pub fn reduce_lights(
     };
     let mut clusters = cluster_columns(
         &columns,
-        &norm,
+        &cluster_norm,
         target.saturating_sub(unseen_columns).max(1),
         &mut rng,
     );
@@ -318,7 +415,8 @@ pub fn reduce_lights(
     for &j in &unseen {
         weight[j as usize] = luminance(integrator.vpls.power[j as usize]);
     }
-    let representatives: Vec<Representative> = pick_representatives(&weight, &clusters, &mut rng);
+    let representatives: Vec<Representative> =
+        pick_representatives(&weight, &clusters, config.defensive, &mut rng);
     let cluster_s = t1.elapsed().as_secs_f64();
 
     let chosen: Vec<u32> = representatives.iter().map(|r| r.light).collect();
