@@ -9,7 +9,9 @@
 //!   column of the film (default 1: the whole film), exactly as the full render computes them
 //!   (`integrator::render_pixels`), and that time scaled to the whole film;
 //! - MRCS (rows, second-round rows, clustering, columns) on the whole film, median of `MRCS_RUNS`
-//!   runs (default 1; the image is the same each run), with the CLI defaults unless
+//!   runs (default 1), run k with generator stream k (`MrcsConfig::stream`: other row pixels,
+//!   clusters and representatives; the relMSE is the median over runs too), with the CLI
+//!   defaults unless
 //!   `MRCS_ROWS`, `MRCS_UNSEEN_ROWS`, `MRCS_PROXY_ROWS`, `MRCS_DEFENSIVE`, `MRCS_COLUMNS`
 //!   say otherwise;
 //! - the speed-up, brute force (scaled) / MRCS, both measured in this run;
@@ -73,6 +75,7 @@ fn main() {
         unseen_rows: env_or("MRCS_UNSEEN_ROWS", defaults.unseen_rows),
         proxy_rows: env_or("MRCS_PROXY_ROWS", defaults.proxy_rows),
         defensive: env_or("MRCS_DEFENSIVE", defaults.defensive),
+        stream: 0,
     };
     println!(
         "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
@@ -173,15 +176,19 @@ fn main() {
 
             let (mut rows_s, mut cluster_s, mut columns_s, mut total_s) =
                 (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-            let mut image = None;
+            let (mut errors, mut mean_diffs, mut all_errors) = (Vec::new(), Vec::new(), Vec::new());
             let (mut unseen, mut first_unseen) = (0, 0);
-            for _ in 0..runs {
+            let mean = |p: &[Rgb]| p.iter().map(|c| luminance(*c) as f64).sum::<f64>();
+            for run in 0..runs {
                 let t0 = Instant::now();
                 let reduced = reduce_lights(
                     &scene,
                     &brute,
                     &radius,
-                    &config,
+                    &MrcsConfig {
+                        stream: run as u64,
+                        ..config
+                    },
                     (side, side),
                     settings.seed,
                 );
@@ -200,15 +207,15 @@ fn main() {
                 cluster_s.push(reduced.stats.cluster_s);
                 unseen = reduced.stats.unseen_lights;
                 first_unseen = reduced.stats.first_round_unseen;
-                image = Some(out.image);
+                let mrcs_subset: Vec<Rgb> = subset
+                    .iter()
+                    .map(|&(x, y)| out.image.pixels[(y * side + x) as usize])
+                    .collect();
+                let e = rel_mse(&mrcs_subset, &brute_subset);
+                errors.push(e);
+                all_errors.push(format!("{e:.4}"));
+                mean_diffs.push(mean(&mrcs_subset) / mean(&brute_subset) - 1.0);
             }
-            let image = image.expect("at least one run");
-            let mrcs_subset: Vec<Rgb> = subset
-                .iter()
-                .map(|&(x, y)| image.pixels[(y * side + x) as usize])
-                .collect();
-            let mean = |p: &[Rgb]| p.iter().map(|c| luminance(*c) as f64).sum::<f64>();
-            let (brute_mean, mrcs_mean) = (mean(&brute_subset), mean(&mrcs_subset));
             let mrcs_s = median(total_s);
             println!(
                 "{:<22} {:>7} {:>9.2} {:>9.1} {:>7.2} {:>7.2} {:>7.2} {:>8.2} {:>8.1}× {:>9.5} {:>+8.2}% {:>7} {:>7}",
@@ -221,11 +228,14 @@ fn main() {
                 median(columns_s),
                 mrcs_s,
                 brute_full_s / mrcs_s,
-                rel_mse(&mrcs_subset, &brute_subset),
-                100.0 * (mrcs_mean / brute_mean - 1.0),
+                median(errors),
+                100.0 * median(mean_diffs),
                 first_unseen,
                 unseen,
             );
+            if runs > 1 {
+                println!("  relMSE of each run: {}", all_errors.join(" "));
+            }
         }
     }
 }

@@ -50,6 +50,10 @@ pub struct MrcsConfig {
     /// Defensive share δ of the representative probabilities: p_j = (1 − δ)‖ρ_j‖/Σ‖ρ‖ + δ/|C|
     /// (0: the paper's).
     pub defensive: f32,
+    /// Salt of the generator that picks row pixels, centres, split lines and representatives (the
+    /// rows' camera samples stay the render's): another stream is another MRCS draw of the same
+    /// render, for measuring the spread of its error.
+    pub stream: u64,
 }
 
 impl Default for MrcsConfig {
@@ -65,6 +69,7 @@ impl Default for MrcsConfig {
             unseen_rows: 0,
             proxy_rows: 256,
             defensive: 0.2,
+            stream: 0,
         }
     }
 }
@@ -334,7 +339,10 @@ pub fn reduce_lights(
     render_seed: u64,
 ) -> ReducedLights {
     let t0 = Instant::now();
-    let mut rng = Pcg32::new(mix64(render_seed ^ 0x6d72_6373), 0x00c0_1a55);
+    let mut rng = Pcg32::new(
+        mix64(render_seed ^ 0x6d72_6373 ^ mix64(config.stream)),
+        0x00c0_1a55,
+    );
     let n = integrator.vpls.len();
     let mut pixels = row_pixels(width, height, config.rows, &mut rng);
     let first_rows = pixels.len();
