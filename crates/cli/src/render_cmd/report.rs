@@ -66,11 +66,11 @@ pub fn summary(s: &Summary) -> Result<()> {
     }
     if let Some(m) = &s.extras.mrcs {
         eprintln!(
-            "mrcs: {} + {} rows and {} columns per pass, {} pass(es); {} of {} lights unseen by the first rows, {} by all (clustered by position); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
+            "mrcs: {} rows and {} columns per pass, {} pass(es), {} second-round rows; {} of {} lights unseen by the first rows, {} by all (clustered by position, not left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
             m.rows,
-            m.unseen_rows,
             m.columns,
             m.passes,
+            m.unseen_rows,
             m.first_round_unseen,
             m.lights,
             m.unseen_lights,
