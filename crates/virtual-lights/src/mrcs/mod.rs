@@ -9,6 +9,12 @@
 //!   camera sample of the render (same film position, same generator), computed by
 //!   [`VplIntegrator::add_light_contributions`] — the same code as the brute-force gather,
 //!   visibility included.
+//! - **Rows for unseen lights**: lights whose reduced column is all zero after those rows get a
+//!   second round of up to `unseen_rows` rows, at the film pixels their VPL projects to (a VSL
+//!   lights the surface around itself, so the pixel that sees its position is where it is most
+//!   likely to be seen). Lights still unseen are clustered by position
+//!   ([`cluster::cluster_unseen`]) with a share of the columns proportional to their count, and
+//!   their representatives are drawn by power: no light is left out of the estimate.
 //! - **Columns**: the representatives with their scales become a reduced light set, which the
 //!   ordinary render driver gathers at every pixel (in parallel over pixels). Emission and direct
 //!   light are not matrix terms and are computed as without MRCS.
@@ -23,10 +29,11 @@ use crate::vpl_integrator::{LightShape, SphereLights, VplIntegrator};
 use cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
 use rayon::prelude::*;
 use render::integrator::{RayCounters, camera_sample};
-use render::math::Rgb;
+use render::math::{Rgb, Vec3, luminance};
 use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
+use std::collections::HashSet;
 use std::time::Instant;
 
 /// Rows and columns of matrix row-column sampling.
@@ -36,16 +43,33 @@ pub struct MrcsConfig {
     pub rows: u32,
     /// Clusters, hence representative columns, per pass.
     pub columns: u32,
+    /// Most second-round rows, placed at the film pixels of lights the first rows did not see.
+    pub unseen_rows: u32,
+    /// Unshadowed proxy rows appended to the reduced columns for clustering only (0: none).
+    pub proxy_rows: u32,
+    /// Defensive share δ of the representative probabilities: p_j = (1 − δ)‖ρ_j‖/Σ‖ρ‖ + δ/|C|
+    /// (0: the paper's).
+    pub defensive: f32,
+    /// Salt of the generator that picks row pixels, centres, split lines and representatives (the
+    /// rows' camera samples stay the render's): another stream is another MRCS draw of the same
+    /// render, for measuring the spread of its error.
+    pub stream: u64,
 }
 
 impl Default for MrcsConfig {
     /// 256 rows (a 16 × 16 grid on a square image) and 1024 columns: the 2007 paper's 300 / 900
     /// rounded to a square grid, with a few more columns because VSL columns of glossy receivers
     /// differ more than shadow-mapped point lights.
+    /// No second round of rows (it finds few unseen lights for its cost: docs/results/mrcs.md),
+    /// 256 proxy rows and δ = 0.2 (both measured there).
     fn default() -> Self {
         Self {
             rows: 256,
             columns: 1024,
+            unseen_rows: 0,
+            proxy_rows: 256,
+            defensive: 0.2,
+            stream: 0,
         }
     }
 }
@@ -57,8 +81,12 @@ pub struct MrcsStats {
     /// Rows and representative columns of the last pass.
     pub rows: u32,
     pub columns: u32,
-    /// Lights over all passes, and those of them no row saw (left out: MRCS's bias).
+    /// Second-round rows of the last pass (at the pixels of lights the first rows missed).
+    pub unseen_rows: u32,
+    /// Lights over all passes; those the first rows did not see; those no row saw (clustered by
+    /// position and drawn by power).
     pub lights: u64,
+    pub first_round_unseen: u64,
     pub unseen_lights: u64,
     pub rows_s: f64,
     pub cluster_s: f64,
@@ -74,7 +102,9 @@ impl MrcsStats {
         self.passes += o.passes;
         self.rows = o.rows;
         self.columns = o.columns;
+        self.unseen_rows = o.unseen_rows;
         self.lights += o.lights;
+        self.first_round_unseen += o.first_round_unseen;
         self.unseen_lights += o.unseen_lights;
         self.rows_s += o.rows_s;
         self.cluster_s += o.cluster_s;
@@ -153,6 +183,120 @@ pub fn reduced_matrix(
     (columns, counters)
 }
 
+/// Up to `max` film pixels, not already rows, that lights with zero `norm` project to (their VPL
+/// positions through the pinhole camera), taken in a random order of those lights so that the
+/// rows spread over them. Empty for cameras without a projection.
+fn unseen_light_pixels(
+    scene: &Scene,
+    integrator: &VplIntegrator,
+    norm: &[f32],
+    (width, height): (u32, u32),
+    rows: &[(u32, u32)],
+    max: usize,
+    rng: &mut Pcg32,
+) -> Vec<(u32, u32)> {
+    let camera = scene.camera.prepare(width, height);
+    let mut unseen: Vec<u32> = (0..norm.len() as u32)
+        .filter(|&j| !(norm[j as usize] > 0.0))
+        .collect();
+    // Fisher–Yates.
+    for i in (1..unseen.len()).rev() {
+        let k = ((rng.next_f32() * (i + 1) as f32) as usize).min(i);
+        unseen.swap(i, k);
+    }
+    let mut taken: HashSet<(u32, u32)> = rows.iter().copied().collect();
+    let mut out = Vec::new();
+    for j in unseen {
+        if out.len() >= max {
+            break;
+        }
+        let Some(p) = camera.project(integrator.vpls.position[j as usize]) else {
+            continue;
+        };
+        let (x, y) = (p.film_px.x.floor(), p.film_px.y.floor());
+        if !(x >= 0.0 && y >= 0.0 && x < width as f32 && y < height as f32) {
+            continue;
+        }
+        let pixel = (x as u32, y as u32);
+        if taken.insert(pixel) {
+            out.push(pixel);
+        }
+    }
+    out
+}
+
+/// Surface points (position, geometric normal facing the camera) seen along the first camera
+/// samples of about `count` pixels, one per block of a grid as the rows.
+fn proxy_points(
+    scene: &Scene,
+    (width, height): (u32, u32),
+    count: u32,
+    seed: u64,
+    rng: &mut Pcg32,
+) -> Vec<(Vec3, Vec3)> {
+    let camera = scene.camera.prepare(width, height);
+    row_pixels(width, height, count, rng)
+        .par_iter()
+        .filter_map(|&(x, y)| {
+            let cs = camera_sample(scene, &camera, (x, y, width, height), seed, 0);
+            let hit = scene.accel.closest_hit(&cs.ray, cs.t_max)?;
+            let sp = scene.surface_point(&hit);
+            let n = if sp.ng.dot(cs.ray.dir) > 0.0 {
+                -sp.ng
+            } else {
+                sp.ng
+            };
+            Some((sp.p, n))
+        })
+        .collect()
+}
+
+/// For each light, the unshadowed, BSDF-free transfer to `points` — cos θ_light · cos θ_point /
+/// max(d², r²) with r the light's radius (0 for points) — scaled to the norm `norm` of its
+/// reduced column, so that where lights light the same rows alike the proxy rows still tell
+/// apart those whose footprints lie in different places (occluded interiors), and weigh as much
+/// as the true rows. Zero for lights of zero norm. One scalar per point.
+fn proxy_columns(
+    integrator: &VplIntegrator,
+    radius: &[f32],
+    points: &[(Vec3, Vec3)],
+    norm: &[f32],
+) -> ReducedColumns {
+    let n = integrator.vpls.len();
+    let dim = points.len();
+    let mut out = ReducedColumns::zeros(dim, n);
+    out.data
+        .par_chunks_mut(dim.max(1))
+        .enumerate()
+        .for_each(|(j, col)| {
+            if !(norm[j] > 0.0) || dim == 0 {
+                return;
+            }
+            let p = integrator.vpls.position[j];
+            let nl = integrator.vpls.normal_shading[j];
+            let r2 = radius.get(j).map_or(0.0, |r| r * r);
+            let mut sq = 0.0f32;
+            for (v, &(q, nq)) in col.iter_mut().zip(points) {
+                let d = q - p;
+                let d2 = d.length_squared();
+                if !(d2 > 0.0) {
+                    continue;
+                }
+                let w = d / d2.sqrt();
+                let g = nl.dot(w).abs() * nq.dot(-w).max(0.0) / d2.max(r2).max(1e-12);
+                *v = g;
+                sq += g * g;
+            }
+            if sq > 0.0 && sq.is_finite() {
+                let s = norm[j] / sq.sqrt();
+                col.iter_mut().for_each(|v| *v *= s);
+            } else {
+                col.fill(0.0);
+            }
+        });
+    out
+}
+
 /// The reduced light set of one pass: representatives with their radii and scales.
 pub struct ReducedLights {
     pub vpls: VplSet,
@@ -195,22 +339,96 @@ pub fn reduce_lights(
     render_seed: u64,
 ) -> ReducedLights {
     let t0 = Instant::now();
-    let mut rng = Pcg32::new(mix64(render_seed ^ 0x6d72_6373), 0x00c0_1a55);
-    let pixels = row_pixels(width, height, config.rows, &mut rng);
-    let (columns, row_counters) =
+    let mut rng = Pcg32::new(
+        mix64(render_seed ^ 0x6d72_6373 ^ mix64(config.stream)),
+        0x00c0_1a55,
+    );
+    let n = integrator.vpls.len();
+    let mut pixels = row_pixels(width, height, config.rows, &mut rng);
+    let first_rows = pixels.len();
+    let (mut columns, mut row_counters) =
         reduced_matrix(scene, integrator, (width, height), &pixels, render_seed);
-    let norm = columns.norms();
+    let mut norm = columns.norms();
+    let first_round_unseen = norm.iter().filter(|&&x| !(x > 0.0)).count() as u64;
+    if first_round_unseen > 0 && config.unseen_rows > 0 {
+        let extra = unseen_light_pixels(
+            scene,
+            integrator,
+            &norm,
+            (width, height),
+            &pixels,
+            config.unseen_rows as usize,
+            &mut rng,
+        );
+        if !extra.is_empty() {
+            let (more, counters) =
+                reduced_matrix(scene, integrator, (width, height), &extra, render_seed);
+            row_counters.add(&counters);
+            columns = columns.stacked(&more);
+            pixels.extend(extra);
+            norm = columns.norms();
+        }
+    }
     let rows_s = t0.elapsed().as_secs_f64();
 
     let t1 = Instant::now();
-    let clusters = cluster_columns(&columns, &norm, config.columns as usize, &mut rng);
+    // Clustering sees the rows and, if asked, unshadowed proxy rows; representatives are drawn
+    // by the rows' norm alone.
+    let (columns, cluster_norm) = if config.proxy_rows > 0 {
+        let points = proxy_points(
+            scene,
+            (width, height),
+            config.proxy_rows,
+            render_seed,
+            &mut rng,
+        );
+        let proxy = proxy_columns(integrator, radius, &points, &norm);
+        let c = columns.stacked(&proxy);
+        let cn = c.norms();
+        (c, cn)
+    } else {
+        (columns, norm.clone())
+    };
+    let unseen: Vec<u32> = (0..n as u32)
+        .filter(|&j| !(norm[j as usize] > 0.0))
+        .collect();
+    // Unseen lights get columns in proportion to their count (at least one, so that none is
+    // left out), the seen ones the rest.
+    let target = config.columns.max(1) as usize;
+    let unseen_columns = if unseen.is_empty() {
+        0
+    } else {
+        ((target as f64 * unseen.len() as f64 / n as f64).round() as usize)
+            .clamp(1, unseen.len())
+            .min(target.saturating_sub(1).max(1))
+    };
+    let mut clusters = cluster_columns(
+        &columns,
+        &cluster_norm,
+        target.saturating_sub(unseen_columns).max(1),
+        &mut rng,
+    );
     let matrix_bytes = (columns.data.len() * std::mem::size_of::<f32>()) as u64;
     drop(columns);
-    let representatives: Vec<Representative> = pick_representatives(&norm, &clusters, &mut rng);
+    let position: Vec<[f32; 3]> = integrator
+        .vpls
+        .position
+        .iter()
+        .map(|p| p.to_array())
+        .collect();
+    clusters.extend(cluster::cluster_unseen(&position, &unseen, unseen_columns));
+    // Selection weight: the reduced-column norm where a row saw the light (the paper), its
+    // power's luminance where none did.
+    let mut weight = norm;
+    for &j in &unseen {
+        weight[j as usize] = luminance(integrator.vpls.power[j as usize]);
+    }
+    let representatives: Vec<Representative> =
+        pick_representatives(&weight, &clusters, config.defensive, &mut rng);
     let cluster_s = t1.elapsed().as_secs_f64();
 
     let chosen: Vec<u32> = representatives.iter().map(|r| r.light).collect();
-    let unseen = norm.iter().filter(|&&x| !(x > 0.0)).count() as u64;
+    let unseen = unseen.len() as u64;
     ReducedLights {
         vpls: integrator.vpls.subset(&chosen),
         radius: if radius.is_empty() {
@@ -221,9 +439,11 @@ pub fn reduce_lights(
         scale: representatives.iter().map(|r| r.scale).collect(),
         stats: MrcsStats {
             passes: 1,
-            rows: pixels.len() as u32,
+            rows: first_rows as u32,
             columns: representatives.len() as u32,
-            lights: integrator.vpls.len() as u64,
+            unseen_rows: (pixels.len() - first_rows) as u32,
+            lights: n as u64,
+            first_round_unseen,
             unseen_lights: unseen,
             rows_s,
             cluster_s,
