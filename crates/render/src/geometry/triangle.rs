@@ -204,7 +204,9 @@ impl TriangleMesh {
     /// (Mitsuba's `Mesh::compute_surface_interaction`), or the edges p1 − p0 and p2 − p0 when the
     /// mesh has no uvs (uv is then the barycentric (b1, b2), so these are its derivatives too).
     /// A degenerate uv parameterisation keeps an edge for each (Mitsuba takes an arbitrary basis
-    /// around the normal there).
+    /// around the normal there). Inlined so that `surface_point_at`, which keeps only dp/du,
+    /// shares its loads and drops the dp/dv arithmetic.
+    #[inline]
     pub fn uv_derivatives(&self, prim: usize) -> (Vec3, Vec3) {
         let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
         let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
