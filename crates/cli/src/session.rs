@@ -28,6 +28,7 @@ pub const INTEGRATOR_OPTIONS: &[(&str, bool)] = &[
     ("rows", false),
     ("columns", false),
     ("unseen_rows", false),
+    ("slice_columns", false),
     ("progressive", true),
     ("emission", false),
     ("clamp", false),

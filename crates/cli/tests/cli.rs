@@ -301,7 +301,16 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
         args.extend_from_slice(extra);
         bin().args(&args).output().unwrap()
     };
-    let mrcs = ["--gather", "mrcs", "--rows", "16", "--columns", "8"];
+    let mrcs = [
+        "--gather",
+        "mrcs",
+        "--rows",
+        "16",
+        "--columns",
+        "8",
+        "--slice-columns",
+        "12",
+    ];
     let mut images = Vec::new();
     for (name, integrator, threads) in [
         ("vpl", "vpl", "2"),
@@ -317,7 +326,8 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{name}: {err}");
         assert!(
-            err.contains("mrcs: 16 rows and 8 columns per pass, 1 pass(es)"),
+            err.contains("mrcs: 16 rows and 8 columns per pass, ")
+                && err.contains(" per slice, 1 pass(es)"),
             "{name}: {err}"
         );
         let json: serde_json::Value =
@@ -325,6 +335,9 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
         let m = &json["mrcs"];
         assert_eq!(m["rows"], 16, "{name}: {json}");
         assert_eq!(m["columns"], 8, "{name}: {json}");
+        // Slices refine the 8 global clusters, to at most 12.
+        let per_slice = m["slice_columns"].as_u64().unwrap();
+        assert!((8..=12).contains(&per_slice), "{name}: {json}");
         assert!(m["lights"].as_u64().unwrap() > 8, "{name}: {json}");
         assert!(m["unseen_lights"].as_u64().unwrap() < m["lights"].as_u64().unwrap());
         for key in ["rows_s", "cluster_s", "columns_s"] {
@@ -346,7 +359,7 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
         ),
         (
             &["--integrator", "vpl", "--columns", "8"][..],
-            "--columns: integrator 'vpl': rows, columns and unseen_rows are options of gather = mrcs",
+            "--columns: integrator 'vpl': rows, columns, unseen_rows and slice_columns are options of gather = mrcs",
         ),
         (
             &["--integrator", "vsl", "--gather-fraction", "0"][..],

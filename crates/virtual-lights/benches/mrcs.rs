@@ -12,14 +12,15 @@
 //!   runs (default 1), run k with generator stream k (`MrcsConfig::stream`: other row pixels,
 //!   clusters and representatives; the relMSE is the median over runs too), with the CLI
 //!   defaults unless
-//!   `MRCS_ROWS`, `MRCS_UNSEEN_ROWS`, `MRCS_PROXY_ROWS`, `MRCS_DEFENSIVE`, `MRCS_COLUMNS`
-//!   say otherwise;
+//!   `MRCS_ROWS`, `MRCS_UNSEEN_ROWS`, `MRCS_PROXY_ROWS`, `MRCS_DEFENSIVE`, `MRCS_COLUMNS`,
+//!   `MRCS_SLICE_COLUMNS`, `MRCS_SLICE_NEIGHBOURS` say otherwise;
 //! - the speed-up, brute force (scaled) / MRCS, both measured in this run;
 //! - relMSE of the MRCS image against brute force on the brute-force pixels, and the relative
 //!   difference of their means;
 //! - the lights the first rows did not see, and those no row saw (clustered by position).
 //!
-//! `RAYON_NUM_THREADS` sets the threads.
+//! `RAYON_NUM_THREADS` sets the threads; `MRCS_DIAG=1` prints, per run, the eight pixels with the
+//! largest share of the relMSE and both images' values there.
 
 mod common;
 
@@ -75,14 +76,18 @@ fn main() {
         unseen_rows: env_or("MRCS_UNSEEN_ROWS", defaults.unseen_rows),
         proxy_rows: env_or("MRCS_PROXY_ROWS", defaults.proxy_rows),
         defensive: env_or("MRCS_DEFENSIVE", defaults.defensive),
+        slice_columns: env_or("MRCS_SLICE_COLUMNS", defaults.slice_columns),
+        slice_neighbours: env_or("MRCS_SLICE_NEIGHBOURS", defaults.slice_neighbours),
         stream: 0,
     };
     println!(
-        "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
+        "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, {} per slice ({} neighbours), median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
         rayon::current_num_threads(),
         config.rows,
         config.unseen_rows,
-        config.columns
+        config.columns,
+        config.slice_columns,
+        config.slice_neighbours
     );
     println!(
         "{:<22} {:>7} {:>9} {:>9} {:>7} {:>7} {:>7} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",
@@ -212,6 +217,24 @@ fn main() {
                     .map(|&(x, y)| out.image.pixels[(y * side + x) as usize])
                     .collect();
                 let e = rel_mse(&mrcs_subset, &brute_subset);
+                if std::env::var("MRCS_DIAG").is_ok() {
+                    let mut terms: Vec<(f64, usize)> = mrcs_subset
+                        .iter()
+                        .zip(&brute_subset)
+                        .enumerate()
+                        .map(|(i, (x, r))| (rel_mse(&[*x], &[*r]), i))
+                        .collect();
+                    terms.sort_by(|a, b| b.0.total_cmp(&a.0));
+                    for &(t, i) in terms.iter().take(8) {
+                        eprintln!(
+                            "  px {:?}: share {:.3} mrcs {:?} brute {:?}",
+                            subset[i],
+                            t / terms.len() as f64 / e,
+                            mrcs_subset[i],
+                            brute_subset[i]
+                        );
+                    }
+                }
                 errors.push(e);
                 all_errors.push(format!("{e:.4}"));
                 mean_diffs.push(mean(&mrcs_subset) / mean(&brute_subset) - 1.0);

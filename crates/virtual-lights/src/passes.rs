@@ -133,6 +133,7 @@ impl VplRenderConfig {
                     rows: p.integer("rows", d.rows, 1)?,
                     columns: p.integer("columns", d.columns, 1)?,
                     unseen_rows: p.integer("unseen_rows", d.unseen_rows, 0)?,
+                    slice_columns: p.integer("slice_columns", d.slice_columns, 0)?,
                     ..d
                 });
                 if let LightModel::Points(PointOptions {
@@ -147,11 +148,11 @@ impl VplRenderConfig {
                 gather
             }
             _ => {
-                for name in ["rows", "columns", "unseen_rows"] {
+                for name in ["rows", "columns", "unseen_rows", "slice_columns"] {
                     if p.contains(name) {
                         return Err(p.error_at(
                             name,
-                            "rows, columns and unseen_rows are options of gather = mrcs",
+                            "rows, columns, unseen_rows and slice_columns are options of gather = mrcs",
                         ));
                     }
                 }

@@ -1,11 +1,12 @@
 //! Clustering and representatives of matrix row-column sampling on synthetic reduced matrices
-//! (docs/algorithms.md §6.8 tests (i)–(iii) at the matrix level; the image-level tests are in
+//! (docs/algorithms.md §6.9 tests (i)–(iii) at the matrix level; the image-level tests are in
 //! `mrcs_images.rs`).
 
 use render::sampling::Pcg32;
 use virtual_lights::mrcs::cluster::{
     ReducedColumns, cluster_columns, cluster_unseen, dot, pick_representatives,
 };
+use virtual_lights::mrcs::slice::{local_columns, slice_representatives};
 
 /// `n` columns of length `dim` with entries from `entry(light, k)`.
 fn columns(n: usize, dim: usize, mut entry: impl FnMut(usize, usize) -> f32) -> ReducedColumns {
@@ -311,4 +312,64 @@ fn zero_weight_clusters_are_drawn_uniformly() {
         "scale {}",
         reps[0].scale
     );
+}
+
+/// A slice's representatives (global clusters refined by three local rows, drawn by local norms
+/// and footprints, defensive share 0.2) estimate the sum of all columns without bias at every
+/// row — the rows the slice saw and the five it did not (the slice's other pixels). 4 000
+/// draws, each with its own refinement; |z| < 4 per entry over 24 entries.
+#[test]
+fn slice_representatives_are_unbiased_at_every_row() {
+    let c = family_columns(400, 24, 6, 13);
+    let norm = c.norms();
+    let global = cluster_columns(&c, &norm, 20, &mut Pcg32::new(4, 4));
+    let local = local_columns(&c, &[0, 3, 5]);
+    // Footprints on half of the lights only, unrelated to the columns.
+    let mut f = Pcg32::new(9, 9);
+    let footprint: Vec<f32> = (0..400)
+        .map(|j| if j % 2 == 0 { f.next_f32() } else { 0.0 })
+        .collect();
+    let exact = total(&c, 0..400);
+    let draws = 4000u64;
+    let (mut sum, mut sum_sq) = (vec![0.0f64; c.dim], vec![0.0f64; c.dim]);
+    let mut sizes = 0usize;
+    for d in 0..draws {
+        let reps = slice_representatives(
+            &global,
+            &local,
+            &footprint,
+            &norm,
+            40,
+            0.2,
+            &mut Pcg32::new(d, 5),
+        );
+        sizes += reps.len();
+        let mut est = vec![0.0f64; c.dim];
+        for r in &reps {
+            for (e, &x) in est.iter_mut().zip(c.column(r.light as usize)) {
+                *e += r.scale as f64 * x as f64;
+            }
+        }
+        for k in 0..c.dim {
+            sum[k] += est[k];
+            sum_sq[k] += est[k] * est[k];
+        }
+    }
+    assert!(
+        sizes > 20 * draws as usize,
+        "the local rows refined nothing: {} representatives per draw",
+        sizes as f64 / draws as f64
+    );
+    let n = draws as f64;
+    for k in 0..c.dim {
+        let mean = sum[k] / n;
+        let se = ((sum_sq[k] / n - mean * mean).max(0.0) / (n - 1.0)).sqrt();
+        assert!(se > 0.0, "entry {k}: draws do not vary");
+        let z = (mean - exact[k]) / se;
+        assert!(
+            z.abs() < 4.0,
+            "entry {k}: mean {mean}, exact {}, z = {z}",
+            exact[k]
+        );
+    }
 }

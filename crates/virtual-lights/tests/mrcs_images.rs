@@ -1,4 +1,4 @@
-//! Matrix row-column sampling on rendered images (docs/algorithms.md §6.8 tests): as many columns as
+//! Matrix row-column sampling on rendered images (docs/algorithms.md §6.9 tests): as many columns as
 //! lights reproduces brute force exactly; a single light, or many coincident copies of one, is
 //! exact with one column; the error against brute force falls as the columns grow.
 
@@ -157,7 +157,7 @@ fn one_light_and_coincident_copies_are_exact_with_one_column() {
                 gather_fraction: 1.0,
             };
             let reduced = reduce_lights(&scene, &full, &radius, &config, (16, 16), s.seed);
-            assert_eq!(reduced.vpls.len(), 1, "{label}");
+            assert_eq!(reduced.global.vpls.len(), 1, "{label}");
             assert_eq!(reduced.stats.unseen_lights, 0, "{label}");
             let columns = reduced.integrator(&full);
             let cancel = AtomicBool::new(false);
@@ -180,32 +180,40 @@ fn one_light_and_coincident_copies_are_exact_with_one_column() {
 }
 
 /// Test (iii): on the glossy spot-reflector as spheres (40², 400 light paths, seed 21), relMSE
-/// against brute force falls as the columns grow 16 → 64 → 256.
+/// against brute force falls as the columns grow 16 → 64 → 256: the global clusters without
+/// slices, and the clusters per slice from 16 global ones.
 #[test]
 fn error_against_brute_force_falls_as_columns_grow() {
     let scene = load("spot-reflector", 40);
     let brute = one_pass(&scene, 400, true, Gather::Brute, 40).output.image;
-    let errors: Vec<f64> = [16u32, 64, 256]
-        .iter()
-        .map(|&columns| {
-            let out = one_pass(
-                &scene,
-                400,
-                true,
-                Gather::Mrcs(MrcsConfig {
-                    rows: 100,
-                    columns,
-                    ..MrcsConfig::default()
-                }),
-                40,
-            );
-            assert!(out.mrcs.lights > 600, "{} lights", out.mrcs.lights);
-            rel_mse(&out.output.image, &brute)
-        })
-        .collect();
-    eprintln!("relMSE against brute force at 16, 64, 256 columns: {errors:?}");
-    assert!(
-        errors[0] > errors[1] && errors[1] > errors[2],
-        "errors {errors:?}"
-    );
+    for sliced in [false, true] {
+        let errors: Vec<f64> = [16u32, 64, 256]
+            .iter()
+            .map(|&count| {
+                let config = if sliced {
+                    MrcsConfig {
+                        rows: 100,
+                        columns: 16,
+                        slice_columns: count,
+                        ..MrcsConfig::default()
+                    }
+                } else {
+                    MrcsConfig {
+                        rows: 100,
+                        columns: count,
+                        slice_columns: 0,
+                        ..MrcsConfig::default()
+                    }
+                };
+                let out = one_pass(&scene, 400, true, Gather::Mrcs(config), 40);
+                assert!(out.mrcs.lights > 600, "{} lights", out.mrcs.lights);
+                rel_mse(&out.output.image, &brute)
+            })
+            .collect();
+        eprintln!("slices {sliced}: relMSE against brute force at 16, 64, 256 columns: {errors:?}");
+        assert!(
+            errors[0] > errors[1] && errors[1] > errors[2],
+            "slices {sliced}: errors {errors:?}"
+        );
+    }
 }

@@ -26,13 +26,18 @@ pub struct IntegratorFlags {
     /// mrcs: sampled rows (pixels) per pass, rounded to a grid over the image (default 256).
     #[arg(long, help_heading = "vpl and vsl")]
     rows: Option<String>,
-    /// mrcs: clusters, i.e. representative lights gathered at every pixel (default 1024).
+    /// mrcs: global clusters of the lights, which each slice refines (default 1024).
     #[arg(long, help_heading = "vpl and vsl")]
     columns: Option<String>,
     /// mrcs: most second-round rows, at the pixels of lights the first rows did not see
-    /// (default 64; 0 turns the round off).
+    /// (default 0: no second round).
     #[arg(long, help_heading = "vpl and vsl")]
     unseen_rows: Option<String>,
+    /// mrcs: clusters per slice (one block of the row grid) after refining the global
+    /// clustering by the rows near the slice; each pixel gathers its slice's representatives
+    /// (default 2048; 0: no slices, every pixel gathers the global clusters).
+    #[arg(long, help_heading = "vpl and vsl")]
+    slice_columns: Option<String>,
     /// vpl: relax the clamp per pass, B_t = B_0 · t^β; vsl: shrink the radii per pass.
     #[arg(long, help_heading = "vpl and vsl")]
     progressive: bool,
@@ -94,6 +99,7 @@ impl IntegratorFlags {
             ("rows", &self.rows),
             ("columns", &self.columns),
             ("unseen_rows", &self.unseen_rows),
+            ("slice_columns", &self.slice_columns),
             ("emission", &self.emission),
             ("clamp", &self.clamp),
             ("clamp_value", &self.clamp_value),

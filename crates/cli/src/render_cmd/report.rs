@@ -66,9 +66,10 @@ pub fn summary(s: &Summary) -> Result<()> {
     }
     if let Some(m) = &s.extras.mrcs {
         eprintln!(
-            "mrcs: {} rows and {} columns per pass, {} pass(es), {} second-round rows; {} of {} lights unseen by the first rows, {} by all (clustered by position, not left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
+            "mrcs: {} rows and {} columns per pass, {} per slice, {} pass(es), {} second-round rows; {} of {} lights unseen by the first rows, {} by all (clustered by position, not left out); rows {:.2} s, clustering {:.2} s, columns {:.2} s; reduced matrix {:.1} MB",
             m.rows,
             m.columns,
+            m.slice_columns,
             m.passes,
             m.unseen_rows,
             m.first_round_unseen,
@@ -115,6 +116,7 @@ pub fn summary(s: &Summary) -> Result<()> {
             "passes": m.passes,
             "rows": m.rows,
             "columns": m.columns,
+            "slice_columns": m.slice_columns,
             "lights": m.lights,
             "unseen_rows": m.unseen_rows,
             "first_round_unseen": m.first_round_unseen,

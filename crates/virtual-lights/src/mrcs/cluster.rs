@@ -120,8 +120,24 @@ pub fn cluster_columns(
     }
     let sampled = (2 * target / 3).max(1);
     let mut out = sampling_clustering(columns, norm, &seen, sampled, rng);
-    split_top_down(columns, norm, &mut out, target, rng);
+    split_top_down(columns, norm, &mut out, target, f64::NEG_INFINITY, rng);
     out
+}
+
+/// Splits `clusters` further, top down by cost in `columns` (another set of rows of the same
+/// lights, with their norms `norm`), until there are `target` clusters or no cluster has a
+/// positive cost: where the columns of a cluster are parallel or all zero these rows cannot tell
+/// its lights apart, and it is left whole. Used for the per-slice refinement of
+/// [`crate::mrcs::slice`].
+pub fn refine_clusters(
+    columns: &ReducedColumns,
+    norm: &[f32],
+    mut clusters: Vec<Vec<u32>>,
+    target: usize,
+    rng: &mut Pcg32,
+) -> Vec<Vec<u32>> {
+    split_top_down(columns, norm, &mut clusters, target, 0.0, rng);
+    clusters
 }
 
 /// Phase one: `k` centres drawn ∝ α_i, every seen column assigned to its nearest weighted centre.
@@ -241,13 +257,14 @@ impl Ord for ByCost {
     }
 }
 
-/// Phase two: splits the costliest cluster until there are `target` clusters or all are
-/// single columns.
+/// Phase two: splits the costliest cluster until there are `target` clusters, all are single
+/// columns, or the costliest costs no more than `min_cost`.
 fn split_top_down(
     columns: &ReducedColumns,
     norm: &[f32],
     clusters: &mut Vec<Vec<u32>>,
     target: usize,
+    min_cost: f64,
     rng: &mut Pcg32,
 ) {
     let costs: Vec<f64> = clusters
@@ -265,7 +282,7 @@ fn split_top_down(
         .collect();
     while clusters.len() < target {
         let Some(top) = heap.pop() else { break };
-        if top.size < 2 {
+        if top.size < 2 || top.cost <= min_cost {
             break;
         }
         let members = std::mem::take(&mut clusters[top.index]);

@@ -23,16 +23,21 @@
 //! 307 MB.
 
 pub mod cluster;
+pub mod slice;
 
 use crate::vpl::VplSet;
 use crate::vpl_integrator::{LightShape, SphereLights, VplIntegrator};
 use cluster::{ReducedColumns, Representative, cluster_columns, pick_representatives};
 use rayon::prelude::*;
-use render::integrator::{RayCounters, camera_sample};
-use render::math::{Rgb, Vec3, luminance};
+use render::integrator::{Integrator, PixelSample, RayCounters, camera_sample};
+use render::math::{Ray, Rgb, Vec3, luminance};
 use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
+use slice::{
+    LightPositions, SliceGrid, footprint_weights, local_columns, neighbour_rows,
+    slice_representatives,
+};
 use std::collections::HashSet;
 use std::time::Instant;
 
@@ -50,6 +55,12 @@ pub struct MrcsConfig {
     /// Defensive share δ of the representative probabilities: p_j = (1 − δ)‖ρ_j‖/Σ‖ρ‖ + δ/|C|
     /// (0: the paper's).
     pub defensive: f32,
+    /// Clusters per slice after the per-slice refinement ([`slice`]); 0: no slices, the global
+    /// clustering serves every pixel.
+    pub slice_columns: u32,
+    /// Rows nearest in first-hit position and normal that refine a slice's clustering, beside
+    /// its own and those of the neighbouring blocks.
+    pub slice_neighbours: u32,
     /// Salt of the generator that picks row pixels, centres, split lines and representatives (the
     /// rows' camera samples stay the render's): another stream is another MRCS draw of the same
     /// render, for measuring the spread of its error.
@@ -61,7 +72,9 @@ impl Default for MrcsConfig {
     /// rounded to a square grid, with a few more columns because VSL columns of glossy receivers
     /// differ more than shadow-mapped point lights.
     /// No second round of rows (it finds few unseen lights for its cost: docs/results/mrcs.md),
-    /// 256 proxy rows and δ = 0.2 (both measured there).
+    /// 256 proxy rows and δ = 0.2 (both measured there); slices refined to 2048 clusters from the
+    /// 8 nearest rows besides the image neighbours (staircase2 at 10⁵ lights: relMSE against
+    /// brute force 0.073 with 4096 global columns, 0.015 with slices, at less cost).
     fn default() -> Self {
         Self {
             rows: 256,
@@ -69,6 +82,8 @@ impl Default for MrcsConfig {
             unseen_rows: 0,
             proxy_rows: 256,
             defensive: 0.2,
+            slice_columns: 2048,
+            slice_neighbours: 8,
             stream: 0,
         }
     }
@@ -78,9 +93,11 @@ impl Default for MrcsConfig {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MrcsStats {
     pub passes: u32,
-    /// Rows and representative columns of the last pass.
+    /// Rows and global clusters of the last pass.
     pub rows: u32,
     pub columns: u32,
+    /// Representatives per slice in the last pass, averaged over its slices (0 without slices).
+    pub slice_columns: u32,
     /// Second-round rows of the last pass (at the pixels of lights the first rows missed).
     pub unseen_rows: u32,
     /// Lights over all passes; those the first rows did not see; those no row saw (clustered by
@@ -102,6 +119,7 @@ impl MrcsStats {
         self.passes += o.passes;
         self.rows = o.rows;
         self.columns = o.columns;
+        self.slice_columns = o.slice_columns;
         self.unseen_rows = o.unseen_rows;
         self.lights += o.lights;
         self.first_round_unseen += o.first_round_unseen;
@@ -117,15 +135,12 @@ impl MrcsStats {
 /// The row pixels: a `gx × gy` grid of blocks (gx·gy ≈ `rows`, blocks about square) and one
 /// uniformly chosen pixel per block, in row-major block order.
 pub fn row_pixels(width: u32, height: u32, rows: u32, rng: &mut Pcg32) -> Vec<(u32, u32)> {
-    let rows = rows.max(1) as f64;
-    let aspect = width as f64 / height as f64;
-    let gx = ((rows * aspect).sqrt().round() as u32).clamp(1, width);
-    let gy = ((rows / gx as f64).round() as u32).clamp(1, height);
+    let SliceGrid { gx, gy, .. } = SliceGrid::new(width, height, rows);
     let mut out = Vec::with_capacity((gx * gy) as usize);
     for by in 0..gy {
-        let (y0, y1) = (by * height / gy, (by + 1) * height / gy);
+        let (y0, y1) = SliceGrid::block_range(by, gy, height);
         for bx in 0..gx {
-            let (x0, x1) = (bx * width / gx, (bx + 1) * width / gx);
+            let (x0, x1) = SliceGrid::block_range(bx, gx, width);
             let x = x0 + ((rng.next_f32() * (x1 - x0) as f32) as u32).min(x1 - x0 - 1);
             let y = y0 + ((rng.next_f32() * (y1 - y0) as f32) as u32).min(y1 - y0 - 1);
             out.push((x, y));
@@ -225,19 +240,19 @@ fn unseen_light_pixels(
     out
 }
 
-/// Surface points (position, geometric normal facing the camera) seen along the first camera
-/// samples of about `count` pixels, one per block of a grid as the rows.
-fn proxy_points(
+/// The surface point (position, geometric normal facing the camera) seen along the first
+/// camera sample of each of `pixels` in the render with `seed`; `None` where the ray leaves the
+/// scene.
+fn first_hits(
     scene: &Scene,
     (width, height): (u32, u32),
-    count: u32,
+    pixels: &[(u32, u32)],
     seed: u64,
-    rng: &mut Pcg32,
-) -> Vec<(Vec3, Vec3)> {
+) -> Vec<Option<(Vec3, Vec3)>> {
     let camera = scene.camera.prepare(width, height);
-    row_pixels(width, height, count, rng)
+    pixels
         .par_iter()
-        .filter_map(|&(x, y)| {
+        .map(|&(x, y)| {
             let cs = camera_sample(scene, &camera, (x, y, width, height), seed, 0);
             let hit = scene.accel.closest_hit(&cs.ray, cs.t_max)?;
             let sp = scene.surface_point(&hit);
@@ -249,6 +264,35 @@ fn proxy_points(
             Some((sp.p, n))
         })
         .collect()
+}
+
+/// The first hits of about `count` pixels, one per block of a grid as the rows.
+fn proxy_points(
+    scene: &Scene,
+    (width, height): (u32, u32),
+    count: u32,
+    seed: u64,
+    rng: &mut Pcg32,
+) -> Vec<(Vec3, Vec3)> {
+    let pixels = row_pixels(width, height, count, rng);
+    first_hits(scene, (width, height), &pixels, seed)
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// |cos θ_light| · max(cos θ_point, 0) / max(d², r²): the unshadowed, BSDF-free transfer from a
+/// light at `p` (normal `nl`, radius² `r2`) to a surface point `q` whose normal `nq` faces the
+/// camera; 0 where the two coincide.
+#[inline]
+pub(crate) fn unshadowed_transfer(p: Vec3, nl: Vec3, r2: f32, q: Vec3, nq: Vec3) -> f32 {
+    let d = q - p;
+    let d2 = d.length_squared();
+    if !(d2 > 0.0) {
+        return 0.0;
+    }
+    let w = d / d2.sqrt();
+    nl.dot(w).abs() * nq.dot(-w).max(0.0) / d2.max(r2).max(1e-12)
 }
 
 /// For each light, the unshadowed, BSDF-free transfer to `points` — cos θ_light · cos θ_point /
@@ -277,13 +321,7 @@ fn proxy_columns(
             let r2 = radius.get(j).map_or(0.0, |r| r * r);
             let mut sq = 0.0f32;
             for (v, &(q, nq)) in col.iter_mut().zip(points) {
-                let d = q - p;
-                let d2 = d.length_squared();
-                if !(d2 > 0.0) {
-                    continue;
-                }
-                let w = d / d2.sqrt();
-                let g = nl.dot(w).abs() * nq.dot(-w).max(0.0) / d2.max(r2).max(1e-12);
+                let g = unshadowed_transfer(p, nl, r2, q, nq);
                 *v = g;
                 sq += g * g;
             }
@@ -297,19 +335,31 @@ fn proxy_columns(
     out
 }
 
-/// The reduced light set of one pass: representatives with their radii and scales.
-pub struct ReducedLights {
+/// Representatives with their radii and scales: the lights one pixel gathers.
+pub struct LightSubset {
     pub vpls: VplSet,
     /// VSL radii of the representatives (empty for point lights).
     pub radius: Vec<f32>,
     pub scale: Vec<f32>,
-    pub stats: MrcsStats,
 }
 
-impl ReducedLights {
-    /// The integrator that gathers only the representatives, scaled: `full` (the integrator the
-    /// lights were reduced for) with this light set, its radii and scales.
-    pub fn integrator<'a>(&'a self, full: &VplIntegrator<'a>) -> VplIntegrator<'a> {
+impl LightSubset {
+    fn of(integrator: &VplIntegrator, radius: &[f32], representatives: &[Representative]) -> Self {
+        let chosen: Vec<u32> = representatives.iter().map(|r| r.light).collect();
+        Self {
+            vpls: integrator.vpls.subset(&chosen),
+            radius: if radius.is_empty() {
+                Vec::new()
+            } else {
+                chosen.iter().map(|&j| radius[j as usize]).collect()
+            },
+            scale: representatives.iter().map(|r| r.scale).collect(),
+        }
+    }
+
+    /// `full` (the integrator the lights were reduced for) with this light set, its radii and
+    /// scales.
+    fn integrator<'a>(&'a self, full: &VplIntegrator<'a>) -> VplIntegrator<'a> {
         let lights = match full.lights {
             LightShape::Spheres(s) => LightShape::Spheres(SphereLights {
                 radius: &self.radius,
@@ -323,6 +373,64 @@ impl ReducedLights {
             light_scale: Some(&self.scale),
             ..*full
         }
+    }
+}
+
+/// The reduced light sets of one pass: the global clustering's representatives and, with
+/// slices, each slice's own.
+pub struct ReducedLights {
+    pub global: LightSubset,
+    /// One set per slice of `grid` (empty without slices).
+    pub slices: Vec<LightSubset>,
+    pub grid: SliceGrid,
+    pub stats: MrcsStats,
+}
+
+impl ReducedLights {
+    /// The integrator that gathers, at each pixel, only its slice's representatives, scaled.
+    pub fn integrator<'a>(&'a self, full: &VplIntegrator<'a>) -> MrcsIntegrator<'a> {
+        MrcsIntegrator {
+            global: self.global.integrator(full),
+            slices: self.slices.iter().map(|s| s.integrator(full)).collect(),
+            grid: self.grid,
+        }
+    }
+}
+
+/// The columns of a pass: each pixel's samples gather its slice's representatives; a radiance
+/// query without a pixel gathers the global clustering's.
+pub struct MrcsIntegrator<'a> {
+    pub global: VplIntegrator<'a>,
+    pub slices: Vec<VplIntegrator<'a>>,
+    pub grid: SliceGrid,
+}
+
+impl Integrator for MrcsIntegrator<'_> {
+    fn radiance(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        self.global.radiance(scene, ray, t_max, rng, counters)
+    }
+
+    fn sample_radiance(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f32,
+        sample: PixelSample,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Rgb {
+        let gather = self
+            .slices
+            .get(self.grid.slice_of(sample.pixel))
+            .unwrap_or(&self.global);
+        gather.sample_radiance(scene, ray, t_max, sample, rng, counters)
     }
 }
 
@@ -374,7 +482,8 @@ pub fn reduce_lights(
     let t1 = Instant::now();
     // Clustering sees the rows and, if asked, unshadowed proxy rows; representatives are drawn
     // by the rows' norm alone.
-    let (columns, cluster_norm) = if config.proxy_rows > 0 {
+    let row_columns = columns;
+    let stacked = if config.proxy_rows > 0 {
         let points = proxy_points(
             scene,
             (width, height),
@@ -383,11 +492,14 @@ pub fn reduce_lights(
             &mut rng,
         );
         let proxy = proxy_columns(integrator, radius, &points, &norm);
-        let c = columns.stacked(&proxy);
-        let cn = c.norms();
-        (c, cn)
+        Some(row_columns.stacked(&proxy))
     } else {
-        (columns, norm.clone())
+        None
+    };
+    let columns = stacked.as_ref().unwrap_or(&row_columns);
+    let cluster_norm = match &stacked {
+        Some(c) => c.norms(),
+        None => norm.clone(),
     };
     let unseen: Vec<u32> = (0..n as u32)
         .filter(|&j| !(norm[j as usize] > 0.0))
@@ -403,13 +515,13 @@ pub fn reduce_lights(
             .min(target.saturating_sub(1).max(1))
     };
     let mut clusters = cluster_columns(
-        &columns,
+        columns,
         &cluster_norm,
         target.saturating_sub(unseen_columns).max(1),
         &mut rng,
     );
     let matrix_bytes = (columns.data.len() * std::mem::size_of::<f32>()) as u64;
-    drop(columns);
+    drop(stacked);
     let position: Vec<[f32; 3]> = integrator
         .vpls
         .position
@@ -425,26 +537,88 @@ pub fn reduce_lights(
     }
     let representatives: Vec<Representative> =
         pick_representatives(&weight, &clusters, config.defensive, &mut rng);
+    let global = LightSubset::of(integrator, radius, &representatives);
+
+    // Slices: the first-round rows' blocks, each refining the global clusters by its nearby rows.
+    let grid = SliceGrid::new(width, height, config.rows);
+    let slices: Vec<LightSubset> = if config.slice_columns > 0 && grid.len() == first_rows {
+        let hits = first_hits(scene, (width, height), &pixels[..first_rows], render_seed);
+        // A length of a tenth of the scene's radius weighs as much as a right angle of normals.
+        let neighbours = neighbour_rows(
+            &grid,
+            &hits,
+            0.1 * scene.bounding_sphere.1,
+            config.slice_neighbours as usize,
+        );
+        // Every pixel's first hit, by slice, for the footprints.
+        let mut slice_points: Vec<Vec<(Vec3, Vec3)>> = vec![Vec::new(); grid.len()];
+        let all: Vec<(u32, u32)> = (0..height)
+            .flat_map(|y| (0..width).map(move |x| (x, y)))
+            .collect();
+        for (&px, hit) in all
+            .iter()
+            .zip(first_hits(scene, (width, height), &all, render_seed))
+        {
+            if let Some(h) = hit {
+                slice_points[grid.slice_of(px)].push(h);
+            }
+        }
+        let power: Vec<f32> = integrator
+            .vpls
+            .power
+            .iter()
+            .map(|&c| luminance(c))
+            .collect();
+        let lights = LightPositions {
+            position: &integrator.vpls.position,
+            normal: &integrator.vpls.normal_shading,
+            power: &power,
+            radius,
+        };
+        let salt = (u64::from(rng.next_u32()) << 32) | u64::from(rng.next_u32());
+        neighbours
+            .par_iter()
+            .enumerate()
+            .map(|(s, rows)| {
+                let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
+                let local = local_columns(&row_columns, rows);
+                let footprint = footprint_weights(&lights, &slice_points[s]);
+                let reps = slice_representatives(
+                    &clusters,
+                    &local,
+                    &footprint,
+                    &weight,
+                    config.slice_columns as usize,
+                    config.defensive,
+                    &mut rng,
+                );
+                LightSubset::of(integrator, radius, &reps)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let cluster_s = t1.elapsed().as_secs_f64();
 
-    let chosen: Vec<u32> = representatives.iter().map(|r| r.light).collect();
-    let unseen = unseen.len() as u64;
+    let slice_columns = if slices.is_empty() {
+        0
+    } else {
+        let total: usize = slices.iter().map(|s| s.scale.len()).sum();
+        (total as f64 / slices.len() as f64).round() as u32
+    };
     ReducedLights {
-        vpls: integrator.vpls.subset(&chosen),
-        radius: if radius.is_empty() {
-            Vec::new()
-        } else {
-            chosen.iter().map(|&j| radius[j as usize]).collect()
-        },
-        scale: representatives.iter().map(|r| r.scale).collect(),
+        global,
+        slices,
+        grid,
         stats: MrcsStats {
             passes: 1,
             rows: first_rows as u32,
             columns: representatives.len() as u32,
+            slice_columns,
             unseen_rows: (pixels.len() - first_rows) as u32,
             lights: n as u64,
             first_round_unseen,
-            unseen_lights: unseen,
+            unseen_lights: unseen.len() as u64,
             rows_s,
             cluster_s,
             columns_s: 0.0,

@@ -1,0 +1,289 @@
+//! Per-slice refinement of the clustering (LightSlice: Ou and Pellacini, "LightSlice: Matrix
+//! Slice Sampling for the Many-Lights Problem", SIGGRAPH Asia 2011; docs/algorithms.md §6.7).
+//!
+//! One global clustering serves every pixel alike, but in an occluded interior the lights that
+//! matter differ from room to room: a cluster whose members look alike over all rows may hold
+//! lights that light this pixel and lights that do not. The image is cut into slices — the
+//! blocks of the row grid ([`SliceGrid`]), one row each — and for every slice the global clusters
+//! are split further by the rows *near* it: the rows of the neighbouring blocks in the image and
+//! the rows whose first hits lie closest in position and orientation
+//! ([`neighbour_rows`]). Splitting uses the same cost and random-line cuts as the global
+//! clustering, on these local columns only, and stops where the local rows see no difference.
+//! Each slice then draws its own representatives, in proportion to the local norms, and its
+//! pixels gather only those.
+//!
+//! Every slice's clustering is a partition of all lights and every light of a cluster has a
+//! positive probability (the defensive share), so each pixel's estimate stays unbiased over the
+//! representative draws, as with the global clustering.
+
+use super::cluster::{ReducedColumns, Representative, pick_representatives, refine_clusters};
+use super::unshadowed_transfer;
+use render::math::Vec3;
+use render::sampling::Pcg32;
+
+/// The grid of `gx × gy` blocks that cuts a `width × height` film into about `rows` blocks of
+/// about square shape; block (bx, by) covers x in [bx·width/gx, (bx+1)·width/gx), likewise y.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SliceGrid {
+    pub width: u32,
+    pub height: u32,
+    pub gx: u32,
+    pub gy: u32,
+}
+
+impl SliceGrid {
+    pub fn new(width: u32, height: u32, rows: u32) -> Self {
+        let rows = rows.max(1) as f64;
+        let aspect = width as f64 / height as f64;
+        let gx = ((rows * aspect).sqrt().round() as u32).clamp(1, width);
+        let gy = ((rows / gx as f64).round() as u32).clamp(1, height);
+        Self {
+            width,
+            height,
+            gx,
+            gy,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        (self.gx * self.gy) as usize
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Pixel range [lo, hi) of block `b` of `blocks` along an axis of `size` pixels.
+    #[inline]
+    pub fn block_range(b: u32, blocks: u32, size: u32) -> (u32, u32) {
+        (
+            (b as u64 * size as u64 / blocks as u64) as u32,
+            ((b as u64 + 1) * size as u64 / blocks as u64) as u32,
+        )
+    }
+
+    /// The block, in row-major order, that holds pixel (x, y): the largest b with
+    /// ⌊b·size/blocks⌋ ≤ x, i.e. b = ⌊((x + 1)·blocks − 1)/size⌋.
+    #[inline]
+    pub fn slice_of(&self, (x, y): (u32, u32)) -> usize {
+        let axis = |p: u32, blocks: u32, size: u32| {
+            (((p.min(size - 1) as u64 + 1) * blocks as u64 - 1) / size as u64) as u32
+        };
+        let bx = axis(x, self.gx, self.width);
+        let by = axis(y, self.gy, self.height);
+        (by * self.gx + bx) as usize
+    }
+}
+
+/// For every slice (the row of the same index), the rows that refine its clustering: itself,
+/// the rows of the up to eight blocks around it in the image, and the `k` rows whose first hits
+/// (`points`: position and camera-facing normal, `None` where the camera ray left the scene)
+/// are nearest in d² = ‖p − p'‖²/`length`² + (1 − n·n'). Sorted, without repeats.
+pub fn neighbour_rows(
+    grid: &SliceGrid,
+    points: &[Option<(Vec3, Vec3)>],
+    length: f32,
+    k: usize,
+) -> Vec<Vec<usize>> {
+    let inv_len2 = 1.0 / (length * length).max(1e-30);
+    (0..grid.len())
+        .map(|s| {
+            let (bx, by) = ((s as u32) % grid.gx, (s as u32) / grid.gx);
+            let mut out = Vec::new();
+            for dy in -1i64..=1 {
+                for dx in -1i64..=1 {
+                    let (x, y) = (bx as i64 + dx, by as i64 + dy);
+                    if x >= 0 && y >= 0 && x < grid.gx as i64 && y < grid.gy as i64 {
+                        out.push((y * grid.gx as i64 + x) as usize);
+                    }
+                }
+            }
+            if let Some(Some((p, n))) = points.get(s) {
+                let mut by_distance: Vec<(f32, usize)> = points
+                    .iter()
+                    .enumerate()
+                    .filter(|&(t, _)| t != s)
+                    .filter_map(|(t, q)| {
+                        let (pq, nq) = (*q)?;
+                        let d2 = (pq - *p).length_squared() * inv_len2 + (1.0 - n.dot(nq));
+                        d2.is_finite().then_some((d2, t))
+                    })
+                    .collect();
+                by_distance.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                out.extend(by_distance.iter().take(k).map(|&(_, t)| t));
+            }
+            out.sort_unstable();
+            out.dedup();
+            out.retain(|&t| t < points.len());
+            out
+        })
+        .collect()
+}
+
+/// The columns restricted to `rows` (row r is entries 3r..3r+3 of every column).
+pub fn local_columns(columns: &ReducedColumns, rows: &[usize]) -> ReducedColumns {
+    let n = columns.len();
+    let dim = 3 * rows.len();
+    let mut out = ReducedColumns::zeros(dim, n);
+    for j in 0..n {
+        let src = columns.column(j);
+        let dst = out.column_mut(j);
+        for (k, &r) in rows.iter().enumerate() {
+            dst[3 * k..3 * k + 3].copy_from_slice(&src[3 * r..3 * r + 3]);
+        }
+    }
+    out
+}
+
+/// Each light's footprint on a slice: its power's luminance times the summed unshadowed transfer
+/// ([`unshadowed_transfer`]) to the first hits of the slice's pixels. Cheap (no rays), and
+/// nonzero for a light that lights a pixel of the slice although no row near it saw the light —
+/// a VSL's small bright spot between rows, the case that makes a representative's scale blow up.
+pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> Vec<f32> {
+    (0..lights.position.len())
+        .map(|j| {
+            let (p, nl) = (lights.position[j], lights.normal[j]);
+            let r2 = lights.radius.get(j).map_or(0.0, |r| r * r);
+            let g: f32 = points
+                .iter()
+                .map(|&(q, nq)| unshadowed_transfer(p, nl, r2, q, nq))
+                .sum();
+            let w = lights.power[j] * g;
+            if w.is_finite() { w } else { 0.0 }
+        })
+        .collect()
+}
+
+/// Where the lights are, for [`footprint_weights`].
+pub struct LightPositions<'a> {
+    pub position: &'a [Vec3],
+    pub normal: &'a [Vec3],
+    /// Luminance of each light's power.
+    pub power: &'a [f32],
+    /// VSL radii (empty for point lights).
+    pub radius: &'a [f32],
+}
+
+/// One slice's representatives: `global` refined to at most `target` clusters by the local
+/// columns `local`, then one representative per cluster drawn with probability
+/// (1 − δ)(½ ‖ρ_j‖/Σ_C‖ρ‖ + ½ f_j/Σ_C f) + δ/|C| (δ = `defensive`): the local norms ρ say how
+/// the nearby rows see the lights, the footprints f (`footprint`) where a light can reach the
+/// slice's pixels at all; a cluster with no local norm uses the footprints alone, one with
+/// neither `fallback` (the global selection weight).
+pub fn slice_representatives(
+    global: &[Vec<u32>],
+    local: &ReducedColumns,
+    footprint: &[f32],
+    fallback: &[f32],
+    target: usize,
+    defensive: f32,
+    rng: &mut Pcg32,
+) -> Vec<Representative> {
+    let norm = local.norms();
+    let clusters = refine_clusters(local, &norm, global.to_vec(), target, rng);
+    let mut weight = vec![0.0f32; norm.len()];
+    for members in &clusters {
+        let total = |w: &[f32]| members.iter().map(|&j| w[j as usize] as f64).sum::<f64>();
+        let (local_total, footprint_total) = (total(&norm), total(footprint));
+        for &j in members {
+            let j = j as usize;
+            let share = |w: &[f32], t: f64| if t > 0.0 { w[j] as f64 / t } else { 0.0 };
+            weight[j] = match (local_total > 0.0, footprint_total > 0.0) {
+                (true, true) => {
+                    0.5 * share(&norm, local_total) + 0.5 * share(footprint, footprint_total)
+                }
+                (true, false) => share(&norm, local_total),
+                (false, true) => share(footprint, footprint_total),
+                (false, false) => fallback[j] as f64,
+            } as f32;
+        }
+    }
+    pick_representatives(&weight, &clusters, defensive, rng)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `slice_of` puts every pixel in the block whose range holds it, for grids that do not
+    /// divide the film evenly.
+    #[test]
+    fn slice_of_agrees_with_block_ranges() {
+        for (w, h, rows) in [(128, 128, 256), (100, 37, 50), (7, 5, 300), (1, 1, 4)] {
+            let g = SliceGrid::new(w, h, rows);
+            for by in 0..g.gy {
+                let (y0, y1) = SliceGrid::block_range(by, g.gy, h);
+                for bx in 0..g.gx {
+                    let (x0, x1) = SliceGrid::block_range(bx, g.gx, w);
+                    for y in y0..y1 {
+                        for x in x0..x1 {
+                            assert_eq!(
+                                g.slice_of((x, y)),
+                                (by * g.gx + bx) as usize,
+                                "{w}×{h}, {rows} rows: pixel ({x}, {y})"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Neighbours: the 3×3 image blocks, plus the nearest first hits, with a facing normal
+    /// weighing as much as the position.
+    #[test]
+    fn neighbours_are_image_blocks_and_nearest_hits() {
+        let g = SliceGrid {
+            width: 40,
+            height: 10,
+            gx: 4,
+            gy: 1,
+        };
+        let up = Vec3::Y;
+        let points = vec![
+            Some((Vec3::ZERO, up)),
+            None,
+            Some((Vec3::new(10.0, 0.0, 0.0), up)),
+            Some((Vec3::new(0.5, 0.0, 0.0), up)),
+        ];
+        let n = neighbour_rows(&g, &points, 1.0, 1);
+        // Slice 0: image neighbour 1, nearest hit 3 (0.25 away against 100 for slice 2).
+        assert_eq!(n[0], vec![0, 1, 3]);
+        // Slice 1 has no hit: image neighbours only.
+        assert_eq!(n[1], vec![0, 1, 2]);
+        assert_eq!(n[3], vec![0, 2, 3]);
+        // A flipped normal adds 2 to d² (2.25 against 100: slice 3 stays the nearest) …
+        let mut flipped = points.clone();
+        flipped[3] = Some((Vec3::new(0.5, 0.0, 0.0), -up));
+        assert_eq!(neighbour_rows(&g, &flipped, 1.0, 1)[0], vec![0, 1, 3]);
+        // … until a hit facing the same way lies closer than that (1.44).
+        flipped[2] = Some((Vec3::new(1.2, 0.0, 0.0), up));
+        assert_eq!(neighbour_rows(&g, &flipped, 1.0, 1)[0], vec![0, 1, 2]);
+    }
+
+    /// Two lights that look alike over all rows but light different rows near a slice are
+    /// split for that slice; where the local rows see no difference the cluster stays whole.
+    #[test]
+    fn refinement_splits_only_what_local_rows_tell_apart() {
+        // Three rows; lights 0 and 1 light rows 0 and 1 in opposite proportions, both row 2.
+        let mut columns = ReducedColumns::zeros(9, 2);
+        columns
+            .column_mut(0)
+            .copy_from_slice(&[1., 1., 1., 0., 0., 0., 1., 1., 1.]);
+        columns
+            .column_mut(1)
+            .copy_from_slice(&[0., 0., 0., 1., 1., 1., 1., 1., 1.]);
+        let global = vec![vec![0, 1]];
+        let fallback = [1.0, 1.0];
+        let mut rng = Pcg32::new(3, 4);
+        let near = local_columns(&columns, &[0, 1]);
+        let footprint = [0.0, 0.0];
+        let reps = slice_representatives(&global, &near, &footprint, &fallback, 2, 0.2, &mut rng);
+        assert_eq!(reps.len(), 2, "rows 0 and 1 tell the lights apart");
+        assert!(reps.iter().all(|r| r.scale == 1.0));
+        let far = local_columns(&columns, &[2]);
+        let reps = slice_representatives(&global, &far, &footprint, &fallback, 2, 0.2, &mut rng);
+        assert_eq!(reps.len(), 1, "row 2 sees the two alike");
+        assert!((reps[0].scale - 2.0).abs() < 1e-6, "{:?}", reps);
+    }
+}
