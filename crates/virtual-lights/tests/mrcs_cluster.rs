@@ -6,7 +6,7 @@ use render::sampling::Pcg32;
 use virtual_lights::mrcs::cluster::{
     ReducedColumns, cluster_columns, cluster_unseen, dot, pick_representatives,
 };
-use virtual_lights::mrcs::slice::{local_columns, slice_representatives};
+use virtual_lights::mrcs::slice::{RowMatrix, slice_representatives};
 
 /// `n` columns of length `dim` with entries from `entry(light, k)`.
 fn columns(n: usize, dim: usize, mut entry: impl FnMut(usize, usize) -> f32) -> ReducedColumns {
@@ -323,7 +323,7 @@ fn slice_representatives_are_unbiased_at_every_row() {
     let c = family_columns(400, 24, 6, 13);
     let norm = c.norms();
     let global = cluster_columns(&c, &norm, 20, &mut Pcg32::new(4, 4));
-    let local = local_columns(&c, &[0, 3, 5]);
+    let local = RowMatrix::new(&c, 8).local_columns(&[0, 3, 5]);
     // Footprints on half of the lights only, unrelated to the columns.
     let mut f = Pcg32::new(9, 9);
     let footprint: Vec<f32> = (0..400)

@@ -35,8 +35,7 @@ use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
 use slice::{
-    LightPositions, SliceGrid, footprint_weights, local_columns, neighbour_rows,
-    slice_representatives,
+    LightPositions, RowMatrix, SliceGrid, footprint_weights, neighbour_rows, slice_representatives,
 };
 use std::collections::HashSet;
 use std::time::Instant;
@@ -576,12 +575,14 @@ pub fn reduce_lights(
             radius,
         };
         let salt = (u64::from(rng.next_u32()) << 32) | u64::from(rng.next_u32());
+        let by_row = RowMatrix::new(&row_columns, first_rows);
+        drop(row_columns);
         neighbours
             .par_iter()
             .enumerate()
             .map(|(s, rows)| {
                 let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
-                let local = local_columns(&row_columns, rows);
+                let local = by_row.local_columns(rows);
                 let footprint = footprint_weights(&lights, &slice_points[s]);
                 let reps = slice_representatives(
                     &clusters,

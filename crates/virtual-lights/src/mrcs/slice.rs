@@ -17,8 +17,7 @@
 //! representative draws, as with the global clustering.
 
 use super::cluster::{ReducedColumns, Representative, pick_representatives, refine_clusters};
-use super::unshadowed_transfer;
-use render::math::Vec3;
+use render::math::{Vec3, Vec4};
 use render::sampling::Pcg32;
 
 /// The grid of `gx × gy` blocks that cuts a `width × height` film into about `rows` blocks of
@@ -120,19 +119,45 @@ pub fn neighbour_rows(
         .collect()
 }
 
-/// The columns restricted to `rows` (row r is entries 3r..3r+3 of every column).
-pub fn local_columns(columns: &ReducedColumns, rows: &[usize]) -> ReducedColumns {
-    let n = columns.len();
-    let dim = 3 * rows.len();
-    let mut out = ReducedColumns::zeros(dim, n);
-    for j in 0..n {
-        let src = columns.column(j);
-        let dst = out.column_mut(j);
-        for (k, &r) in rows.iter().enumerate() {
-            dst[3 * k..3 * k + 3].copy_from_slice(&src[3 * r..3 * r + 3]);
+/// The reduced matrix by row (row r holds every light's RGB entry, light after light), so that
+/// a slice's few rows are read as a few contiguous runs instead of one cache line per light and
+/// row.
+pub struct RowMatrix {
+    pub lights: usize,
+    pub data: Vec<f32>,
+}
+
+impl RowMatrix {
+    /// Rows 0..`rows` of `columns` (row r is entries 3r..3r+3 of every column).
+    pub fn new(columns: &ReducedColumns, rows: usize) -> Self {
+        let lights = columns.len();
+        let mut data = vec![0.0f32; 3 * lights * rows];
+        for j in 0..lights {
+            let col = columns.column(j);
+            for r in 0..rows {
+                let at = 3 * (r * lights + j);
+                data[at..at + 3].copy_from_slice(&col[3 * r..3 * r + 3]);
+            }
         }
+        Self { lights, data }
     }
-    out
+
+    /// The columns restricted to `rows`.
+    pub fn local_columns(&self, rows: &[usize]) -> ReducedColumns {
+        let n = self.lights;
+        let runs: Vec<&[f32]> = rows
+            .iter()
+            .map(|&r| &self.data[3 * r * n..3 * (r + 1) * n])
+            .collect();
+        let mut out = ReducedColumns::zeros(3 * rows.len(), n);
+        for j in 0..n {
+            let dst = out.column_mut(j);
+            for (k, run) in runs.iter().enumerate() {
+                dst[3 * k..3 * k + 3].copy_from_slice(&run[3 * j..3 * j + 3]);
+            }
+        }
+        out
+    }
 }
 
 /// Each light's footprint on a slice: its power's luminance times the summed unshadowed transfer
@@ -140,15 +165,41 @@ pub fn local_columns(columns: &ReducedColumns, rows: &[usize]) -> ReducedColumns
 /// nonzero for a light that lights a pixel of the slice although no row near it saw the light —
 /// a VSL's small bright spot between rows, the case that makes a representative's scale blow up.
 pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> Vec<f32> {
+    // The points in structure-of-arrays groups of four SIMD lanes, padded with points of zero
+    // normal (which receive nothing), so that the inner loop has no branch.
+    let lanes: Vec<[Vec4; 6]> = points
+        .chunks(4)
+        .map(|c| {
+            let lane = |f: &dyn Fn(&(Vec3, Vec3)) -> f32| {
+                Vec4::from_array(std::array::from_fn(|l| c.get(l).map_or(0.0, f)))
+            };
+            [
+                lane(&|q| q.0.x),
+                lane(&|q| q.0.y),
+                lane(&|q| q.0.z),
+                lane(&|q| q.1.x),
+                lane(&|q| q.1.y),
+                lane(&|q| q.1.z),
+            ]
+        })
+        .collect();
     (0..lights.position.len())
         .map(|j| {
             let (p, nl) = (lights.position[j], lights.normal[j]);
-            let r2 = lights.radius.get(j).map_or(0.0, |r| r * r);
-            let g: f32 = points
-                .iter()
-                .map(|&(q, nq)| unshadowed_transfer(p, nl, r2, q, nq))
-                .sum();
-            let w = lights.power[j] * g;
+            let r2 = Vec4::splat(lights.radius.get(j).map_or(0.0, |r| r * r).max(1e-12));
+            let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
+            let (lx, ly, lz) = (Vec4::splat(nl.x), Vec4::splat(nl.y), Vec4::splat(nl.z));
+            let mut acc = Vec4::ZERO;
+            for [qx, qy, qz, nx, ny, nz] in &lanes {
+                let (dx, dy, dz) = (*qx - px, *qy - py, *qz - pz);
+                // cos θ_l cos θ_q = |n_l·d| max(−n_q·d, 0) / d², so one division and no root;
+                // coincident points give d = 0 and so 0, not 0 · ∞.
+                let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
+                let cos_light = (lx * dx + ly * dy + lz * dz).abs();
+                let cos_point = (-(*nx * dx + *ny * dy + *nz * dz)).max(Vec4::ZERO);
+                acc += cos_light * cos_point / (d2 * d2.max(r2));
+            }
+            let w = lights.power[j] * acc.element_sum();
             if w.is_finite() { w } else { 0.0 }
         })
         .collect()
@@ -261,6 +312,42 @@ mod tests {
         assert_eq!(neighbour_rows(&g, &flipped, 1.0, 1)[0], vec![0, 1, 2]);
     }
 
+    /// The vectorised footprint is the plain sum of `unshadowed_transfer` times the power, for
+    /// point counts that do not fill the lanes, coincident points and lights on both sides.
+    #[test]
+    fn footprints_are_power_times_summed_transfer() {
+        let mut rng = Pcg32::new(5, 6);
+        let mut v = || Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+        let position: Vec<Vec3> = (0..7).map(|_| v()).collect();
+        let normal: Vec<Vec3> = (0..7).map(|_| v().normalize()).collect();
+        let power = [1.0, 2.0, 0.5, 3.0, 1.0, 0.0, 4.0];
+        let radius = [0.0, 0.1, 0.5, 0.01, 1.0, 0.2, 0.3];
+        let mut points: Vec<(Vec3, Vec3)> = (0..13).map(|_| (v(), v().normalize())).collect();
+        points.push((position[2], normal[0]));
+        let lights = LightPositions {
+            position: &position,
+            normal: &normal,
+            power: &power,
+            radius: &radius,
+        };
+        let got = footprint_weights(&lights, &points);
+        for j in 0..7 {
+            let r2 = radius[j] * radius[j];
+            let want: f32 = power[j]
+                * points
+                    .iter()
+                    .map(|&(q, nq)| {
+                        super::super::unshadowed_transfer(position[j], normal[j], r2, q, nq)
+                    })
+                    .sum::<f32>();
+            assert!(
+                (got[j] - want).abs() <= 1e-4 * want.abs().max(1e-6),
+                "light {j}: {} against {want}",
+                got[j]
+            );
+        }
+    }
+
     /// Two lights that look alike over all rows but light different rows near a slice are
     /// split for that slice; where the local rows see no difference the cluster stays whole.
     #[test]
@@ -276,12 +363,13 @@ mod tests {
         let global = vec![vec![0, 1]];
         let fallback = [1.0, 1.0];
         let mut rng = Pcg32::new(3, 4);
-        let near = local_columns(&columns, &[0, 1]);
+        let matrix = RowMatrix::new(&columns, 3);
+        let near = matrix.local_columns(&[0, 1]);
         let footprint = [0.0, 0.0];
         let reps = slice_representatives(&global, &near, &footprint, &fallback, 2, 0.2, &mut rng);
         assert_eq!(reps.len(), 2, "rows 0 and 1 tell the lights apart");
         assert!(reps.iter().all(|r| r.scale == 1.0));
-        let far = local_columns(&columns, &[2]);
+        let far = matrix.local_columns(&[2]);
         let reps = slice_representatives(&global, &far, &footprint, &fallback, 2, 0.2, &mut rng);
         assert_eq!(reps.len(), 1, "row 2 sees the two alike");
         assert!((reps[0].scale - 2.0).abs() < 1e-6, "{:?}", reps);
