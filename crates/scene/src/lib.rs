@@ -14,7 +14,10 @@ pub mod graph;
 pub mod ir;
 pub mod meshfile;
 pub mod normals;
+pub mod numparse;
 pub mod obj;
+#[cfg(test)]
+mod obj_reference;
 pub mod passes;
 pub mod plugins;
 pub mod ply;

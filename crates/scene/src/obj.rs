@@ -7,9 +7,9 @@
 //! Allocation grows only with what the file actually contains (no capacity taken from counts in
 //! the input). Negative indices are an extension: Mitsuba itself rejects them.
 
-use std::collections::HashMap;
-
 use glam::{Vec2, Vec3};
+
+use crate::numparse::{parse_f32, parse_i64};
 
 /// A mesh as read from an OBJ file, in the file's (local) coordinates.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -44,25 +44,83 @@ pub struct ObjOutput {
     pub warnings: Vec<ObjIssue>,
 }
 
-/// Tokens of a line with their 1-based character columns.
-fn tokens(line: &str) -> Vec<(u32, &str)> {
-    let mut out = Vec::new();
+/// A token of a line: 1-based character column and byte range in the line.
+#[derive(Clone, Copy)]
+struct Tok {
+    col: u32,
+    start: usize,
+    end: usize,
+}
+
+/// Whether `b` is an ASCII character that `char::is_whitespace` accepts (U+0009–U+000D, space).
+#[inline]
+fn ascii_space(b: u8) -> bool {
+    matches!(b, b'\t'..=b'\r' | b' ')
+}
+
+/// Splits `line` at whitespace into `out` (cleared first), with 1-based character columns: a
+/// byte loop for ASCII lines, `char::is_whitespace` over the characters otherwise, so that every
+/// line is tokenised as the characters it holds.
+fn tokens(line: &str, out: &mut Vec<Tok>) {
+    if line.is_ascii() {
+        return tokens_ascii(line, out);
+    }
+    out.clear();
     let mut start: Option<(usize, u32)> = None;
     let mut col = 0u32;
     for (i, c) in line.char_indices() {
         col += 1;
         if c.is_whitespace() {
             if let Some((s, sc)) = start.take() {
-                out.push((sc, &line[s..i]));
+                out.push(Tok {
+                    col: sc,
+                    start: s,
+                    end: i,
+                });
             }
         } else if start.is_none() {
             start = Some((i, col));
         }
     }
     if let Some((s, sc)) = start {
-        out.push((sc, &line[s..]));
+        out.push(Tok {
+            col: sc,
+            start: s,
+            end: line.len(),
+        });
     }
-    out
+}
+
+/// [`tokens`] for an ASCII line: columns are byte offsets plus one.
+#[inline]
+fn tokens_ascii(line: &str, out: &mut Vec<Tok>) {
+    out.clear();
+    let b = line.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        if ascii_space(b[i]) {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < b.len() && !ascii_space(b[i]) {
+            i += 1;
+        }
+        out.push(Tok {
+            col: start as u32 + 1,
+            start,
+            end: i,
+        });
+    }
+}
+
+/// One output vertex's (texture coordinate, normal) indices and the next output vertex made
+/// from the same position, for the deduplication of (v, vt, vn) triples without hashing.
+#[derive(Clone, Copy)]
+struct Variant {
+    vt: u32,
+    vn: u32,
+    next: u32,
 }
 
 struct Reader {
@@ -70,11 +128,16 @@ struct Reader {
     v: Vec<Vec3>,
     vt: Vec<Vec2>,
     vn: Vec<Vec3>,
-    map: HashMap<(u32, u32, u32), u32>,
+    /// For each position index, the last output vertex made from it (`NONE` if none).
+    first_variant: Vec<u32>,
+    /// One per output vertex.
+    variants: Vec<Variant>,
     mesh: ObjMesh,
     vertex_uv: Vec<Option<Vec2>>,
     vertex_n: Vec<Option<Vec3>>,
     warnings: Vec<ObjIssue>,
+    /// Face corners of the current face (reused).
+    ids: Vec<u32>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -90,28 +153,30 @@ impl Reader {
 
     fn floats<const N: usize>(
         &self,
-        toks: &[(u32, &str)],
+        line: &str,
+        toks: &[Tok],
         min: usize,
     ) -> Result<[f32; N], ObjIssue> {
         let mut out = [0.0f32; N];
         let mut n = 0;
-        for (i, (col, t)) in toks.iter().enumerate().skip(1).take(N) {
-            out[i - 1] = t
-                .parse::<f32>()
-                .map_err(|_| self.issue(*col, format!("could not parse number '{t}'")))?;
+        for (i, t) in toks.iter().enumerate().skip(1).take(N) {
+            let text = &line[t.start..t.end];
+            out[i - 1] = parse_f32(text)
+                .map_err(|_| self.issue(t.col, format!("could not parse number '{text}'")))?;
             n += 1;
         }
         if n < min {
-            let col = toks.first().map(|t| t.0).unwrap_or(1);
-            return Err(self.issue(col, format!("'{}' needs {min} numbers", toks[0].1)));
+            let col = toks.first().map(|t| t.col).unwrap_or(1);
+            let keyword = toks.first().map(|t| &line[t.start..t.end]).unwrap_or("");
+            return Err(self.issue(col, format!("'{keyword}' needs {min} numbers")));
         }
         Ok(out)
     }
 
     /// Resolves a 1-based or negative index into a list of `count` items.
+    #[inline]
     fn index(&self, text: &str, count: usize, what: &str, col: u32) -> Result<u32, ObjIssue> {
-        let i: i64 = text
-            .parse()
+        let i: i64 = parse_i64(text)
             .map_err(|_| self.issue(col, format!("could not parse {what} index '{text}'")))?;
         let resolved = if i > 0 {
             i - 1
@@ -130,47 +195,114 @@ impl Reader {
     }
 
     fn corner(&mut self, col: u32, tok: &str) -> Result<u32, ObjIssue> {
-        let mut parts = tok.split('/');
-        let v = self.index(parts.next().unwrap_or(""), self.v.len(), "vertex", col)?;
-        let vt = match parts.next() {
-            None | Some("") => NONE,
-            Some(s) => self.index(s, self.vt.len(), "texture coordinate", col)?,
+        // The parts of `tok.split('/')`: the vertex, then the texture coordinate and the
+        // normal when present; a fourth part makes the corner malformed.
+        let b = tok.as_bytes();
+        let slash = |from: usize| b[from..].iter().position(|&c| c == b'/').map(|k| from + k);
+        let s1 = slash(0);
+        let s2 = s1.and_then(|k| slash(k + 1));
+        let s3 = s2.and_then(|k| slash(k + 1));
+        let end1 = s1.unwrap_or(b.len());
+        let v = self.index(&tok[..end1], self.v.len(), "vertex", col)?;
+        let vt = match s1 {
+            None => NONE,
+            Some(k) => match &tok[k + 1..s2.unwrap_or(b.len())] {
+                "" => NONE,
+                s => self.index(s, self.vt.len(), "texture coordinate", col)?,
+            },
         };
-        let vn = match parts.next() {
-            None | Some("") => NONE,
-            Some(s) => self.index(s, self.vn.len(), "normal", col)?,
+        let vn = match s2 {
+            None => NONE,
+            Some(k) => match &tok[k + 1..s3.unwrap_or(b.len())] {
+                "" => NONE,
+                s => self.index(s, self.vn.len(), "normal", col)?,
+            },
         };
-        if parts.next().is_some() {
+        if s3.is_some() {
             return Err(self.issue(col, format!("malformed face corner '{tok}'")));
         }
-        if let Some(&id) = self.map.get(&(v, vt, vn)) {
-            return Ok(id);
+        let mut k = self.first_variant[v as usize];
+        while k != NONE {
+            let var = self.variants[k as usize];
+            if var.vt == vt && var.vn == vn {
+                return Ok(k);
+            }
+            k = var.next;
         }
         let id = u32::try_from(self.mesh.positions.len())
             .ok()
             .filter(|&id| id != NONE)
             .ok_or_else(|| self.issue(col, "too many vertices"))?;
-        self.map.insert((v, vt, vn), id);
+        self.variants.push(Variant {
+            vt,
+            vn,
+            next: self.first_variant[v as usize],
+        });
+        self.first_variant[v as usize] = id;
         self.mesh.positions.push(self.v[v as usize]);
         self.vertex_uv.push(self.vt.get(vt as usize).copied());
         self.vertex_n.push(self.vn.get(vn as usize).copied());
         Ok(id)
     }
 
-    fn face(&mut self, toks: &[(u32, &str)]) -> Result<(), ObjIssue> {
+    fn face(&mut self, line: &str, toks: &[Tok]) -> Result<(), ObjIssue> {
         let corners = toks.get(1..).unwrap_or(&[]);
         if corners.len() < 3 {
-            let col = toks.first().map(|t| t.0).unwrap_or(1);
+            let col = toks.first().map(|t| t.col).unwrap_or(1);
             let w = self.issue(col, "face with fewer than 3 corners skipped");
             self.warnings.push(w);
             return Ok(());
         }
-        let mut ids = Vec::with_capacity(corners.len().min(64));
-        for (col, tok) in corners {
-            ids.push(self.corner(*col, tok)?);
+        let mut ids = std::mem::take(&mut self.ids);
+        ids.clear();
+        for t in corners {
+            match self.corner(t.col, &line[t.start..t.end]) {
+                Ok(id) => ids.push(id),
+                Err(e) => return Err(e),
+            }
         }
         for k in 1..ids.len() - 1 {
             self.mesh.indices.push([ids[0], ids[k], ids[k + 1]]);
+        }
+        self.ids = ids;
+        Ok(())
+    }
+
+    /// Reads one line (already split into `toks`).
+    #[inline]
+    fn statement(
+        &mut self,
+        line: &str,
+        toks: &[Tok],
+        flip_tex_coords: bool,
+    ) -> Result<(), ObjIssue> {
+        let Some(&first) = toks.first() else {
+            return Ok(());
+        };
+        let col = first.col;
+        match &line[first.start..first.end] {
+            "v" => {
+                let p = Vec3::from_array(self.floats::<3>(line, toks, 3)?);
+                if !p.is_finite() {
+                    return Err(self.issue(col, "vertex position is not finite"));
+                }
+                self.v.push(p);
+                self.first_variant.push(NONE);
+            }
+            "vt" => {
+                let [u, v] = self.floats::<2>(line, toks, 1)?;
+                self.vt
+                    .push(Vec2::new(u, if flip_tex_coords { 1.0 - v } else { v }));
+            }
+            "vn" => {
+                let n = Vec3::from_array(self.floats::<3>(line, toks, 3)?);
+                let n = n
+                    .try_normalize()
+                    .ok_or_else(|| self.issue(col, "invalid vertex normal"))?;
+                self.vn.push(n);
+            }
+            "f" => self.face(line, toks)?,
+            _ => {}
         }
         Ok(())
     }
@@ -178,45 +310,57 @@ impl Reader {
 
 /// Reads OBJ text. `flip_tex_coords` maps each `vt`'s v to 1 − v (Mitsuba's default).
 pub fn parse(text: &str, flip_tex_coords: bool) -> Result<ObjOutput, ObjIssue> {
+    parse_bytes(text.as_bytes(), flip_tex_coords)
+}
+
+/// Reads OBJ bytes as [`parse`] reads `String::from_utf8_lossy(bytes)`: lines are split at
+/// `\n` bytes (which never occur inside a UTF-8 sequence, so each line decodes as it would in
+/// the whole text) and a line that is not valid UTF-8 is decoded with replacement characters,
+/// so columns count characters as they do there; valid lines are read in place.
+pub fn parse_bytes(bytes: &[u8], flip_tex_coords: bool) -> Result<ObjOutput, ObjIssue> {
     let mut r = Reader {
         line: 0,
         v: Vec::new(),
         vt: Vec::new(),
         vn: Vec::new(),
-        map: HashMap::new(),
+        first_variant: Vec::new(),
+        variants: Vec::new(),
         mesh: ObjMesh::default(),
         vertex_uv: Vec::new(),
         vertex_n: Vec::new(),
         warnings: Vec::new(),
+        ids: Vec::new(),
     };
-    for line in text.split('\n') {
-        r.line += 1;
-        let toks = tokens(line);
-        let Some(&(col, keyword)) = toks.first() else {
-            continue;
-        };
-        match keyword {
-            "v" => {
-                let p = r.floats::<3>(&toks, 3)?;
-                let p = Vec3::from_array(p);
-                if !p.is_finite() {
-                    return Err(r.issue(col, "vertex position is not finite"));
+    let mut toks = Vec::new();
+    if let Some(text) = std::str::from_utf8(bytes).ok().filter(|t| t.is_ascii()) {
+        // The common case, validated once: every line is ASCII.
+        // The segments of `text.split('\n')`, the last one (after the last newline) included.
+        let mut rest = text;
+        loop {
+            let newline = rest.as_bytes().iter().position(|&b| b == b'\n');
+            let line = &rest[..newline.unwrap_or(rest.len())];
+            r.line += 1;
+            tokens_ascii(line, &mut toks);
+            r.statement(line, &toks, flip_tex_coords)?;
+            match newline {
+                Some(k) => rest = &rest[k + 1..],
+                None => break,
+            }
+        }
+    } else {
+        for raw in bytes.split(|&b| b == b'\n') {
+            r.line += 1;
+            match std::str::from_utf8(raw) {
+                Ok(line) => {
+                    tokens(line, &mut toks);
+                    r.statement(line, &toks, flip_tex_coords)?;
                 }
-                r.v.push(p);
+                Err(_) => {
+                    let line = String::from_utf8_lossy(raw);
+                    tokens(&line, &mut toks);
+                    r.statement(&line, &toks, flip_tex_coords)?;
+                }
             }
-            "vt" => {
-                let [u, v] = r.floats::<2>(&toks, 1)?;
-                r.vt.push(Vec2::new(u, if flip_tex_coords { 1.0 - v } else { v }));
-            }
-            "vn" => {
-                let n = Vec3::from_array(r.floats::<3>(&toks, 3)?);
-                let n = n
-                    .try_normalize()
-                    .ok_or_else(|| r.issue(col, "invalid vertex normal"))?;
-                r.vn.push(n);
-            }
-            "f" => r.face(&toks)?,
-            _ => {}
         }
     }
     let Reader {
@@ -305,5 +449,247 @@ mod tests {
         let out = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2 3\n", true).unwrap();
         assert!(out.mesh.normals.is_empty());
         assert_eq!(out.warnings.len(), 1);
+    }
+}
+
+/// The rewritten reader against the one it replaced ([`crate::obj_reference`]), which read
+/// `String::from_utf8_lossy` text with `str::parse` and a hashed vertex map: on generated files
+/// mixing every statement, corner form, error and kind of whitespace (Unicode ones and invalid
+/// UTF-8 included), meshes, warnings and errors must be the same to the bit.
+#[cfg(test)]
+mod same_as_before {
+    use super::*;
+    use crate::obj_reference as old;
+
+    struct Mix(u64);
+    impl Mix {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+        fn below(&mut self, n: u64) -> u64 {
+            self.next() % n
+        }
+        fn pick<'a>(&mut self, xs: &[&'a str]) -> &'a str {
+            xs[self.below(xs.len() as u64) as usize]
+        }
+    }
+
+    fn number(r: &mut Mix, clean: bool) -> String {
+        match if clean { 2 } else { r.below(12) } {
+            0 => r
+                .pick(&["nan", "inf", "-inf", "1e40", "x", "", "1.5.2", "-0"])
+                .to_string(),
+            1 => format!("{}", f32::from_bits(r.next() as u32)),
+            _ => {
+                let v = (r.below(2_000_000) as f64 - 1_000_000.0) / 10f64.powi(r.below(7) as i32);
+                match r.below(3) {
+                    0 => format!("{v:e}"),
+                    1 => format!("{v:.6}"),
+                    _ => format!("{v}"),
+                }
+            }
+        }
+    }
+
+    fn index(r: &mut Mix, count: usize, clean: bool) -> String {
+        match if clean { 2 + r.below(8) } else { r.below(20) } {
+            0 => r
+                .pick(&["0", "x", "", "99999999999999999999", "+1", "-0"])
+                .to_string(),
+            1 => format!("-{}", 1 + r.below(count as u64 + 2)),
+            2 => format!("-{}", 1 + r.below(count.max(1) as u64)),
+            _ if clean => format!("{}", 1 + r.below(count.max(1) as u64)),
+            _ => format!("{}", 1 + r.below(count as u64 + 1)),
+        }
+    }
+
+    fn space(r: &mut Mix) -> &'static str {
+        match r.below(40) {
+            0 => "\t",
+            1 => "\u{a0}",
+            2 => "\u{3000}",
+            3 => "\r",
+            4 => "\x0b",
+            5 => "  ",
+            _ => " ",
+        }
+    }
+
+    /// A generated file; `clean` leaves out what makes an error (bad numbers and indices,
+    /// Unicode digits, invalid UTF-8), so that such files also test whole meshes.
+    fn file(r: &mut Mix, clean: bool) -> Vec<u8> {
+        let mut out = Vec::new();
+        let (mut nv, mut nt, mut nn) = (0usize, 0usize, 0usize);
+        let lines = 1 + r.below(60);
+        if clean {
+            for _ in 0..3 {
+                out.extend_from_slice(
+                    format!(
+                        "v {} 0 {}\nvt 0.5 {}\nvn 0 1 {}\n",
+                        number(r, true),
+                        number(r, true),
+                        number(r, true),
+                        number(r, true)
+                    )
+                    .as_bytes(),
+                );
+            }
+            (nv, nt, nn) = (3, 3, 3);
+        }
+        for _ in 0..lines {
+            let mut line = String::new();
+            if r.below(10) == 0 {
+                line.push_str(space(r));
+            }
+            match r.below(14) {
+                0..=3 => {
+                    line.push('v');
+                    for _ in 0..(if clean { 3 } else { 2 } + r.below(2)) {
+                        line.push_str(space(r));
+                        line.push_str(&number(r, clean));
+                    }
+                    nv += 1;
+                }
+                4 | 5 => {
+                    line.push_str("vt");
+                    for _ in 0..(1 + r.below(3)) {
+                        line.push_str(space(r));
+                        line.push_str(&number(r, clean));
+                    }
+                    nt += 1;
+                }
+                6 => {
+                    line.push_str("vn");
+                    for _ in 0..(if clean { 3 } else { 2 } + r.below(2)) {
+                        line.push_str(space(r));
+                        line.push_str(&number(r, clean));
+                    }
+                    nn += 1;
+                }
+                7..=11 => {
+                    line.push('f');
+                    let form = r.below(5);
+                    for _ in 0..(2 + r.below(4)) {
+                        line.push_str(space(r));
+                        let v = index(r, nv, clean);
+                        let t = index(r, nt, clean);
+                        let n = index(r, nn, clean);
+                        let c = match if !clean && r.below(30) == 0 {
+                            r.below(5)
+                        } else {
+                            form.min(3)
+                        } {
+                            0 => v,
+                            1 => format!("{v}/{t}"),
+                            2 => format!("{v}//{n}"),
+                            3 => format!("{v}/{t}/{n}"),
+                            _ => format!("{v}/{t}/{n}/1"),
+                        };
+                        line.push_str(&c);
+                    }
+                }
+                12 => line.push_str(r.pick(&["# comment", "o name", "usemtl x", "g", "s 1", ""])),
+                _ if clean => line.push_str("vé 1 2 3"),
+                _ => line.push_str(r.pick(&["vé 1 2 3", "f\u{a0}1 2 3", "v 1 2 ٣"])),
+            }
+            if r.below(8) == 0 {
+                line.push_str(space(r));
+            }
+            out.extend_from_slice(line.as_bytes());
+            if !clean && r.below(60) == 0 {
+                // Invalid UTF-8: a lone continuation byte, a truncated sequence, an overlong.
+                let bad: &[&[u8]] = &[b"\x80", b"\xe2\x82", b"\xc0\xaf", b"\xff"];
+                out.extend_from_slice(bad[r.below(4) as usize]);
+            }
+            out.extend_from_slice(if r.below(15) == 0 { b"\r\n" } else { b"\n" });
+        }
+        if r.below(4) == 0 {
+            out.pop();
+        }
+        out
+    }
+
+    fn same(bytes: &[u8], flip: bool) -> bool {
+        let text = String::from_utf8_lossy(bytes);
+        let a = old::parse(&text, flip);
+        let b = parse_bytes(bytes, flip);
+        let show = |r: &Result<ObjOutput, ObjIssue>| match r {
+            Ok(o) => format!("{:?} {:?}", o.mesh, o.warnings),
+            Err(e) => format!("error {e:?}"),
+        };
+        let (sa, sb) = (show(&a), show(&b));
+        assert_eq!(sa, sb, "file {:?}", text);
+        a.is_ok()
+    }
+
+    /// 20 000 generated files (seed 1), half of them clean and a quarter clean and ASCII only:
+    /// every result equal; the clean ones mostly read without error, so both the meshes and
+    /// the error paths are compared, on both of the reader's paths.
+    #[test]
+    fn generated_files_read_the_same() {
+        let mut r = Mix(1);
+        let (mut ok, mut failed) = (0, 0);
+        for k in 0..20_000 {
+            let mut bytes = file(&mut r, k % 2 == 0);
+            if k % 4 == 0 {
+                // ASCII only: the reader's fast path.
+                let text = String::from_utf8(bytes).unwrap();
+                bytes = text
+                    .replace(['\u{a0}', '\u{3000}'], " ")
+                    .replace('é', "e")
+                    .into_bytes();
+                assert!(bytes.is_ascii());
+            }
+            if same(&bytes, k % 3 != 0) {
+                ok += 1;
+            } else {
+                failed += 1;
+            }
+        }
+        assert!(
+            ok > 5_000 && failed > 5_000,
+            "{ok} files read, {failed} failed"
+        );
+    }
+
+    /// A larger valid mesh (a 60 × 60 grid with shared corners, uvs and normals, some faces as
+    /// quads, others with negative indices).
+    #[test]
+    fn a_grid_reads_the_same() {
+        let n = 60;
+        let mut s = String::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                s += &format!(
+                    "v {:.6} {:.6} {:.6}\n",
+                    i as f32 * 0.1,
+                    j as f32 * 0.1,
+                    (i * j) as f32 * 1e-3
+                );
+                s += &format!("vt {:.6} {:.6}\n", i as f32 / n as f32, j as f32 / n as f32);
+                s += &format!("vn 0 {:.4} 1\n", i as f32 * 0.01);
+            }
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let a = j * (n + 1) + i + 1;
+                let (b, c, d) = (a + 1, a + n + 2, a + n + 1);
+                if (i + j) % 3 == 0 {
+                    s += &format!("f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c} {d}/{d}/{d}\n");
+                } else {
+                    s += &format!(
+                        "f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}\nf {a}/{a}/{a} {c}/{c}/{c} {d}/{d}/{d}\n"
+                    );
+                }
+            }
+        }
+        assert!(same(s.as_bytes(), true));
+        let out = parse(&s, true).unwrap();
+        assert_eq!(out.mesh.positions.len(), (n + 1) * (n + 1));
+        assert_eq!(out.mesh.indices.len(), 2 * n * n);
     }
 }

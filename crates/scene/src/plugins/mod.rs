@@ -92,11 +92,14 @@ pub struct Builder<'g> {
     finished: HashSet<usize>,
     /// The first property found that neither manylight nor Mitsuba 3 references.
     unreferenced: Option<LoadError>,
+    /// Mesh files being read ahead on other threads.
+    meshes: Option<&'g shapes::MeshPrefetch>,
 }
 
 impl<'g> Builder<'g> {
-    fn new(graph: &'g Graph) -> Self {
+    fn new(graph: &'g Graph, meshes: Option<&'g shapes::MeshPrefetch>) -> Self {
         Self {
+            meshes,
             graph,
             warnings: Vec::new(),
             details: Vec::new(),
@@ -209,17 +212,7 @@ impl<'g> Builder<'g> {
     /// the file that names it (an included file, say), else to the main scene file. When
     /// neither exists, the first, so that a read error names where it was looked for first.
     pub fn resolve_file(&self, name: &str, named_in: &Location) -> Result<PathBuf> {
-        let scene = &self.object(0)?.loc;
-        let in_named = named_in.file.parent().unwrap_or(Path::new("")).join(name);
-        if in_named.exists() {
-            return Ok(in_named);
-        }
-        let in_scene = scene.file.parent().unwrap_or(Path::new("")).join(name);
-        Ok(if in_scene.exists() {
-            in_scene
-        } else {
-            in_named
-        })
+        Ok(resolve_path(&self.object(0)?.loc, name, named_in))
     }
 
     /// Pushes a warning at the location of object `i`.
@@ -276,10 +269,48 @@ impl<'g> Builder<'g> {
     }
 }
 
-/// Builds the description of a resolved graph (object 0 is the `<scene>`).
+/// [`Builder::resolve_file`] for the scene element at `scene`.
+fn resolve_path(scene: &Location, name: &str, named_in: &Location) -> PathBuf {
+    let in_named = named_in.file.parent().unwrap_or(Path::new("")).join(name);
+    if in_named.exists() {
+        return in_named;
+    }
+    let in_scene = scene.file.parent().unwrap_or(Path::new("")).join(name);
+    if in_scene.exists() {
+        in_scene
+    } else {
+        in_named
+    }
+}
+
+/// Builds the description of a resolved graph (object 0 is the `<scene>`). The top-level
+/// mesh files are read ahead on rayon's other threads ([`shapes::MeshPrefetch`]) while this
+/// thread builds the objects in order; results, warnings and errors are those of reading them
+/// one after another here (see [`instantiate_with`]).
 pub fn instantiate(g: &Graph) -> Result<(SceneDescription, Vec<String>)> {
+    instantiate_with(g, rayon::current_num_threads().saturating_sub(1))
+}
+
+/// [`instantiate`] with `workers` threads reading mesh files ahead (0: all on this thread).
+pub fn instantiate_with(g: &Graph, workers: usize) -> Result<(SceneDescription, Vec<String>)> {
     check_supported(g)?;
-    let mut b = Builder::new(g);
+    let prefetch = shapes::MeshPrefetch::plan(g);
+    if workers == 0 || prefetch.is_empty() {
+        return build_all(Builder::new(g, None));
+    }
+    rayon::in_place_scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|_| prefetch.work());
+        }
+        let result = build_all(Builder::new(g, Some(&prefetch)));
+        prefetch.stop();
+        result
+    })
+}
+
+/// Builds every object reachable from the scene, in document order.
+fn build_all(mut b: Builder) -> Result<(SceneDescription, Vec<String>)> {
+    let g = b.graph;
     let mut desc = SceneDescription {
         spp: sensor::DEFAULT_SAMPLE_COUNT,
         ..Default::default()

@@ -14,8 +14,10 @@
 //! shading frame takes its first axis `s` from dp/du (`render::geometry::triangle`), which is
 //! Mitsuba's convention: anisotropic BSDFs' `alpha_u` runs along dp/du.
 
-use std::path::Path;
-use std::sync::Arc;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use glam::{DMat4, DVec3};
 use render::geometry::{ShapeGeometry, Sphere, TriangleMesh, primitives};
@@ -23,8 +25,9 @@ use render::scene::ShapeDesc;
 
 use super::{Builder, emitters};
 use crate::error::{LoadError, Location, Result, warning};
-use crate::graph::{Kind, Object};
+use crate::graph::{Graph, Kind, Object};
 use crate::meshfile::{self, FilePos, MeshData, MeshFileError};
+use crate::properties::Value;
 use crate::{normals, obj, ply, serialized};
 
 /// The shape plugins this module builds.
@@ -197,7 +200,7 @@ fn build_placed(
                 return Ok(None);
             }
         },
-        "obj" | "ply" | "serialized" => match file_mesh(b, o, to_world, flip_normals)? {
+        "obj" | "ply" | "serialized" => match file_mesh(b, i, o, to_world, flip_normals)? {
             Some(mesh) => ShapeGeometry::Mesh(mesh),
             None => {
                 b.finish(i);
@@ -246,10 +249,8 @@ fn is_degenerate(a: glam::Vec3, b: glam::Vec3, c: glam::Vec3) -> bool {
     !cross.is_finite() || cross <= 1e-7 * e1.length() * e2.length()
 }
 
-/// Removes the mesh's degenerate triangles (in world space), counted for the one summary warning
-/// and described in the details; `false`, with a warning that the shape is skipped, when none
-/// is left (a zero-area shape or emitter).
-fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMesh) -> bool {
+/// Removes the mesh's degenerate triangles (in world space): (triangles before, dropped).
+fn retain_nondegenerate(mesh: &mut TriangleMesh) -> (usize, usize) {
     let before = mesh.indices.len();
     let positions = &mesh.positions;
     mesh.indices.retain(|t| {
@@ -259,8 +260,14 @@ fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMes
             positions[t[2] as usize],
         )
     });
-    let dropped = before - mesh.indices.len();
-    if mesh.indices.is_empty() {
+    (before, before - mesh.indices.len())
+}
+
+/// Reports the `dropped` of `before` degenerate triangles of a mesh, counted for the one
+/// summary warning and described in the details; `false`, with a warning that the shape is
+/// skipped, when none is left (a zero-area shape or emitter).
+fn report_degenerate(b: &mut Builder, o: &Object, before: usize, dropped: usize) -> bool {
+    if dropped == before {
         b.warn(
             &o.loc,
             format!(
@@ -279,6 +286,14 @@ fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMes
         b.degenerate.1 += dropped;
     }
     true
+}
+
+/// Removes the mesh's degenerate triangles (in world space), counted for the one summary warning
+/// and described in the details; `false`, with a warning that the shape is skipped, when none
+/// is left (a zero-area shape or emitter).
+fn drop_degenerate_triangles(b: &mut Builder, o: &Object, mesh: &mut TriangleMesh) -> bool {
+    let (before, dropped) = retain_nondegenerate(mesh);
+    report_degenerate(b, o, before, dropped)
 }
 
 /// Transforms a local mesh to world space (skipped for the identity) and sets its flip flag.
@@ -418,10 +433,303 @@ fn cylinder(
     Ok(Some(mesh))
 }
 
+/// The format of a mesh file and its reading options.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum MeshFormat {
+    Obj { flip_tex_coords: bool },
+    Ply,
+    Serialized { shape_index: u32 },
+}
+
+/// Everything reading one mesh file and placing it in world space depends on, as plain data:
+/// the work that [`MeshPrefetch`] hands to other threads (the graph, whose properties track
+/// their reads, stays on the loading thread). Equal jobs give equal [`MeshOutcome`]s.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshJob {
+    format: MeshFormat,
+    path: PathBuf,
+    to_world: DMat4,
+    flip_normals: bool,
+    face_normals: bool,
+}
+
+/// What a [`MeshJob`] found, for [`file_mesh`] to report in the order the sequential reader
+/// reported it: the first error, else the mesh with the warnings and counts on the way.
+#[derive(Debug)]
+pub enum MeshOutcome {
+    /// The file could not be read (the I/O error's text).
+    Unreadable(String),
+    /// An OBJ error at a line and column.
+    Obj(obj::ObjIssue),
+    /// A PLY or serialized error, or a failed [`meshfile::validate`].
+    File(MeshFileError),
+    /// The mesh read.
+    Read(Box<ReadMesh>),
+}
+
+/// A mesh read and placed in world space, with what its reporting needs.
+#[derive(Debug)]
+pub struct ReadMesh {
+    obj_warnings: Vec<obj::ObjIssue>,
+    file_warnings: Vec<String>,
+    /// The file has no faces (the mesh is empty).
+    no_faces: bool,
+    mesh: TriangleMesh,
+    /// The first vertex that `to_world` maps to a non-finite position (the mesh is not
+    /// processed further).
+    non_finite: Option<usize>,
+    /// Triangles before dropping the degenerate ones, and how many were dropped.
+    degenerate: (usize, usize),
+    /// Vertices left without a computed normal.
+    normals_invalid: usize,
+}
+
+impl MeshJob {
+    /// Reads, validates and places the mesh: the same steps, in the same order, as reading on
+    /// the loading thread, so the outcome does not depend on the thread.
+    pub fn run(&self) -> MeshOutcome {
+        let bytes = match render::image_io::files::read_regular_file(&self.path) {
+            Ok(b) => b,
+            Err(e) => return MeshOutcome::Unreadable(e.to_string()),
+        };
+        let mut obj_warnings = Vec::new();
+        let mut file_warnings = Vec::new();
+        let parsed = match self.format {
+            MeshFormat::Obj { flip_tex_coords } => {
+                obj::parse_bytes(&bytes, flip_tex_coords).map(|out| {
+                    obj_warnings = out.warnings;
+                    let m = out.mesh;
+                    MeshData {
+                        positions: m.positions,
+                        normals: m.normals,
+                        uvs: m.uvs,
+                        indices: m.indices,
+                    }
+                })
+            }
+            MeshFormat::Ply => match ply::parse(&bytes) {
+                Ok(out) => {
+                    file_warnings = out.warnings;
+                    Ok(out.mesh)
+                }
+                Err(e) => return MeshOutcome::File(e),
+            },
+            MeshFormat::Serialized { shape_index } => {
+                match serialized::parse(&bytes, shape_index) {
+                    Ok(out) => {
+                        file_warnings = out.warnings;
+                        Ok(out.mesh)
+                    }
+                    Err(e) => return MeshOutcome::File(e),
+                }
+            }
+        };
+        drop(bytes);
+        let data = match parsed {
+            Ok(d) => d,
+            Err(e) => return MeshOutcome::Obj(e),
+        };
+        if let Err(e) = meshfile::validate(&data, |_| FilePos::File, |_| FilePos::File) {
+            return MeshOutcome::File(e);
+        }
+        let mut read = ReadMesh {
+            obj_warnings,
+            file_warnings,
+            mesh: TriangleMesh {
+                positions: Vec::new(),
+                normals: Vec::new(),
+                uvs: Vec::new(),
+                indices: Vec::new(),
+                flip_normals: false,
+            },
+            no_faces: data.indices.is_empty(),
+            non_finite: None,
+            degenerate: (0, 0),
+            normals_invalid: 0,
+        };
+        if read.no_faces {
+            return MeshOutcome::Read(Box::new(read));
+        }
+        let mut mesh = TriangleMesh {
+            positions: data.positions,
+            normals: if self.face_normals {
+                Vec::new()
+            } else {
+                // Mitsuba normalises the normals it reads (after the transform, which does it
+                // too).
+                let mut n = data.normals;
+                for v in &mut n {
+                    *v = v.normalize_or_zero();
+                }
+                n
+            },
+            uvs: data.uvs,
+            indices: data.indices,
+            flip_normals: false,
+        };
+        place(&mut mesh, self.to_world, self.flip_normals);
+        if let Some(i) = mesh.positions.iter().position(|q| !q.is_finite()) {
+            read.non_finite = Some(i);
+            read.mesh = mesh;
+            return MeshOutcome::Read(Box::new(read));
+        }
+        read.degenerate = retain_nondegenerate(&mut mesh);
+        if !mesh.indices.is_empty() && mesh.normals.is_empty() && !self.face_normals {
+            let (n, invalid) = normals::vertex_normals(&mesh.positions, &mesh.indices);
+            read.normals_invalid = invalid;
+            mesh.normals = n;
+        }
+        read.mesh = mesh;
+        MeshOutcome::Read(Box::new(read))
+    }
+}
+
+/// The value of property `name` without marking it read (for planning only).
+fn peek<'a>(o: &'a Object, name: &str) -> Option<&'a Value> {
+    o.props.iter().find(|q| q.name == name).map(|q| &q.value)
+}
+
+/// The job [`file_mesh`] will make for top-level shape `o`, read without marking properties
+/// used; `None` where a property has a type the reader would reject (the loading thread then
+/// reports it). A wrong guess costs time, never a result: [`MeshPrefetch::take`] hands an
+/// outcome over only for an equal job.
+fn planned_job(g: &Graph, o: &Object) -> Option<MeshJob> {
+    let boolean = |name: &str, default: bool| match peek(o, name) {
+        None => Some(default),
+        Some(Value::Boolean(v)) => Some(*v),
+        Some(_) => None,
+    };
+    let format = match o.plugin.as_str() {
+        "obj" => MeshFormat::Obj {
+            flip_tex_coords: boolean("flip_tex_coords", true)?,
+        },
+        "ply" => MeshFormat::Ply,
+        "serialized" => {
+            let index = match peek(o, "shape_index") {
+                None => 0,
+                Some(Value::Integer(v)) => *v,
+                _ => return None,
+            };
+            MeshFormat::Serialized {
+                shape_index: u32::try_from(index).ok().filter(|&i| i < u32::MAX)?,
+            }
+        }
+        _ => return None,
+    };
+    let own = match peek(o, "to_world") {
+        None => DMat4::IDENTITY,
+        Some(Value::Transform(m)) => *m,
+        Some(_) => return None,
+    };
+    let filename = o.props.iter().find(|q| q.name == "filename")?;
+    let Value::String(name) = &filename.value else {
+        return None;
+    };
+    let scene = &g.objects.first()?.loc;
+    Some(MeshJob {
+        format,
+        path: super::resolve_path(scene, name, &filename.loc),
+        // As `build_placed` composes it for a top-level shape.
+        to_world: DMat4::IDENTITY * own,
+        flip_normals: boolean("flip_normals", false)?,
+        face_normals: boolean("face_normals", false)?,
+    })
+}
+
+/// The scene's top-level mesh files read ahead on rayon's threads while the loading thread
+/// builds objects in document order: files are claimed in that order from one counter, by
+/// the workers and by the loading thread itself whenever the mesh it needs is not ready, so no
+/// thread waits while there is a file left to read. Each outcome is handed over once, to the
+/// shape it was planned for; the loading thread reports it exactly as if it had read the file
+/// then (the parallel load equals the sequential one: `plugins::tests`).
+pub struct MeshPrefetch {
+    jobs: Vec<(usize, MeshJob)>,
+    by_object: HashMap<usize, usize>,
+    slots: Vec<OnceLock<Mutex<Option<MeshOutcome>>>>,
+    next: AtomicUsize,
+    stop: AtomicBool,
+}
+
+impl MeshPrefetch {
+    /// The jobs of the mesh-file shapes among the scene's children (object 0's), in order.
+    pub fn plan(g: &Graph) -> Self {
+        let mut jobs = Vec::new();
+        let mut by_object = HashMap::new();
+        if let Some(root) = g.objects.first() {
+            for c in &root.children {
+                let Some(o) = g.objects.get(c.object) else {
+                    continue;
+                };
+                if o.kind != Kind::Shape || by_object.contains_key(&c.object) {
+                    continue;
+                }
+                if let Some(job) = planned_job(g, o) {
+                    by_object.insert(c.object, jobs.len());
+                    jobs.push((c.object, job));
+                }
+            }
+        }
+        let slots = jobs.iter().map(|_| OnceLock::new()).collect();
+        Self {
+            jobs,
+            by_object,
+            slots,
+            next: AtomicUsize::new(0),
+            stop: AtomicBool::new(false),
+        }
+    }
+
+    /// No planned jobs (nothing to run ahead).
+    pub fn is_empty(&self) -> bool {
+        self.jobs.is_empty()
+    }
+
+    fn slot(&self, k: usize) -> &Mutex<Option<MeshOutcome>> {
+        self.slots[k].get_or_init(|| Mutex::new(Some(self.jobs[k].1.run())))
+    }
+
+    /// Claims and runs the next unclaimed job; `false` when none is left or loading stopped.
+    fn run_next(&self) -> bool {
+        if self.stop.load(Ordering::Relaxed) {
+            return false;
+        }
+        let k = self.next.fetch_add(1, Ordering::Relaxed);
+        if k >= self.jobs.len() {
+            return false;
+        }
+        self.slot(k);
+        true
+    }
+
+    /// A worker's loop: run jobs until none is left.
+    pub fn work(&self) {
+        while self.run_next() {}
+    }
+
+    /// Stops the workers after the jobs they are running (loading failed or finished).
+    pub fn stop(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+
+    /// The outcome planned for object `object`, if its job equals `job` and it was not taken
+    /// yet; the calling thread runs jobs (the next unclaimed ones first) until it is ready.
+    fn take(&self, object: usize, job: &MeshJob) -> Option<MeshOutcome> {
+        let &k = self.by_object.get(&object)?;
+        if self.jobs[k].1 != *job {
+            return None;
+        }
+        while self.slots[k].get().is_none() && self.run_next() {}
+        let mut slot = self.slot(k).lock().ok()?;
+        slot.take()
+    }
+}
+
 /// Reads the mesh file of an `obj`, `ply` or `serialized` shape and places it in world space;
-/// `None` (with a warning) for a mesh without faces or without area.
+/// `None` (with a warning) for a mesh without faces or without area. The reading itself is a
+/// [`MeshJob`], done ahead by [`MeshPrefetch`] for top-level shapes.
 fn file_mesh(
     b: &mut Builder,
+    i: usize,
     o: &Object,
     to_world: DMat4,
     flip_normals: bool,
@@ -440,65 +748,14 @@ fn file_mesh(
         .unwrap_or(o.loc.clone());
     let path = b.resolve_file(name, &name_loc)?;
     let file: Arc<Path> = Arc::from(path.as_path());
-    let read = || -> Result<Vec<u8>> {
-        render::image_io::files::read_regular_file(&path).map_err(|e| {
-            LoadError::new(
-                &name_loc,
-                format!("cannot read mesh file '{}': {e}", path.display()),
-            )
-        })
-    };
-    let file_error = |e: MeshFileError| -> LoadError {
-        let loc = match e.pos {
-            FilePos::Text { line, col } => Location::new(&file, line, col),
-            _ => Location::whole_file(&file),
-        };
-        LoadError::new(&loc, e.message_with_offset()).with_context(&o.loc)
-    };
-    let file_warnings = |b: &mut Builder, warnings: &[String]| {
-        for w in warnings {
-            b.warnings.push(warning(
-                &Location::whole_file(&file),
-                format!("{w} (named by the element at {})", o.loc),
-            ));
-        }
-    };
-    let data: MeshData = match o.plugin.as_str() {
-        "obj" => {
-            let flip_tex_coords = p.boolean("flip_tex_coords", true)?;
-            let bytes = read()?;
-            let text = String::from_utf8_lossy(&bytes);
-            let out = obj::parse(&text, flip_tex_coords).map_err(|e| {
-                LoadError::new(&Location::new(&file, e.line, e.col), e.message).with_context(&o.loc)
-            })?;
-            for w in &out.warnings {
-                let loc = Location::new(&file, w.line, w.col);
-                b.warnings.push(warning(
-                    &loc,
-                    format!("{} (named by the element at {})", w.message, o.loc),
-                ));
-            }
-            let m = out.mesh;
-            MeshData {
-                positions: m.positions,
-                normals: m.normals,
-                uvs: m.uvs,
-                indices: m.indices,
-            }
-        }
-        "ply" => {
-            let bytes = read()?;
-            let out = ply::parse(&bytes).map_err(file_error)?;
-            file_warnings(b, &out.warnings);
-            out.mesh
-        }
-        "serialized" => {
-            let index = p.integer_in("shape_index", 0, (0, u32::MAX as i64 - 1), &o.loc)?;
-            let bytes = read()?;
-            let out = serialized::parse(&bytes, index as u32).map_err(file_error)?;
-            file_warnings(b, &out.warnings);
-            out.mesh
-        }
+    let format = match o.plugin.as_str() {
+        "obj" => MeshFormat::Obj {
+            flip_tex_coords: p.boolean("flip_tex_coords", true)?,
+        },
+        "ply" => MeshFormat::Ply,
+        "serialized" => MeshFormat::Serialized {
+            shape_index: p.integer_in("shape_index", 0, (0, u32::MAX as i64 - 1), &o.loc)? as u32,
+        },
         other => {
             return Err(LoadError::new(
                 &o.loc,
@@ -506,31 +763,70 @@ fn file_mesh(
             ));
         }
     };
-    meshfile::validate(&data, |_| FilePos::File, |_| FilePos::File).map_err(file_error)?;
-    if data.indices.is_empty() {
+    let job = MeshJob {
+        format,
+        path,
+        to_world,
+        flip_normals,
+        face_normals,
+    };
+    let outcome = match b.meshes.and_then(|m| m.take(i, &job)) {
+        Some(outcome) => outcome,
+        None => job.run(),
+    };
+    let path = &job.path;
+    let file_error = |e: MeshFileError| -> LoadError {
+        let loc = match e.pos {
+            FilePos::Text { line, col } => Location::new(&file, line, col),
+            _ => Location::whole_file(&file),
+        };
+        LoadError::new(&loc, e.message_with_offset()).with_context(&o.loc)
+    };
+    let read = match outcome {
+        MeshOutcome::Unreadable(e) => {
+            return Err(LoadError::new(
+                &name_loc,
+                format!("cannot read mesh file '{}': {e}", path.display()),
+            ));
+        }
+        MeshOutcome::Obj(e) => {
+            return Err(
+                LoadError::new(&Location::new(&file, e.line, e.col), e.message)
+                    .with_context(&o.loc),
+            );
+        }
+        MeshOutcome::File(e) => return Err(file_error(e)),
+        MeshOutcome::Read(read) => read,
+    };
+    for w in &read.obj_warnings {
+        let loc = Location::new(&file, w.line, w.col);
+        b.warnings.push(warning(
+            &loc,
+            format!("{} (named by the element at {})", w.message, o.loc),
+        ));
+    }
+    for w in &read.file_warnings {
+        b.warnings.push(warning(
+            &Location::whole_file(&file),
+            format!("{w} (named by the element at {})", o.loc),
+        ));
+    }
+    let ReadMesh {
+        no_faces,
+        mesh,
+        non_finite,
+        degenerate: (before, dropped),
+        normals_invalid,
+        ..
+    } = *read;
+    if no_faces {
         b.warn(
             &name_loc,
             format!("mesh '{}' has no faces; shape skipped", path.display()),
         );
         return Ok(None);
     }
-    let mut mesh = TriangleMesh {
-        positions: data.positions,
-        normals: if face_normals {
-            Vec::new()
-        } else {
-            // Mitsuba normalises the normals it reads (after the transform, which does it too).
-            data.normals
-                .into_iter()
-                .map(|n| n.normalize_or_zero())
-                .collect()
-        },
-        uvs: data.uvs,
-        indices: data.indices,
-        flip_normals: false,
-    };
-    place(&mut mesh, to_world, flip_normals);
-    if let Some(i) = mesh.positions.iter().position(|q| !q.is_finite()) {
+    if let Some(i) = non_finite {
         return Err(LoadError::new(
             &o.loc,
             format!(
@@ -539,18 +835,14 @@ fn file_mesh(
             ),
         ));
     }
-    if !drop_degenerate_triangles(b, o, &mut mesh) {
+    if !report_degenerate(b, o, before, dropped) {
         return Ok(None);
     }
-    if mesh.normals.is_empty() && !face_normals {
-        let (n, invalid) = normals::vertex_normals(&mesh.positions, &mesh.indices);
-        if invalid > 0 {
-            b.warn(
-                &name_loc,
-                format!("computed vertex normals ({invalid} invalid vertices)"),
-            );
-        }
-        mesh.normals = n;
+    if normals_invalid > 0 {
+        b.warn(
+            &name_loc,
+            format!("computed vertex normals ({normals_invalid} invalid vertices)"),
+        );
     }
     Ok(Some(mesh))
 }
