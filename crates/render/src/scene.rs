@@ -6,7 +6,7 @@ use crate::bsdf::Bsdf;
 use crate::camera::Camera;
 use crate::emitter::{AreaEmitter, Emitter, EmitterSet};
 use crate::film::FilmDesc;
-use crate::geometry::{Hit, ShapeGeometry, SurfacePoint};
+use crate::geometry::{Hit, ShapeGeometry, Sphere, SurfacePoint};
 use crate::texture::Texture;
 
 /// One shape as described: geometry, the index of its BSDF, and its area emission if any.
@@ -92,9 +92,26 @@ pub struct Scene {
 impl Scene {
     /// Compiles a description: builds the acceleration structure and the emitter sampling
     /// structures.
-    pub fn build(desc: SceneDescription) -> Scene {
-        let geometry: Vec<ShapeGeometry> = desc.shapes.iter().map(|s| s.geometry.clone()).collect();
+    pub fn build(mut desc: SceneDescription) -> Scene {
+        // The accelerator takes the geometry as one slice: it is moved out of the shapes for
+        // the build and back afterwards, not copied (a scene's meshes can take gigabytes).
+        let placeholder = || {
+            ShapeGeometry::Sphere(Sphere {
+                center: crate::math::Vec3::ZERO,
+                radius: 0.0,
+                flip_normals: false,
+            })
+        };
+        let geometry: Vec<ShapeGeometry> = desc
+            .shapes
+            .iter_mut()
+            .map(|s| std::mem::replace(&mut s.geometry, placeholder()))
+            .collect();
         let accel = accel::build(&geometry);
+        let bounding_sphere = bounding_sphere(&geometry);
+        for (s, g) in desc.shapes.iter_mut().zip(geometry) {
+            s.geometry = g;
+        }
         let mut all = Vec::new();
         let mut shape_emitter = vec![None; desc.shapes.len()];
         for (i, s) in desc.shapes.iter().enumerate() {
@@ -107,7 +124,6 @@ impl Scene {
                 )));
             }
         }
-        let bounding_sphere = bounding_sphere(&geometry);
         for mut e in desc.emitters {
             e.set_scene_sphere(bounding_sphere.0, bounding_sphere.1);
             all.push(e);

@@ -1,0 +1,271 @@
+//! The BVH builder as it was before [`super::build`] was made faster (a 64-byte reference per
+//! primitive, a separate bounds pass per node), kept only for the tests: the new builder must
+//! produce exactly its trees.
+
+#![allow(dead_code)]
+
+use crate::accel::bvh4::{Bvh4, EMPTY, Node4, encode_leaf};
+use glam::{Vec3A, Vec4};
+
+/// Number of SAH bins per axis.
+pub const BINS: usize = 16;
+/// Largest number of primitives in a leaf.
+pub const MAX_LEAF: usize = 8;
+/// Subtrees with more primitives than this are built with `rayon::join`.
+pub const PARALLEL_THRESHOLD: usize = 4096;
+/// Past this depth splits are object medians, which bounds the depth (and the traversal stack).
+const MAX_DEPTH: usize = 48;
+/// SAH cost of one traversal step relative to one primitive test.
+const TRAVERSAL_COST: f32 = 1.0;
+
+use crate::accel::build::Aabb;
+
+#[derive(Clone, Copy)]
+struct Ref {
+    bounds: Aabb,
+    centroid: Vec3A,
+    index: u32,
+}
+
+enum BNode {
+    Leaf {
+        bounds: Aabb,
+        start: u32,
+        count: u32,
+    },
+    Inner {
+        bounds: Aabb,
+        children: Box<[BNode; 2]>,
+    },
+}
+
+impl BNode {
+    fn bounds(&self) -> Aabb {
+        match self {
+            BNode::Leaf { bounds, .. } | BNode::Inner { bounds, .. } => *bounds,
+        }
+    }
+}
+
+/// Builds a 4-wide BVH over primitive boxes. Boxes that are not valid (non-finite, inverted) are
+/// left out, so such primitives are never tested. Returns the BVH and, for each leaf slot, the
+/// index of the primitive in `boxes`.
+pub fn build_bvh4(boxes: &[Aabb]) -> (Bvh4, Vec<u32>) {
+    let mut refs: Vec<Ref> = boxes
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.is_valid())
+        .map(|(i, &b)| Ref {
+            bounds: b,
+            centroid: (b.lo + b.hi) * 0.5,
+            index: i as u32,
+        })
+        .collect();
+    if refs.is_empty() {
+        return (
+            Bvh4 {
+                nodes: Vec::new(),
+                root: EMPTY,
+            },
+            Vec::new(),
+        );
+    }
+    let root = build_node(&mut refs, 0, 0);
+    let order: Vec<u32> = refs.iter().map(|r| r.index).collect();
+    let mut nodes = Vec::with_capacity(refs.len() / 2 + 1);
+    let root = collapse(&root, &mut nodes);
+    (Bvh4 { nodes, root }, order)
+}
+
+fn bounds_of(refs: &[Ref]) -> (Aabb, Aabb) {
+    let mut b = Aabb::EMPTY;
+    let mut cb = Aabb::EMPTY;
+    for r in refs {
+        b = b.union(r.bounds);
+        cb = cb.grow(r.centroid);
+    }
+    (b, cb)
+}
+
+fn build_node(refs: &mut [Ref], offset: u32, depth: usize) -> BNode {
+    let (bounds, cb) = bounds_of(refs);
+    let n = refs.len();
+    let leaf = || BNode::Leaf {
+        bounds,
+        start: offset,
+        count: n as u32,
+    };
+    if n == 1 {
+        return leaf();
+    }
+    let extent = cb.hi - cb.lo;
+    let mid = if depth >= MAX_DEPTH || !(extent.max_element() > 0.0) {
+        if n <= MAX_LEAF {
+            return leaf();
+        }
+        median_split(refs, extent)
+    } else {
+        match sah_split(refs, cb, bounds) {
+            Some((axis, split)) => {
+                let scale = BINS as f32 / extent[axis];
+                let lo = cb.lo[axis];
+                let m = partition(refs, |r| bin_of(r.centroid[axis], lo, scale) < split);
+                if m == 0 || m == n {
+                    median_split(refs, extent)
+                } else {
+                    m
+                }
+            }
+            None if n <= MAX_LEAF => return leaf(),
+            None => median_split(refs, extent),
+        }
+    };
+    let (left, right) = refs.split_at_mut(mid);
+    let (l, r) = if n > PARALLEL_THRESHOLD {
+        rayon::join(
+            || build_node(left, offset, depth + 1),
+            || build_node(right, offset + mid as u32, depth + 1),
+        )
+    } else {
+        (
+            build_node(left, offset, depth + 1),
+            build_node(right, offset + mid as u32, depth + 1),
+        )
+    };
+    BNode::Inner {
+        bounds,
+        children: Box::new([l, r]),
+    }
+}
+
+#[inline]
+fn bin_of(c: f32, lo: f32, scale: f32) -> usize {
+    (((c - lo) * scale) as usize).min(BINS - 1)
+}
+
+/// The best (axis, first bin of the right side) by SAH, or `None` when a leaf is cheaper (only
+/// possible for `n <= MAX_LEAF`).
+fn sah_split(refs: &[Ref], cb: Aabb, bounds: Aabb) -> Option<(usize, usize)> {
+    let extent = cb.hi - cb.lo;
+    let mut bin_box = [[Aabb::EMPTY; BINS]; 3];
+    let mut bin_count = [[0u32; BINS]; 3];
+    let scale = Vec3A::splat(BINS as f32) / extent;
+    for r in refs {
+        let k = (r.centroid - cb.lo) * scale;
+        for axis in 0..3 {
+            if extent[axis] > 0.0 {
+                let b = (k[axis] as usize).min(BINS - 1);
+                bin_box[axis][b] = bin_box[axis][b].union(r.bounds);
+                bin_count[axis][b] += 1;
+            }
+        }
+    }
+    let mut best = (f32::INFINITY, 0usize, 0usize);
+    for axis in 0..3 {
+        if !(extent[axis] > 0.0) {
+            continue;
+        }
+        // right_cost[i] = area·count of bins i.. (the right side when splitting before bin i).
+        let mut right_cost = [0.0f32; BINS];
+        let mut acc = Aabb::EMPTY;
+        let mut cnt = 0u32;
+        for i in (1..BINS).rev() {
+            acc = acc.union(bin_box[axis][i]);
+            cnt += bin_count[axis][i];
+            right_cost[i] = if cnt > 0 {
+                acc.half_area() * cnt as f32
+            } else {
+                0.0
+            };
+        }
+        let mut acc = Aabb::EMPTY;
+        let mut cnt = 0u32;
+        for i in 1..BINS {
+            acc = acc.union(bin_box[axis][i - 1]);
+            cnt += bin_count[axis][i - 1];
+            let cost = if cnt > 0 {
+                acc.half_area() * cnt as f32
+            } else {
+                0.0
+            } + right_cost[i];
+            if cnt > 0 && (cnt as usize) < refs.len() && cost < best.0 {
+                best = (cost, axis, i);
+            }
+        }
+    }
+    if !best.0.is_finite() {
+        return None;
+    }
+    let area = bounds.half_area();
+    let split_cost = TRAVERSAL_COST * area + best.0;
+    let leaf_cost = refs.len() as f32 * area;
+    if refs.len() <= MAX_LEAF && leaf_cost <= split_cost {
+        return None;
+    }
+    Some((best.1, best.2))
+}
+
+fn median_split(refs: &mut [Ref], extent: Vec3A) -> usize {
+    let axis = extent.max_position();
+    let mid = refs.len() / 2;
+    refs.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+    mid
+}
+
+fn partition(refs: &mut [Ref], left: impl Fn(&Ref) -> bool) -> usize {
+    let mut i = 0;
+    let mut j = refs.len();
+    while i < j {
+        if left(&refs[i]) {
+            i += 1;
+        } else {
+            j -= 1;
+            refs.swap(i, j);
+        }
+    }
+    i
+}
+
+/// Writes the 4-wide node of `node` (and its subtree) and returns its child encoding.
+fn collapse(node: &BNode, nodes: &mut Vec<Node4>) -> u32 {
+    match node {
+        BNode::Leaf { start, count, .. } => encode_leaf(*start, *count),
+        BNode::Inner { children, .. } => {
+            let index = nodes.len();
+            nodes.push(Node4::empty());
+            let mut kids: Vec<&BNode> = vec![&children[0], &children[1]];
+            while kids.len() < 4 {
+                let open = kids
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, k)| matches!(k, BNode::Inner { .. }))
+                    .max_by(|a, b| {
+                        a.1.bounds()
+                            .half_area()
+                            .total_cmp(&b.1.bounds().half_area())
+                    })
+                    .map(|(i, _)| i);
+                let Some(i) = open else { break };
+                let BNode::Inner { children, .. } = kids[i] else {
+                    unreachable!()
+                };
+                kids[i] = &children[0];
+                kids.push(&children[1]);
+            }
+            let mut out = Node4::empty();
+            for (slot, kid) in kids.iter().enumerate() {
+                let b = kid.bounds();
+                let set = |v: &mut Vec4, x: f32| v[slot] = x;
+                set(&mut out.bounds[0], b.lo.x);
+                set(&mut out.bounds[1], b.hi.x);
+                set(&mut out.bounds[2], b.lo.y);
+                set(&mut out.bounds[3], b.hi.y);
+                set(&mut out.bounds[4], b.lo.z);
+                set(&mut out.bounds[5], b.hi.z);
+                out.child[slot] = collapse(kid, nodes);
+            }
+            nodes[index] = out;
+            index as u32
+        }
+    }
+}
