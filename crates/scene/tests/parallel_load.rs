@@ -56,7 +56,7 @@ fn obj_text(k: usize) -> String {
         for j in 0..2 {
             let x = i as f64 * 0.37 + k as f64 * 0.011;
             let _ = writeln!(s, "v {x:.6} {j}.{k:03} {:.7}", (i * j + k) as f64 * 1.3e-3);
-            if k % 3 != 0 {
+            if !k.is_multiple_of(3) {
                 let _ = writeln!(s, "vt {:.5} {}", i as f64 / n as f64, j);
             }
             if k % 4 == 1 {
@@ -66,7 +66,7 @@ fn obj_text(k: usize) -> String {
     }
     for i in 0..n {
         let (a, b, c, d) = (2 * i + 1, 2 * i + 3, 2 * i + 4, 2 * i + 2);
-        let corner = |v: usize| match (k % 3 != 0, k % 4 == 1) {
+        let corner = |v: usize| match (!k.is_multiple_of(3), k % 4 == 1) {
             (true, true) => format!("{v}/{v}/{v}"),
             (true, false) => format!("{v}/{v}"),
             (false, true) => format!("{v}//{v}"),
