@@ -334,18 +334,38 @@ pub fn parse_bytes(bytes: &[u8], flip_tex_coords: bool) -> Result<ObjOutput, Obj
     let mut toks = Vec::new();
     if let Some(text) = std::str::from_utf8(bytes).ok().filter(|t| t.is_ascii()) {
         // The common case, validated once: every line is ASCII.
-        // The segments of `text.split('\n')`, the last one (after the last newline) included.
-        let mut rest = text;
+        // The segments of `text.split('\n')` (the last one, after the last newline, included),
+        // tokenised in the same pass that finds their end.
+        let b = text.as_bytes();
+        let mut start = 0;
         loop {
-            let newline = rest.as_bytes().iter().position(|&b| b == b'\n');
-            let line = &rest[..newline.unwrap_or(rest.len())];
-            r.line += 1;
-            tokens_ascii(line, &mut toks);
-            r.statement(line, &toks, flip_tex_coords)?;
-            match newline {
-                Some(k) => rest = &rest[k + 1..],
-                None => break,
+            toks.clear();
+            let mut i = start;
+            loop {
+                while i < b.len() && b[i] != b'\n' && ascii_space(b[i]) {
+                    i += 1;
+                }
+                if i == b.len() || b[i] == b'\n' {
+                    break;
+                }
+                let tok = i;
+                // `\n` is white space, so a token ends at the line's end too.
+                while i < b.len() && !ascii_space(b[i]) {
+                    i += 1;
+                }
+                toks.push(Tok {
+                    col: (tok - start) as u32 + 1,
+                    start: tok - start,
+                    end: i - start,
+                });
             }
+            let line = &text[start..i];
+            r.line += 1;
+            r.statement(line, &toks, flip_tex_coords)?;
+            if i == b.len() {
+                break;
+            }
+            start = i + 1;
         }
     } else {
         for raw in bytes.split(|&b| b == b'\n') {
