@@ -140,13 +140,9 @@ impl ShapeSampler {
                     };
                 };
                 let (i, _, _) = dist.sample(u_prim);
-                let sp = m.surface_point_at(i, warp::square_to_uniform_triangle(u));
-                PositionSample {
-                    p: sp.p,
-                    n: sp.ng,
-                    uv: sp.uv,
-                    pdf_area,
-                }
+                // Position, normal and uv only: the shading frame is never used for a light sample.
+                let (p, n, uv) = m.position_at(i, warp::square_to_uniform_triangle(u));
+                PositionSample { p, n, uv, pdf_area }
             }
             ShapeGeometry::Sphere(s) => {
                 let w = warp::square_to_uniform_sphere(u);

@@ -158,20 +158,50 @@ impl TriangleMesh {
         if self.flip_normals { -n } else { n }
     }
 
-    /// The surface point at barycentrics `bary = (b1, b2)` of triangle `prim` (Mitsuba's
-    /// conventions, see the module docs of [`super`]).
-    pub fn surface_point_at(&self, prim: usize, bary: Vec2) -> SurfacePoint {
+    /// Position, geometric normal (unit, flip-aware, +z for a degenerate triangle) and
+    /// interpolated uv at barycentrics `bary = (b1, b2)` of triangle `prim`: the part of
+    /// [`Self::surface_point_at`] that emitter sampling needs, without the shading normal and
+    /// frame (two square roots and a division fewer per light sample). Same operations in the same
+    /// order as there, so the values are bit-identical.
+    #[inline]
+    pub fn position_at(&self, prim: usize, bary: Vec2) -> (Vec3, Vec3, Vec2) {
         let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
+        let (p, ng, b0) = self.point_and_normal(i0, i1, i2, bary);
+        let uv = self.interpolate_uv(i0, i1, i2, b0, bary);
+        (p, if self.flip_normals { -ng } else { ng }, uv)
+    }
+
+    /// Barycentric position, unflipped unit geometric normal (+z when degenerate) and `b0`.
+    #[inline(always)]
+    fn point_and_normal(&self, i0: usize, i1: usize, i2: usize, bary: Vec2) -> (Vec3, Vec3, f32) {
         let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
         let (b1, b2) = (bary.x, bary.y);
         let b0 = 1.0 - b1 - b2;
         let p = p0 * b0 + p1 * b1 + p2 * b2;
-        let dp1 = p1 - p0;
-        let dp2 = p2 - p0;
-        let mut ng = dp1.cross(dp2).normalize_or_zero();
+        let mut ng = (p1 - p0).cross(p2 - p0).normalize_or_zero();
         if ng == Vec3::ZERO {
             ng = Vec3::Z;
         }
+        (p, ng, b0)
+    }
+
+    /// Interpolated texture coordinates, or the barycentrics when the mesh has none.
+    #[inline(always)]
+    fn interpolate_uv(&self, i0: usize, i1: usize, i2: usize, b0: f32, bary: Vec2) -> Vec2 {
+        if self.uvs.is_empty() {
+            bary
+        } else {
+            let (t0, t1, t2) = (self.uvs[i0], self.uvs[i1], self.uvs[i2]);
+            t0 * b0 + t1 * bary.x + t2 * bary.y
+        }
+    }
+
+    /// The surface point at barycentrics `bary = (b1, b2)` of triangle `prim` (Mitsuba's
+    /// conventions, see the module docs of [`super`]).
+    pub fn surface_point_at(&self, prim: usize, bary: Vec2) -> SurfacePoint {
+        let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
+        let (p, mut ng, b0) = self.point_and_normal(i0, i1, i2, bary);
+        let (b1, b2) = (bary.x, bary.y);
         let mut ns = ng;
         if !self.normals.is_empty() {
             let n = (self.normals[i0] * b0 + self.normals[i1] * b1 + self.normals[i2] * b2)
@@ -185,12 +215,7 @@ impl TriangleMesh {
             ns = -ns;
         }
         let (dpdu, _) = self.uv_derivatives(prim);
-        let uv = if self.uvs.is_empty() {
-            bary
-        } else {
-            let (t0, t1, t2) = (self.uvs[i0], self.uvs[i1], self.uvs[i2]);
-            t0 * b0 + t1 * b1 + t2 * b2
-        };
+        let uv = self.interpolate_uv(i0, i1, i2, b0, bary);
         SurfacePoint {
             p,
             ng,
@@ -340,5 +365,37 @@ mod tests {
         assert!(sp.shading.s.y > 0.7 && sp.shading.s.dot(sp.shading.n).abs() < 1e-6);
         assert!((mesh.area() - 2.0).abs() < 1e-6);
         assert_eq!(mesh.bounds(), (Vec3::ZERO, Vec3::new(2.0, 2.0, 0.0)));
+    }
+
+    #[test]
+    fn position_at_is_bitwise_the_surface_points_position_normal_and_uv() {
+        // Irregular vertices and uvs so rounding differences between two formulas would show.
+        let mut mesh = TriangleMesh {
+            positions: vec![
+                Vec3::new(0.1, -0.3, 1.7),
+                Vec3::new(2.3, 0.45, -0.2),
+                Vec3::new(-0.55, 1.9, 0.35),
+                Vec3::new(1.0, 1.0, 1.0),
+            ],
+            uvs: vec![
+                Vec2::new(0.13, 0.21),
+                Vec2::new(0.91, 0.37),
+                Vec2::new(0.29, 0.83),
+                Vec2::new(0.5, 0.5),
+            ],
+            // The second triangle is degenerate (+z fallback normal).
+            indices: vec![[0, 1, 2], [3, 3, 3]],
+            ..Default::default()
+        };
+        for flip in [false, true] {
+            mesh.flip_normals = flip;
+            for prim in 0..2 {
+                for bary in [Vec2::new(0.3, 0.3), Vec2::new(0.123, 0.777), Vec2::ZERO] {
+                    let sp = mesh.surface_point_at(prim, bary);
+                    let (p, n, uv) = mesh.position_at(prim, bary);
+                    assert_eq!((p, n, uv), (sp.p, sp.ng, sp.uv), "{flip} {prim} {bary}");
+                }
+            }
+        }
     }
 }
