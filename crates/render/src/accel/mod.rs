@@ -4,7 +4,8 @@
 //! its shapes' geometry. [`build`] returns the default, [`bvh::Bvh`] (a 4-wide binned-SAH BVH in
 //! pure Rust, see [`build`](mod@build) and [`bvh4`]); [`brute::BruteForce`] tests every primitive
 //! and is the reference in tests; [`obvhs_cwbvh::ObvhsCwBvh`] wraps the `obvhs` crate's CWBVH
-//! for comparison in the benchmark. All of them use the same watertight triangle test
+//! for comparison in the benchmark; [`raydump::Recording`] records a render's queries for the
+//! Embree comparison (`scripts/embree_rays.py`). All of them use the same watertight triangle test
 //! ([`crate::geometry::triangle::intersect_triangle`]) and sphere test, so they agree on hits.
 
 pub mod brute;
@@ -12,6 +13,7 @@ pub mod build;
 pub mod bvh;
 pub mod bvh4;
 pub mod obvhs_cwbvh;
+pub mod raydump;
 
 use crate::geometry::{Hit, ShapeGeometry};
 use crate::math::Ray;
