@@ -1,14 +1,18 @@
 //! The default accelerator: one 4-wide BVH over all triangles of all meshes and one over all
 //! spheres, queried one after the other with a shrinking `t_max`.
 //!
-//! Triangle vertices are copied into leaf order (three `Vec3A` per slot) so a leaf's triangles
-//! are contiguous in memory; the (shape, triangle) ids live in a separate array touched only on
-//! a hit.
+//! Triangle vertices are copied into leaf order, four triangles to a [`Triangle4`] group in
+//! structure-of-arrays form (a leaf of n triangles owns ⌈n/4⌉ consecutive groups, the last one
+//! padded with NaN triangles), so one ray is tested against four triangles at once
+//! ([`intersect_triangle4`], bit-identical to the scalar watertight test) and a leaf's
+//! triangles are contiguous in memory, as Embree's `triangle4` leaves (Wald et al., "Embree: A
+//! Kernel Framework for Efficient CPU Ray Tracing", ACM TOG 33(4), 2014). The (shape, triangle)
+//! ids live in a separate array touched only on a hit.
 
 use super::Accel;
 use super::build::{Aabb, build_bvh4};
 use super::bvh4::{BoxRay, Bvh4};
-use crate::geometry::triangle::{WatertightRay, intersect_triangle};
+use crate::geometry::triangle::{Triangle4, WatertightRay, WatertightRay4, intersect_triangle4};
 use crate::geometry::{Hit, ShapeGeometry, Sphere};
 use crate::math::{Ray, Vec2, Vec3};
 use glam::Vec3A;
@@ -17,10 +21,11 @@ use rayon::prelude::*;
 /// Triangles and spheres of a scene in two 4-wide BVHs.
 #[derive(Clone, Debug)]
 pub struct Bvh {
+    /// Leaves hold ranges of groups in `tris`.
     tri_bvh: Bvh4,
-    /// Vertices per leaf slot.
-    tris: Vec<[Vec3A; 3]>,
-    /// (shape, triangle) per leaf slot.
+    /// Four triangles per group, leaf by leaf.
+    tris: Vec<Triangle4>,
+    /// (shape, triangle) of group g's lane i at 4g + i (`u32::MAX` for padding).
     tri_ids: Vec<[u32; 2]>,
     sphere_bvh: Bvh4,
     spheres: Vec<Sphere>,
@@ -56,9 +61,24 @@ impl Bvh {
                 }
             })
             .collect();
-        let (tri_bvh, order) = build_bvh4(&boxes);
-        let tri_ids: Vec<[u32; 2]> = order.iter().map(|&i| all_ids[i as usize]).collect();
-        let tris: Vec<[Vec3A; 3]> = tri_ids.par_iter().map(verts).collect();
+        let (mut tri_bvh, order) = build_bvh4(&boxes);
+        let slot_ids: Vec<[u32; 2]> = order.iter().map(|&i| all_ids[i as usize]).collect();
+        let slot_tris: Vec<[Vec3A; 3]> = slot_ids.par_iter().map(verts).collect();
+        let mut tris = Vec::with_capacity(slot_tris.len() / 3 + 1);
+        let mut tri_ids = Vec::with_capacity(slot_tris.len() * 4 / 3 + 4);
+        tri_bvh.map_leaves(|start, count| {
+            let group = tris.len() as u32;
+            let range = start as usize..(start + count) as usize;
+            for (chunk, ids) in slot_tris[range.clone()]
+                .chunks(4)
+                .zip(slot_ids[range].chunks(4))
+            {
+                tris.push(Triangle4::pack(chunk));
+                tri_ids.extend_from_slice(ids);
+                tri_ids.resize(tris.len() * 4, [u32::MAX; 2]);
+            }
+            (group, tris.len() as u32 - group)
+        });
 
         let mut all_spheres = Vec::new();
         for (si, s) in shapes.iter().enumerate() {
@@ -103,14 +123,26 @@ impl Accel for Bvh {
         let mut best_tri = u32::MAX;
         let mut best_bary = Vec2::ZERO;
         if !self.tris.is_empty() {
-            let wt = WatertightRay::new(ray.origin, ray.dir);
+            let wt = WatertightRay4::new(&WatertightRay::new(ray.origin, ray.dir));
             self.tri_bvh.closest(&box_ray, &mut t, |start, count, t| {
-                for slot in start..start + count {
-                    let [a, b, c] = self.tris[slot as usize];
-                    if let Some((th, bary)) = intersect_triangle(&wt, a, b, c, *t) {
-                        *t = th;
-                        best_tri = slot;
-                        best_bary = bary;
+                for g in start..start + count {
+                    let (mask, th, b1, b2) = intersect_triangle4(&wt, &self.tris[g as usize], *t);
+                    if mask != 0 {
+                        // The nearest lane, the lowest on ties: what testing the four in slot
+                        // order with a shrinking t_max would keep.
+                        let ta = th.to_array();
+                        let mut best = mask.trailing_zeros() as usize;
+                        let mut m = mask & (mask - 1);
+                        while m != 0 {
+                            let i = m.trailing_zeros() as usize;
+                            if ta[i] < ta[best] {
+                                best = i;
+                            }
+                            m &= m - 1;
+                        }
+                        *t = ta[best];
+                        best_tri = 4 * g + best as u32;
+                        best_bary = Vec2::new(b1[best], b2[best]);
                     }
                 }
             });
@@ -153,12 +185,10 @@ impl Accel for Bvh {
     fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         let box_ray = BoxRay::new(ray.origin, ray.dir);
         if !self.tris.is_empty() {
-            let wt = WatertightRay::new(ray.origin, ray.dir);
+            let wt = WatertightRay4::new(&WatertightRay::new(ray.origin, ray.dir));
             let hit = self.tri_bvh.any(&box_ray, t_max, |start, count| {
-                (start..start + count).any(|slot| {
-                    let [a, b, c] = self.tris[slot as usize];
-                    intersect_triangle(&wt, a, b, c, t_max).is_some()
-                })
+                (start..start + count)
+                    .any(|g| intersect_triangle4(&wt, &self.tris[g as usize], t_max).0 != 0)
             });
             if hit {
                 return true;

@@ -121,6 +121,37 @@ impl BoxRay {
 }
 
 impl Bvh4 {
+    /// Replaces every leaf `(start, count)` by `f(start, count)`, visiting leaves in node order
+    /// (depth first, as the builder numbers nodes), e.g. to renumber slots into groups.
+    pub fn map_leaves(&mut self, mut f: impl FnMut(u32, u32) -> (u32, u32)) {
+        let mut remap = |c: &mut u32| {
+            if *c & LEAF_BIT != 0 && *c != EMPTY {
+                let (start, count) = decode_leaf(*c);
+                let (s, n) = f(start, count);
+                *c = encode_leaf(s, n);
+            }
+        };
+        if self.nodes.is_empty() {
+            remap(&mut self.root);
+            return;
+        }
+        // Nodes are written parent before children, so walking them by index with an explicit
+        // stack in child order gives the traversal's depth-first order.
+        let mut stack = vec![0u32];
+        while let Some(i) = stack.pop() {
+            let mut node = self.nodes[i as usize];
+            for c in node.child.iter_mut() {
+                remap(c);
+            }
+            self.nodes[i as usize] = node;
+            for &c in node.child.iter().rev() {
+                if c & LEAF_BIT == 0 {
+                    stack.push(c);
+                }
+            }
+        }
+    }
+
     /// Closest-hit traversal: `leaf(start, count, &mut t)` tests slots and lowers `t` on a hit.
     #[inline(always)]
     pub fn closest(&self, ray: &BoxRay, t: &mut f32, mut leaf: impl FnMut(u32, u32, &mut f32)) {

@@ -12,7 +12,7 @@
 //! paper).
 
 use super::{Hit, SurfacePoint, TriangleMesh};
-use crate::math::{Frame, Vec2, Vec3};
+use crate::math::{Frame, Vec2, Vec3, Vec4};
 use glam::Vec3A;
 
 /// Per-ray data of the watertight test: the origin and the shear that maps the ray to +z.
@@ -107,6 +107,124 @@ pub fn intersect_triangle(
     } else {
         None
     }
+}
+
+/// Four triangles' vertices in structure-of-arrays form, `v[vertex][axis]` holding the four
+/// triangles' coordinates in its lanes: the leaf layout of [`crate::accel::bvh::Bvh`], tested
+/// against one ray at once by [`intersect_triangle4`]. Unused lanes hold NaN vertices, which
+/// never hit.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+pub struct Triangle4 {
+    pub v: [[Vec4; 3]; 3],
+}
+
+impl Triangle4 {
+    /// Packs up to four triangles; missing lanes get NaN vertices.
+    pub fn pack(tris: &[[Vec3A; 3]]) -> Self {
+        debug_assert!(tris.len() <= 4);
+        let mut v = [[Vec4::splat(f32::NAN); 3]; 3];
+        for (lane, t) in tris.iter().enumerate() {
+            for (k, p) in t.iter().enumerate() {
+                for axis in 0..3 {
+                    v[k][axis][lane] = p[axis];
+                }
+            }
+        }
+        Self { v }
+    }
+}
+
+/// [`WatertightRay`] with its origin and shear broadcast to four lanes.
+#[derive(Clone, Copy, Debug)]
+pub struct WatertightRay4 {
+    origin: [Vec4; 3],
+    /// `cols[k][j]`: component j of shear column k.
+    cols: [[Vec4; 3]; 3],
+}
+
+impl WatertightRay4 {
+    #[inline]
+    pub fn new(ray: &WatertightRay) -> Self {
+        let o = ray.origin;
+        let c = |k: usize| {
+            let col = ray.cols[k];
+            [Vec4::splat(col.x), Vec4::splat(col.y), Vec4::splat(col.z)]
+        };
+        Self {
+            origin: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
+            cols: [c(0), c(1), c(2)],
+        }
+    }
+
+    /// [`WatertightRay::project`] lane by lane, with the same operations in the same order.
+    #[inline(always)]
+    fn project(&self, p: &[Vec4; 3]) -> [Vec4; 3] {
+        let a = [
+            p[0] - self.origin[0],
+            p[1] - self.origin[1],
+            p[2] - self.origin[2],
+        ];
+        let [c0, c1, c2] = &self.cols;
+        [
+            c0[0] * a[0] + c1[0] * a[1] + c2[0] * a[2],
+            c0[1] * a[0] + c1[1] * a[1] + c2[1] * a[2],
+            c0[2] * a[0] + c1[2] * a[1] + c2[2] * a[2],
+        ]
+    }
+}
+
+/// [`intersect_triangle`] for four triangles at once: returns the mask of lanes hit with
+/// `0 < t < t_max` (bit i for lane i), and per lane `t`, `b1` and `b2` (meaningful where the
+/// mask is set). Every lane computes exactly what the scalar test computes for its triangle,
+/// operation for operation (4-lane SIMD multiplies, adds and an IEEE division, no fused
+/// multiply-add, the double-precision retry for lanes with an edge function of exactly zero),
+/// so hits, distances and barycentrics are bit-identical to the scalar test's.
+#[inline(always)]
+pub fn intersect_triangle4(
+    ray: &WatertightRay4,
+    tri: &Triangle4,
+    t_max: f32,
+) -> (u32, Vec4, Vec4, Vec4) {
+    let a = ray.project(&tri.v[0]);
+    let b = ray.project(&tri.v[1]);
+    let c = ray.project(&tri.v[2]);
+    let mut u = c[0] * b[1] - c[1] * b[0];
+    let mut v = a[0] * c[1] - a[1] * c[0];
+    let mut w = b[0] * a[1] - b[1] * a[0];
+    let zero = u.cmpeq(Vec4::ZERO) | v.cmpeq(Vec4::ZERO) | w.cmpeq(Vec4::ZERO);
+    if zero.any() {
+        let (mut ua, mut va, mut wa) = (u.to_array(), v.to_array(), w.to_array());
+        let lane = |x: Vec4, i: usize| x[i] as f64;
+        let mut m = zero.bitmask();
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let (ax, ay, bx, by, cx, cy) = (
+                lane(a[0], i),
+                lane(a[1], i),
+                lane(b[0], i),
+                lane(b[1], i),
+                lane(c[0], i),
+                lane(c[1], i),
+            );
+            ua[i] = (cx * by - cy * bx) as f32;
+            va[i] = (ax * cy - ay * cx) as f32;
+            wa[i] = (bx * ay - by * ax) as f32;
+        }
+        (u, v, w) = (Vec4::from(ua), Vec4::from(va), Vec4::from(wa));
+    }
+    let z = Vec4::ZERO;
+    let negative = u.cmplt(z) | v.cmplt(z) | w.cmplt(z);
+    let positive = u.cmpgt(z) | v.cmpgt(z) | w.cmpgt(z);
+    let det = u + v + w;
+    let t_scaled = u * a[2] + v * b[2] + w * c[2];
+    // Lanes with det = 0 divide by zero here; the mask drops them, as the scalar test returns
+    // before its division.
+    let rcp = Vec4::ONE / det;
+    let t = t_scaled * rcp;
+    let hit = !(negative & positive) & det.cmpne(z) & t.cmpgt(z) & t.cmplt(Vec4::splat(t_max));
+    (hit.bitmask(), t, v * rcp, w * rcp)
 }
 
 impl TriangleMesh {
@@ -397,5 +515,75 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn four_wide_test_is_bitwise_the_scalar_test() {
+        // Random triangles around random rays, plus the cases that take other branches: rays
+        // through a shared edge and a vertex (edge functions of exactly zero, the f64 retry),
+        // degenerate and NaN triangles, hits beyond t_max and behind the origin.
+        let mut rng = crate::sampling::Pcg32::new(17, 3);
+        let mut r3 = |s: f32| {
+            Vec3A::new(
+                rng.next_f32() - 0.5,
+                rng.next_f32() - 0.5,
+                rng.next_f32() - 0.5,
+            ) * s
+        };
+        let mut cases: Vec<(Vec3, Vec3, Vec<[Vec3A; 3]>)> = Vec::new();
+        for _ in 0..2000 {
+            let o = Vec3::from(r3(4.0));
+            let d = Vec3::from(r3(2.0)).normalize_or(Vec3::Z);
+            let tris = (0..4)
+                .map(|_| {
+                    let c = Vec3A::from(o + d * 3.0) + r3(1.0);
+                    [c + r3(2.0), c + r3(2.0), c + r3(2.0)]
+                })
+                .collect();
+            cases.push((o, d, tris));
+        }
+        let (p0, p1, p2, p3) = (
+            Vec3A::new(0.0, 0.0, 0.0),
+            Vec3A::new(1.0, 0.0, 0.0),
+            Vec3A::new(0.0, 1.0, 0.0),
+            Vec3A::new(1.0, 1.0, 0.0),
+        );
+        let nan = Vec3A::splat(f32::NAN);
+        let special = vec![
+            [p0, p1, p2],
+            [p1, p3, p2],
+            [p0, p1, p1 * 2.0],
+            [p0, nan, p2],
+        ];
+        cases.push((Vec3::new(0.5, 0.5, 1.0), -Vec3::Z, special.clone()));
+        cases.push((Vec3::new(0.0, 0.0, 1.0), -Vec3::Z, special.clone()));
+        cases.push((Vec3::new(0.25, 0.25, -1.0), -Vec3::Z, special));
+        let mut lanes_hit = 0;
+        let mut retried = 0;
+        for (o, d, tris) in &cases {
+            let ray = WatertightRay::new(*o, *d);
+            let ray4 = WatertightRay4::new(&ray);
+            let packed = Triangle4::pack(tris);
+            for t_max in [f32::INFINITY, 3.0] {
+                let (mask, t, b1, b2) = intersect_triangle4(&ray4, &packed, t_max);
+                for (i, tri) in tris.iter().enumerate() {
+                    let want = intersect_triangle(&ray, tri[0], tri[1], tri[2], t_max);
+                    let got = (mask >> i & 1 == 1).then(|| (t[i], Vec2::new(b1[i], b2[i])));
+                    let bits = |h: Option<(f32, Vec2)>| {
+                        h.map(|(t, b)| (t.to_bits(), b.x.to_bits(), b.y.to_bits()))
+                    };
+                    assert_eq!(bits(got), bits(want), "ray {o} {d}, lane {i}");
+                    lanes_hit += want.is_some() as u32;
+                }
+                let a = ray.project(tris[0][0]);
+                let c = ray.project(tris[0][2]);
+                retried += (a.x * c.y - a.y * c.x == 0.0) as u32;
+            }
+        }
+        // The comparison covered hits and the exact-zero retry, not only misses.
+        assert!(
+            lanes_hit > 1000 && retried > 0,
+            "{lanes_hit} hits, {retried} retries"
+        );
     }
 }
