@@ -4,7 +4,8 @@
  * (crates/render/src/accel/raydump.rs: magic "MLRAYS01", u32 triangle count, u32 ray count,
  * 9 f32 per triangle, 7 f32 + u32 kind per ray), builds one Embree triangle geometry from the
  * triangles and traces each ray, single thread, with rtcIntersect1 (kind 0, closest hit) or
- * rtcOccluded1 (kind 1), each kind timed separately as the median of RUNS passes.
+ * rtcOccluded1 (kind 1), each kind timed separately as the median of RUNS passes, in thread CPU
+ * time.
  *
  * Usage: embree_rays FILE.rays [robust] [high]
  *   robust: RTC_SCENE_FLAG_ROBUST (watertight-style edge handling, as manylight's test);
@@ -32,6 +33,14 @@ typedef struct {
 static double now(void) {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* CPU time of the calling thread: the tracing loops are timed by it, as in embree_rays.rs, so
+ * other processes on a shared machine count against neither side. */
+static double thread_cpu(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -113,7 +122,7 @@ int main(int argc, char **argv) {
     for (int run = 0; run < RUNS; run++) {
         size_t hits = 0;
         double sum = 0.0;
-        double start = now();
+        double start = thread_cpu();
         for (size_t i = 0; i < nr; i++) {
             const DumpRay *r = &rays[i];
             if (r->kind != 0) continue;
@@ -139,14 +148,14 @@ int main(int argc, char **argv) {
                 sum += rh.ray.tfar;
             }
         }
-        rates[run] = n_closest / (now() - start) / 1e6;
+        rates[run] = n_closest / (thread_cpu() - start) / 1e6;
         closest_hits = hits;
         sum_t = sum;
     }
     double closest_mrays = median(rates);
     for (int run = 0; run < RUNS; run++) {
         size_t hits = 0;
-        double start = now();
+        double start = thread_cpu();
         for (size_t i = 0; i < nr; i++) {
             const DumpRay *r = &rays[i];
             if (r->kind != 1) continue;
@@ -167,7 +176,7 @@ int main(int argc, char **argv) {
             rtcOccluded1(scene, &ctx, &ray);
             hits += ray.tfar == -INFINITY;
         }
-        rates[run] = n_occluded / (now() - start) / 1e6;
+        rates[run] = n_occluded / (thread_cpu() - start) / 1e6;
         occluded_hits = hits;
     }
     double occluded_mrays = median(rates);

@@ -5,7 +5,8 @@
 //!
 //! `cargo bench -p render --bench embree_rays -- FILE.rays…`. Single thread; closest-hit and
 //! occlusion queries are timed separately, each as the median of [`RUNS`] passes over all rays
-//! of that kind. Besides the rates it prints the number of hits and the sum of closest-hit
+//! of that kind. Times are the thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), not wall time,
+//! so that other processes on a shared machine do not count against either side. Besides the rates it prints the number of hits and the sum of closest-hit
 //! distances, which the script compares with Embree's to check that both traced the same rays
 //! through the same triangles. One line per file:
 //! `ours FILE tris=N closest=N occluded=N closest_mrays=X occluded_mrays=Y closest_hits=N
@@ -18,6 +19,17 @@ use render::geometry::{ShapeGeometry, TriangleMesh};
 use render::math::Ray;
 use std::hint::black_box;
 use std::time::Instant;
+
+/// CPU time of the calling thread, in seconds.
+fn thread_cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec and the clock id is a constant Linux knows.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + 1e-9 * ts.tv_nsec as f64
+}
 
 const RUNS: usize = 5;
 
@@ -54,14 +66,14 @@ fn bench(path: &str) -> std::io::Result<()> {
     let mut rates = Vec::new();
     for _ in 0..RUNS {
         let (mut hits, mut sum) = (0usize, 0.0f64);
-        let start = Instant::now();
+        let start = thread_cpu_s();
         for (ray, t_max) in &closest {
             if let Some(h) = bvh.closest_hit(black_box(ray), *t_max) {
                 hits += 1;
                 sum += h.t as f64;
             }
         }
-        rates.push(closest.len() as f64 / start.elapsed().as_secs_f64() / 1e6);
+        rates.push(closest.len() as f64 / (thread_cpu_s() - start) / 1e6);
         (closest_hits, sum_t) = (hits, sum);
     }
     let closest_mrays = median(rates);
@@ -69,11 +81,11 @@ fn bench(path: &str) -> std::io::Result<()> {
     let mut rates = Vec::new();
     for _ in 0..RUNS {
         let mut hits = 0usize;
-        let start = Instant::now();
+        let start = thread_cpu_s();
         for (ray, t_max) in &occluded {
             hits += bvh.occluded(black_box(ray), *t_max) as usize;
         }
-        rates.push(occluded.len() as f64 / start.elapsed().as_secs_f64() / 1e6);
+        rates.push(occluded.len() as f64 / (thread_cpu_s() - start) / 1e6);
         occluded_hits = hits;
     }
     let occluded_mrays = median(rates);
