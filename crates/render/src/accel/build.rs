@@ -11,6 +11,7 @@
 //! Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays", EGSR 2008).
 
 use super::bvh4::{Bvh4, EMPTY, Node4, encode_leaf};
+use super::bvh8::{Bvh8, Node8};
 use glam::{Vec3A, Vec4};
 
 /// Number of SAH bins per axis.
@@ -95,6 +96,40 @@ impl BNode {
 /// left out, so such primitives are never tested. Returns the BVH and, for each leaf slot, the
 /// index of the primitive in `boxes`.
 pub fn build_bvh4(boxes: &[Aabb]) -> (Bvh4, Vec<u32>) {
+    let Some((root, order)) = build_binary(boxes) else {
+        return (
+            Bvh4 {
+                nodes: Vec::new(),
+                root: EMPTY,
+            },
+            Vec::new(),
+        );
+    };
+    let mut nodes = Vec::with_capacity(order.len() / 2 + 1);
+    let root = collapse(&root, &mut nodes);
+    (Bvh4 { nodes, root }, order)
+}
+
+/// [`build_bvh4`] with eight children per node ([`super::bvh8`]): the same binary tree,
+/// collapsed by opening the largest child until eight are open.
+pub fn build_bvh8(boxes: &[Aabb]) -> (Bvh8, Vec<u32>) {
+    let Some((root, order)) = build_binary(boxes) else {
+        return (
+            Bvh8 {
+                nodes: Vec::new(),
+                root: EMPTY,
+            },
+            Vec::new(),
+        );
+    };
+    let mut nodes = Vec::with_capacity(order.len() / 4 + 1);
+    let root = collapse8(&root, &mut nodes);
+    (Bvh8 { nodes, root }, order)
+}
+
+/// The binary SAH tree over the valid boxes and the primitive index of each leaf slot; `None`
+/// when no box is valid.
+fn build_binary(boxes: &[Aabb]) -> Option<(BNode, Vec<u32>)> {
     let mut refs: Vec<Ref> = boxes
         .iter()
         .enumerate()
@@ -106,19 +141,11 @@ pub fn build_bvh4(boxes: &[Aabb]) -> (Bvh4, Vec<u32>) {
         })
         .collect();
     if refs.is_empty() {
-        return (
-            Bvh4 {
-                nodes: Vec::new(),
-                root: EMPTY,
-            },
-            Vec::new(),
-        );
+        return None;
     }
     let root = build_node(&mut refs, 0, 0);
     let order: Vec<u32> = refs.iter().map(|r| r.index).collect();
-    let mut nodes = Vec::with_capacity(refs.len() / 2 + 1);
-    let root = collapse(&root, &mut nodes);
-    (Bvh4 { nodes, root }, order)
+    Some((root, order))
 }
 
 fn bounds_of(refs: &[Ref]) -> (Aabb, Aabb) {
@@ -270,6 +297,31 @@ fn partition(refs: &mut [Ref], left: impl Fn(&Ref) -> bool) -> usize {
     i
 }
 
+/// The up to `width` nodes that replace an inner node's two children: children are opened,
+/// largest surface area first, until `width` are open or all are leaves.
+fn open_children(children: &[BNode; 2], width: usize) -> Vec<&BNode> {
+    let mut kids: Vec<&BNode> = vec![&children[0], &children[1]];
+    while kids.len() < width {
+        let open = kids
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| matches!(k, BNode::Inner { .. }))
+            .max_by(|a, b| {
+                a.1.bounds()
+                    .half_area()
+                    .total_cmp(&b.1.bounds().half_area())
+            })
+            .map(|(i, _)| i);
+        let Some(i) = open else { break };
+        let BNode::Inner { children, .. } = kids[i] else {
+            unreachable!()
+        };
+        kids[i] = &children[0];
+        kids.push(&children[1]);
+    }
+    kids
+}
+
 /// Writes the 4-wide node of `node` (and its subtree) and returns its child encoding.
 fn collapse(node: &BNode, nodes: &mut Vec<Node4>) -> u32 {
     match node {
@@ -277,25 +329,7 @@ fn collapse(node: &BNode, nodes: &mut Vec<Node4>) -> u32 {
         BNode::Inner { children, .. } => {
             let index = nodes.len();
             nodes.push(Node4::empty());
-            let mut kids: Vec<&BNode> = vec![&children[0], &children[1]];
-            while kids.len() < 4 {
-                let open = kids
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, k)| matches!(k, BNode::Inner { .. }))
-                    .max_by(|a, b| {
-                        a.1.bounds()
-                            .half_area()
-                            .total_cmp(&b.1.bounds().half_area())
-                    })
-                    .map(|(i, _)| i);
-                let Some(i) = open else { break };
-                let BNode::Inner { children, .. } = kids[i] else {
-                    unreachable!()
-                };
-                kids[i] = &children[0];
-                kids.push(&children[1]);
-            }
+            let kids = open_children(children, 4);
             let mut out = Node4::empty();
             for (slot, kid) in kids.iter().enumerate() {
                 let b = kid.bounds();
@@ -307,6 +341,31 @@ fn collapse(node: &BNode, nodes: &mut Vec<Node4>) -> u32 {
                 set(&mut out.bounds[4], b.lo.z);
                 set(&mut out.bounds[5], b.hi.z);
                 out.child[slot] = collapse(kid, nodes);
+            }
+            nodes[index] = out;
+            index as u32
+        }
+    }
+}
+
+/// Writes the 8-wide node of `node` (and its subtree) and returns its child encoding.
+fn collapse8(node: &BNode, nodes: &mut Vec<Node8>) -> u32 {
+    match node {
+        BNode::Leaf { start, count, .. } => encode_leaf(*start, *count),
+        BNode::Inner { children, .. } => {
+            let index = nodes.len();
+            nodes.push(Node8::empty());
+            let kids = open_children(children, 8);
+            let mut out = Node8::empty();
+            for (slot, kid) in kids.iter().enumerate() {
+                let b = kid.bounds();
+                for (plane, x) in [b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z]
+                    .into_iter()
+                    .enumerate()
+                {
+                    out.bounds[plane][slot] = x;
+                }
+                out.child[slot] = collapse8(kid, nodes);
             }
             nodes[index] = out;
             index as u32

@@ -1,5 +1,7 @@
-//! The default accelerator: one 4-wide BVH over all triangles of all meshes and one over all
-//! spheres, queried one after the other with a shrinking `t_max`.
+//! The default accelerator: one BVH over all triangles of all meshes and one 4-wide BVH over all
+//! spheres, queried one after the other with a shrinking `t_max`. The triangle hierarchy is
+//! 8-wide ([`super::bvh8`], AVX2) when the CPU has AVX2 and FMA, and 4-wide ([`super::bvh4`],
+//! SSE) otherwise; both come from the same binary SAH tree and find the same hits.
 //!
 //! Triangle vertices are copied into leaf order, four triangles to a [`Triangle4`] group in
 //! structure-of-arrays form (a leaf of n triangles owns ⌈n/4⌉ consecutive groups, the last one
@@ -10,19 +12,37 @@
 //! ids live in a separate array touched only on a hit.
 
 use super::Accel;
-use super::build::{Aabb, build_bvh4};
+use super::build::{Aabb, build_bvh4, build_bvh8};
 use super::bvh4::{BoxRay, Bvh4};
+use super::bvh8::{self, BoxRay8, Bvh8};
 use crate::geometry::triangle::{Triangle4, WatertightRay, WatertightRay4, intersect_triangle4};
 use crate::geometry::{Hit, ShapeGeometry, Sphere};
 use crate::math::{Ray, Vec2, Vec3};
 use glam::Vec3A;
 use rayon::prelude::*;
 
-/// Triangles and spheres of a scene in two 4-wide BVHs.
+/// The triangle hierarchy, of the width the CPU traverses fastest.
+#[derive(Clone, Debug)]
+enum TriBvh {
+    Wide4(Bvh4),
+    /// Only built when [`bvh8::supported`].
+    Wide8(Bvh8),
+}
+
+/// Which triangle hierarchy [`Bvh::with_width`] builds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Width {
+    /// 8-wide where the CPU supports it, else 4-wide ([`Bvh::new`]).
+    Auto,
+    /// 4-wide on every CPU.
+    Four,
+}
+
+/// Triangles and spheres of a scene in two BVHs.
 #[derive(Clone, Debug)]
 pub struct Bvh {
     /// Leaves hold ranges of groups in `tris`.
-    tri_bvh: Bvh4,
+    tri_bvh: TriBvh,
     /// Four triangles per group, leaf by leaf.
     tris: Vec<Triangle4>,
     /// (shape, triangle) of group g's lane i at 4g + i (`u32::MAX` for padding).
@@ -33,8 +53,14 @@ pub struct Bvh {
 }
 
 impl Bvh {
-    /// Builds both hierarchies (in parallel with rayon).
+    /// Builds both hierarchies (in parallel with rayon), the triangles' 8-wide where the CPU
+    /// supports it.
     pub fn new(shapes: &[ShapeGeometry]) -> Self {
+        Self::with_width(shapes, Width::Auto)
+    }
+
+    /// Builds both hierarchies with the triangle hierarchy's width chosen by `width`.
+    pub fn with_width(shapes: &[ShapeGeometry], width: Width) -> Self {
         let mut all_ids: Vec<[u32; 2]> = Vec::new();
         for (si, s) in shapes.iter().enumerate() {
             if let ShapeGeometry::Mesh(m) = s {
@@ -61,12 +87,19 @@ impl Bvh {
                 }
             })
             .collect();
-        let (mut tri_bvh, order) = build_bvh4(&boxes);
+        let eight = width == Width::Auto && bvh8::supported();
+        let (mut tri_bvh, order) = if eight {
+            let (b, order) = build_bvh8(&boxes);
+            (TriBvh::Wide8(b), order)
+        } else {
+            let (b, order) = build_bvh4(&boxes);
+            (TriBvh::Wide4(b), order)
+        };
         let slot_ids: Vec<[u32; 2]> = order.iter().map(|&i| all_ids[i as usize]).collect();
         let slot_tris: Vec<[Vec3A; 3]> = slot_ids.par_iter().map(verts).collect();
         let mut tris = Vec::with_capacity(slot_tris.len() / 3 + 1);
         let mut tri_ids = Vec::with_capacity(slot_tris.len() * 4 / 3 + 4);
-        tri_bvh.map_leaves(|start, count| {
+        let regroup = |start: u32, count: u32| {
             let group = tris.len() as u32;
             let range = start as usize..(start + count) as usize;
             for (chunk, ids) in slot_tris[range.clone()]
@@ -78,7 +111,11 @@ impl Bvh {
                 tri_ids.resize(tris.len() * 4, [u32::MAX; 2]);
             }
             (group, tris.len() as u32 - group)
-        });
+        };
+        match &mut tri_bvh {
+            TriBvh::Wide4(b) => b.map_leaves(regroup),
+            TriBvh::Wide8(b) => b.map_leaves(regroup),
+        }
 
         let mut all_spheres = Vec::new();
         for (si, s) in shapes.iter().enumerate() {
@@ -109,9 +146,21 @@ impl Bvh {
         }
     }
 
-    /// Number of 4-wide nodes (triangles, spheres).
+    /// Number of nodes (triangles, spheres).
     pub fn node_counts(&self) -> (usize, usize) {
-        (self.tri_bvh.nodes.len(), self.sphere_bvh.nodes.len())
+        let tri = match &self.tri_bvh {
+            TriBvh::Wide4(b) => b.nodes.len(),
+            TriBvh::Wide8(b) => b.nodes.len(),
+        };
+        (tri, self.sphere_bvh.nodes.len())
+    }
+
+    /// Children per node of the triangle hierarchy (4 or 8).
+    pub fn triangle_width(&self) -> usize {
+        match self.tri_bvh {
+            TriBvh::Wide4(_) => 4,
+            TriBvh::Wide8(_) => 8,
+        }
     }
 }
 
@@ -124,7 +173,7 @@ impl Accel for Bvh {
         let mut best_bary = Vec2::ZERO;
         if !self.tris.is_empty() {
             let wt = WatertightRay4::new(&WatertightRay::new(ray.origin, ray.dir));
-            self.tri_bvh.closest(&box_ray, &mut t, |start, count, t| {
+            let leaf = |start: u32, count: u32, t: &mut f32| {
                 for g in start..start + count {
                     let (mask, th, b1, b2) = intersect_triangle4(&wt, &self.tris[g as usize], *t);
                     if mask != 0 {
@@ -145,7 +194,20 @@ impl Accel for Bvh {
                         best_bary = Vec2::new(b1[best], b2[best]);
                     }
                 }
-            });
+            };
+            match &self.tri_bvh {
+                TriBvh::Wide4(b) => b.closest(&box_ray, &mut t, leaf),
+                TriBvh::Wide8(b) => {
+                    let ray8 = BoxRay8::new(ray.origin, ray.dir);
+                    // SAFETY: `Wide8` is only built when `bvh8::supported()` found AVX2 and FMA.
+                    #[cfg(target_arch = "x86_64")]
+                    unsafe {
+                        bvh8::closest(b, &ray8, &mut t, leaf)
+                    };
+                    #[cfg(not(target_arch = "x86_64"))]
+                    unreachable!("{b:?} {ray8:?}");
+                }
+            }
         }
         let mut best_sphere = u32::MAX;
         if !self.spheres.is_empty() {
@@ -186,10 +248,23 @@ impl Accel for Bvh {
         let box_ray = BoxRay::new(ray.origin, ray.dir);
         if !self.tris.is_empty() {
             let wt = WatertightRay4::new(&WatertightRay::new(ray.origin, ray.dir));
-            let hit = self.tri_bvh.any(&box_ray, t_max, |start, count| {
+            let leaf = |start: u32, count: u32| {
                 (start..start + count)
                     .any(|g| intersect_triangle4(&wt, &self.tris[g as usize], t_max).0 != 0)
-            });
+            };
+            let hit = match &self.tri_bvh {
+                TriBvh::Wide4(b) => b.any(&box_ray, t_max, leaf),
+                TriBvh::Wide8(b) => {
+                    let ray8 = BoxRay8::new(ray.origin, ray.dir);
+                    // SAFETY: `Wide8` is only built when `bvh8::supported()` found AVX2 and FMA.
+                    #[cfg(target_arch = "x86_64")]
+                    unsafe {
+                        bvh8::any(b, &ray8, t_max, leaf)
+                    }
+                    #[cfg(not(target_arch = "x86_64"))]
+                    unreachable!("{b:?} {ray8:?}");
+                }
+            };
             if hit {
                 return true;
             }

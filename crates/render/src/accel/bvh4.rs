@@ -15,7 +15,7 @@ use std::mem::MaybeUninit;
 
 /// Child slot that holds nothing.
 pub const EMPTY: u32 = u32::MAX;
-const LEAF_BIT: u32 = 1 << 31;
+pub(crate) const LEAF_BIT: u32 = 1 << 31;
 const COUNT_SHIFT: u32 = 27;
 const START_MASK: u32 = (1 << COUNT_SHIFT) - 1;
 /// Traversal stack size: at most 3 entries per level and depth is bounded by the builder.
@@ -31,7 +31,7 @@ pub fn encode_leaf(start: u32, count: u32) -> u32 {
 }
 
 #[inline(always)]
-fn decode_leaf(c: u32) -> (u32, u32) {
+pub(crate) fn decode_leaf(c: u32) -> (u32, u32) {
     (c & START_MASK, (c >> COUNT_SHIFT) & 15)
 }
 

@@ -12,6 +12,7 @@ pub mod brute;
 pub mod build;
 pub mod bvh;
 pub mod bvh4;
+pub mod bvh8;
 pub mod obvhs_cwbvh;
 pub mod raydump;
 

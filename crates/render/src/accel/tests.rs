@@ -2,7 +2,7 @@
 //! watertightness on closed meshes.
 
 use super::brute::BruteForce;
-use super::bvh::Bvh;
+use super::bvh::{Bvh, Width};
 use super::obvhs_cwbvh::ObvhsCwBvh;
 use super::{Accel, build};
 use crate::geometry::sampling::ShapeSampler;
@@ -138,7 +138,16 @@ fn bvh_matches_brute_force_on_random_soups() {
         let shapes = random_scene(seed, 1500, 12);
         let reference = BruteForce::new(&shapes);
         let rays = random_rays(&shapes, seed, 3000);
-        check_against_reference(true, &Bvh::new(&shapes), &reference, &rays, "bvh");
+        let auto = Bvh::new(&shapes);
+        // The 8-wide AVX2 hierarchy where this CPU has it; the 4-wide one is checked on its own.
+        assert_eq!(
+            auto.triangle_width(),
+            if super::bvh8::supported() { 8 } else { 4 }
+        );
+        check_against_reference(true, &auto, &reference, &rays, "bvh");
+        let four = Bvh::with_width(&shapes, Width::Four);
+        assert_eq!(four.triangle_width(), 4);
+        check_against_reference(true, &four, &reference, &rays, "bvh 4-wide");
         check_against_reference(true, build(&shapes).as_ref(), &reference, &rays, "default");
     }
 }
@@ -249,6 +258,7 @@ fn rays_at_shared_edges_and_vertices_never_escape_closed_meshes() {
         let center = world.transform_point3(Vec3::ZERO);
         let shapes = [ShapeGeometry::Mesh(mesh.clone())];
         let bvh = Bvh::new(&shapes);
+        let bvh4 = Bvh::with_width(&shapes, Width::Four);
         let brute = BruteForce::new(&shapes);
         let mut targets: Vec<Vec3> = mesh.positions.clone();
         for tri in &mesh.indices {
@@ -270,7 +280,7 @@ fn rays_at_shared_edges_and_vertices_never_escape_closed_meshes() {
                 };
             for &target in &targets {
                 let ray = Ray::new(origin, (target - origin).normalize());
-                for accel in [&bvh as &dyn Accel, &brute] {
+                for accel in [&bvh as &dyn Accel, &bvh4, &brute] {
                     assert!(
                         accel.closest_hit(&ray, f32::INFINITY).is_some(),
                         "escaped: {ray:?}"
