@@ -10,10 +10,11 @@
 //! distances, which the script compares with Embree's to check that both traced the same rays
 //! through the same triangles. One line per file:
 //! `ours FILE tris=N closest=N occluded=N closest_mrays=X occluded_mrays=Y closest_hits=N
-//! occluded_hits=N sum_t=X build_s=X`.
+//! occluded_hits=N sum_t=X build_s=X width=W` (W the triangle hierarchy's node width);
+//! where the default is 8-wide, a second line `ours4 …` for the 4-wide hierarchy.
 
 use render::accel::Accel;
-use render::accel::bvh::Bvh;
+use render::accel::bvh::{Bvh, Width};
 use render::accel::raydump::{RayDump, RayKind};
 use render::geometry::{ShapeGeometry, TriangleMesh};
 use render::math::Ray;
@@ -49,9 +50,6 @@ fn bench(path: &str) -> std::io::Result<()> {
         ..Default::default()
     };
     let shapes = [ShapeGeometry::Mesh(mesh)];
-    let start = Instant::now();
-    let bvh = Bvh::new(&shapes);
-    let build_s = start.elapsed().as_secs_f64();
     let of_kind = |k: RayKind| -> Vec<(Ray, f32)> {
         dump.rays
             .iter()
@@ -61,42 +59,54 @@ fn bench(path: &str) -> std::io::Result<()> {
     };
     let closest = of_kind(RayKind::Closest);
     let occluded = of_kind(RayKind::Occluded);
-    let mut closest_hits = 0usize;
-    let mut sum_t = 0.0f64;
-    let mut rates = Vec::new();
-    for _ in 0..RUNS {
-        let (mut hits, mut sum) = (0usize, 0.0f64);
-        let start = thread_cpu_s();
-        for (ray, t_max) in &closest {
-            if let Some(h) = bvh.closest_hit(black_box(ray), *t_max) {
-                hits += 1;
-                sum += h.t as f64;
+    // The default hierarchy ("ours"), and the 4-wide one ("ours4") when the default is wider,
+    // alternately in one process so the two compare under the same load.
+    let mut widths = vec![("ours", Width::Auto)];
+    if render::accel::bvh8::supported() {
+        widths.push(("ours4", Width::Four));
+    }
+    for (label, width) in widths {
+        let start = Instant::now();
+        let bvh = Bvh::with_width(&shapes, width);
+        let build_s = start.elapsed().as_secs_f64();
+        let mut closest_hits = 0usize;
+        let mut sum_t = 0.0f64;
+        let mut rates = Vec::new();
+        for _ in 0..RUNS {
+            let (mut hits, mut sum) = (0usize, 0.0f64);
+            let start = thread_cpu_s();
+            for (ray, t_max) in &closest {
+                if let Some(h) = bvh.closest_hit(black_box(ray), *t_max) {
+                    hits += 1;
+                    sum += h.t as f64;
+                }
             }
+            rates.push(closest.len() as f64 / (thread_cpu_s() - start) / 1e6);
+            (closest_hits, sum_t) = (hits, sum);
         }
-        rates.push(closest.len() as f64 / (thread_cpu_s() - start) / 1e6);
-        (closest_hits, sum_t) = (hits, sum);
-    }
-    let closest_mrays = median(rates);
-    let mut occluded_hits = 0usize;
-    let mut rates = Vec::new();
-    for _ in 0..RUNS {
-        let mut hits = 0usize;
-        let start = thread_cpu_s();
-        for (ray, t_max) in &occluded {
-            hits += bvh.occluded(black_box(ray), *t_max) as usize;
+        let closest_mrays = median(rates);
+        let mut occluded_hits = 0usize;
+        let mut rates = Vec::new();
+        for _ in 0..RUNS {
+            let mut hits = 0usize;
+            let start = thread_cpu_s();
+            for (ray, t_max) in &occluded {
+                hits += bvh.occluded(black_box(ray), *t_max) as usize;
+            }
+            rates.push(occluded.len() as f64 / (thread_cpu_s() - start) / 1e6);
+            occluded_hits = hits;
         }
-        rates.push(occluded.len() as f64 / (thread_cpu_s() - start) / 1e6);
-        occluded_hits = hits;
+        let occluded_mrays = median(rates);
+        println!(
+            "{label} {path} tris={} closest={} occluded={} closest_mrays={closest_mrays:.4} \
+             occluded_mrays={occluded_mrays:.4} closest_hits={closest_hits} \
+             occluded_hits={occluded_hits} sum_t={sum_t:.6e} build_s={build_s:.4} width={}",
+            dump.triangles.len(),
+            closest.len(),
+            occluded.len(),
+            bvh.triangle_width()
+        );
     }
-    let occluded_mrays = median(rates);
-    println!(
-        "ours {path} tris={} closest={} occluded={} closest_mrays={closest_mrays:.4} \
-         occluded_mrays={occluded_mrays:.4} closest_hits={closest_hits} \
-         occluded_hits={occluded_hits} sum_t={sum_t:.6e} build_s={build_s:.4}",
-        dump.triangles.len(),
-        closest.len(),
-        occluded.len()
-    );
     Ok(())
 }
 
