@@ -275,14 +275,29 @@ mod avx {
         loop {
             if cur & LEAF_BIT == 0 {
                 let node = &bvh.nodes[cur as usize];
-                let (_, mut mask) = test(&r, node, t_max8);
+                let (t_near, mut mask) = test(&r, node, t_max8);
                 if mask != 0 {
-                    let first = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    while mask != 0 {
-                        stack[sp] = MaybeUninit::new(node.child[mask.trailing_zeros() as usize]);
-                        sp += 1;
-                        mask &= mask - 1;
+                    // Descend into the nearest child first (unsorted pushes for the rest).
+                    let mut first = mask.trailing_zeros() as usize;
+                    if mask & (mask - 1) != 0 {
+                        let mut tn = [0.0f32; 8];
+                        // SAFETY: `tn` has room for eight floats (unaligned store).
+                        unsafe { _mm256_storeu_ps(tn.as_mut_ptr(), t_near) };
+                        let mut m = mask & (mask - 1);
+                        while m != 0 {
+                            let i = m.trailing_zeros() as usize;
+                            if tn[i] < tn[first] {
+                                first = i;
+                            }
+                            m &= m - 1;
+                        }
+                        mask &= !(1 << first);
+                        while mask != 0 {
+                            stack[sp] =
+                                MaybeUninit::new(node.child[mask.trailing_zeros() as usize]);
+                            sp += 1;
+                            mask &= mask - 1;
+                        }
                     }
                     cur = node.child[first];
                     continue;
