@@ -14,7 +14,7 @@
 use super::Accel;
 use super::build::{Aabb, build_bvh4, build_bvh8};
 use super::bvh4::{BoxRay, Bvh4};
-use super::bvh8::{self, BoxRay8, Bvh8};
+use super::bvh8::{self, AnyLeaf, BoxRay8, Bvh8, ClosestLeaf};
 use crate::geometry::triangle::{Triangle4, WatertightRay, WatertightRay4, intersect_triangle4};
 use crate::geometry::{Hit, ShapeGeometry, Sphere};
 use crate::math::{Ray, Vec2, Vec3};
@@ -164,63 +164,108 @@ impl Bvh {
     }
 }
 
+/// Closest-hit leaf test over [`Triangle4`] groups, keeping the nearest hit's slot.
+struct TriClosest<'a> {
+    tris: &'a [Triangle4],
+    ray: &'a WatertightRay4,
+    /// 4 × group + lane of the nearest hit so far, or `u32::MAX`.
+    best_tri: u32,
+    best_bary: Vec2,
+}
+
+impl bvh8::ClosestLeaf for TriClosest<'_> {
+    #[inline(always)]
+    fn leaf(&mut self, start: u32, count: u32, t: &mut f32) {
+        for g in start..start + count {
+            let (mask, th, b1, b2) = intersect_triangle4(self.ray, &self.tris[g as usize], *t);
+            if mask != 0 {
+                // The nearest lane, the lowest on ties: what testing the four in slot order
+                // with a shrinking t_max would keep.
+                let ta = th.to_array();
+                let mut best = mask.trailing_zeros() as usize;
+                let mut m = mask & (mask - 1);
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize;
+                    if ta[i] < ta[best] {
+                        best = i;
+                    }
+                    m &= m - 1;
+                }
+                *t = ta[best];
+                self.best_tri = 4 * g + best as u32;
+                self.best_bary = Vec2::new(b1[best], b2[best]);
+            }
+        }
+    }
+}
+
+/// Any-hit leaf test over [`Triangle4`] groups.
+struct TriAny<'a> {
+    tris: &'a [Triangle4],
+    ray: &'a WatertightRay4,
+    t_max: f32,
+}
+
+impl bvh8::AnyLeaf for TriAny<'_> {
+    #[inline(always)]
+    fn leaf(&mut self, start: u32, count: u32) -> bool {
+        for g in start..start + count {
+            if intersect_triangle4(self.ray, &self.tris[g as usize], self.t_max).0 != 0 {
+                return true;
+            }
+        }
+        false
+    }
+}
+
 impl Accel for Bvh {
     #[inline]
     fn closest_hit(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        let box_ray = BoxRay::new(ray.origin, ray.dir);
         let mut t = t_max;
         let mut best_tri = u32::MAX;
         let mut best_bary = Vec2::ZERO;
         if !self.tris.is_empty() {
             let wt = WatertightRay4::new(&WatertightRay::new(ray.origin, ray.dir));
-            let leaf = |start: u32, count: u32, t: &mut f32| {
-                for g in start..start + count {
-                    let (mask, th, b1, b2) = intersect_triangle4(&wt, &self.tris[g as usize], *t);
-                    if mask != 0 {
-                        // The nearest lane, the lowest on ties: what testing the four in slot
-                        // order with a shrinking t_max would keep.
-                        let ta = th.to_array();
-                        let mut best = mask.trailing_zeros() as usize;
-                        let mut m = mask & (mask - 1);
-                        while m != 0 {
-                            let i = m.trailing_zeros() as usize;
-                            if ta[i] < ta[best] {
-                                best = i;
-                            }
-                            m &= m - 1;
-                        }
-                        *t = ta[best];
-                        best_tri = 4 * g + best as u32;
-                        best_bary = Vec2::new(b1[best], b2[best]);
-                    }
-                }
+            let mut leaf = TriClosest {
+                tris: &self.tris,
+                ray: &wt,
+                best_tri: u32::MAX,
+                best_bary: Vec2::ZERO,
             };
             match &self.tri_bvh {
-                TriBvh::Wide4(b) => b.closest(&box_ray, &mut t, leaf),
+                TriBvh::Wide4(b) => b.closest(
+                    &BoxRay::new(ray.origin, ray.dir),
+                    &mut t,
+                    |start, count, t| leaf.leaf(start, count, t),
+                ),
                 TriBvh::Wide8(b) => {
                     let ray8 = BoxRay8::new(ray.origin, ray.dir);
                     // SAFETY: `Wide8` is only built when `bvh8::supported()` found AVX2 and FMA.
                     #[cfg(target_arch = "x86_64")]
                     unsafe {
-                        bvh8::closest(b, &ray8, &mut t, leaf)
+                        bvh8::closest(b, &ray8, &mut t, &mut leaf)
                     };
                     #[cfg(not(target_arch = "x86_64"))]
                     unreachable!("{b:?} {ray8:?}");
                 }
             }
+            (best_tri, best_bary) = (leaf.best_tri, leaf.best_bary);
         }
         let mut best_sphere = u32::MAX;
         if !self.spheres.is_empty() {
             let (o, d) = (ray.origin, ray.dir);
-            self.sphere_bvh
-                .closest(&box_ray, &mut t, |start, count, t| {
+            self.sphere_bvh.closest(
+                &BoxRay::new(ray.origin, ray.dir),
+                &mut t,
+                |start, count, t| {
                     for slot in start..start + count {
                         if let Some(th) = self.spheres[slot as usize].intersect(o, d, *t) {
                             *t = th;
                             best_sphere = slot;
                         }
                     }
-                });
+                },
+            );
         }
         if best_sphere != u32::MAX {
             let s = &self.spheres[best_sphere as usize];
@@ -245,21 +290,25 @@ impl Accel for Bvh {
 
     #[inline]
     fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        let box_ray = BoxRay::new(ray.origin, ray.dir);
         if !self.tris.is_empty() {
             let wt = WatertightRay4::new(&WatertightRay::new(ray.origin, ray.dir));
-            let leaf = |start: u32, count: u32| {
-                (start..start + count)
-                    .any(|g| intersect_triangle4(&wt, &self.tris[g as usize], t_max).0 != 0)
+            let mut leaf = TriAny {
+                tris: &self.tris,
+                ray: &wt,
+                t_max,
             };
             let hit = match &self.tri_bvh {
-                TriBvh::Wide4(b) => b.any(&box_ray, t_max, leaf),
+                TriBvh::Wide4(b) => {
+                    b.any(&BoxRay::new(ray.origin, ray.dir), t_max, |start, count| {
+                        leaf.leaf(start, count)
+                    })
+                }
                 TriBvh::Wide8(b) => {
                     let ray8 = BoxRay8::new(ray.origin, ray.dir);
                     // SAFETY: `Wide8` is only built when `bvh8::supported()` found AVX2 and FMA.
                     #[cfg(target_arch = "x86_64")]
                     unsafe {
-                        bvh8::any(b, &ray8, t_max, leaf)
+                        bvh8::any(b, &ray8, t_max, &mut leaf)
                     }
                     #[cfg(not(target_arch = "x86_64"))]
                     unreachable!("{b:?} {ray8:?}");
@@ -271,9 +320,11 @@ impl Accel for Bvh {
         }
         let (o, d): (Vec3, Vec3) = (ray.origin, ray.dir);
         !self.spheres.is_empty()
-            && self.sphere_bvh.any(&box_ray, t_max, |start, count| {
-                (start..start + count)
-                    .any(|slot| self.spheres[slot as usize].intersect(o, d, t_max).is_some())
-            })
+            && self
+                .sphere_bvh
+                .any(&BoxRay::new(ray.origin, ray.dir), t_max, |start, count| {
+                    (start..start + count)
+                        .any(|slot| self.spheres[slot as usize].intersect(o, d, t_max).is_some())
+                })
     }
 }

@@ -78,6 +78,18 @@ impl Bvh8 {
     }
 }
 
+/// What closest-hit traversal does at a leaf: test slots `start..start + count` and lower `t`
+/// on a hit. A trait rather than a closure so that its `#[inline(always)]` implementation is
+/// inlined into the AVX2 traversal (a closure there stays an out-of-line call per leaf).
+pub trait ClosestLeaf {
+    fn leaf(&mut self, start: u32, count: u32, t: &mut f32);
+}
+
+/// What any-hit traversal does at a leaf: whether a slot is hit before the query's `t_max`.
+pub trait AnyLeaf {
+    fn leaf(&mut self, start: u32, count: u32) -> bool;
+}
+
 /// Per-ray data of the 8-wide box test, plain arrays so it can be built without AVX.
 #[derive(Clone, Copy, Debug)]
 pub struct BoxRay8 {
@@ -180,12 +192,7 @@ mod avx {
     /// # Safety
     /// The CPU must support AVX2 and FMA.
     #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn closest(
-        bvh: &Bvh8,
-        ray: &BoxRay8,
-        t: &mut f32,
-        mut leaf: impl FnMut(u32, u32, &mut f32),
-    ) {
+    pub unsafe fn closest(bvh: &Bvh8, ray: &BoxRay8, t: &mut f32, leaf: &mut impl ClosestLeaf) {
         if bvh.root == EMPTY {
             return;
         }
@@ -234,7 +241,7 @@ mod avx {
                 }
             } else if cur != EMPTY {
                 let (start, count) = decode_leaf(cur);
-                leaf(start, count, t);
+                leaf.leaf(start, count, t);
             }
             loop {
                 if sp == 0 {
@@ -258,12 +265,7 @@ mod avx {
     /// # Safety
     /// The CPU must support AVX2 and FMA.
     #[target_feature(enable = "avx2,fma")]
-    pub unsafe fn any(
-        bvh: &Bvh8,
-        ray: &BoxRay8,
-        t_max: f32,
-        mut leaf: impl FnMut(u32, u32) -> bool,
-    ) -> bool {
+    pub unsafe fn any(bvh: &Bvh8, ray: &BoxRay8, t_max: f32, leaf: &mut impl AnyLeaf) -> bool {
         if bvh.root == EMPTY {
             return false;
         }
@@ -302,7 +304,7 @@ mod avx {
                     cur = node.child[first];
                     continue;
                 }
-            } else if cur != EMPTY && leaf(decode_leaf(cur).0, decode_leaf(cur).1) {
+            } else if cur != EMPTY && leaf.leaf(decode_leaf(cur).0, decode_leaf(cur).1) {
                 return true;
             }
             if sp == 0 {
