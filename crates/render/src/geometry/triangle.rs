@@ -558,6 +558,18 @@ mod tests {
         cases.push((Vec3::new(0.5, 0.5, 1.0), -Vec3::Z, special.clone()));
         cases.push((Vec3::new(0.0, 0.0, 1.0), -Vec3::Z, special.clone()));
         cases.push((Vec3::new(0.25, 0.25, -1.0), -Vec3::Z, special));
+        // Rays aimed at points of the shared edge of two random triangles: edge functions there
+        // are zero up to rounding, and some are exactly zero in f32 but not in f64, the case the
+        // double-precision retry decides.
+        for _ in 0..4000 {
+            let (a, b) = (r3(4.0), r3(4.0));
+            let (c, d) = (r3(4.0), r3(4.0));
+            let o = Vec3::from(r3(4.0)) + Vec3::new(0.0, 0.0, 6.0);
+            let s = r3(1.0).x + 0.5;
+            let target = Vec3::from(a + (b - a) * s);
+            let dir = (target - o).normalize_or(Vec3::Z);
+            cases.push((o, dir, vec![[a, b, c], [b, a, d]]));
+        }
         let mut lanes_hit = 0;
         let mut retried = 0;
         for (o, d, tris) in &cases {
@@ -575,12 +587,21 @@ mod tests {
                     assert_eq!(bits(got), bits(want), "ray {o} {d}, lane {i}");
                     lanes_hit += want.is_some() as u32;
                 }
-                let a = ray.project(tris[0][0]);
-                let c = ray.project(tris[0][2]);
-                retried += (a.x * c.y - a.y * c.x == 0.0) as u32;
+                // Lanes whose f32 edge function is exactly zero and whose f64 one is not.
+                for tri in tris {
+                    let [a, b, c] = tri.map(|p| ray.project(p));
+                    let f32_zero = c.x * b.y - c.y * b.x == 0.0
+                        || a.x * c.y - a.y * c.x == 0.0
+                        || b.x * a.y - b.y * a.x == 0.0;
+                    let e64 =
+                        |p: Vec3A, q: Vec3A| p.x as f64 * q.y as f64 - p.y as f64 * q.x as f64;
+                    retried += (f32_zero
+                        && (e64(c, b) != 0.0 || e64(a, c) != 0.0 || e64(b, a) != 0.0))
+                        as u32;
+                }
             }
         }
-        // The comparison covered hits and the exact-zero retry, not only misses.
+        // The comparison covered hits and retries that change an edge function, not only misses.
         assert!(
             lanes_hit > 1000 && retried > 0,
             "{lanes_hit} hits, {retried} retries"
