@@ -1,8 +1,9 @@
 //! Ray queries over the whole scene: closest hit and occlusion of a segment.
 //!
 //! `Accel` is the only interface integrators use; implementations are built once per scene from
-//! its shapes' geometry. [`build`] returns the default, [`bvh::Bvh`] (a 4-wide binned-SAH BVH in
-//! pure Rust, see [`build`](mod@build) and [`bvh4`]); [`brute::BruteForce`] tests every primitive
+//! its shapes' geometry. [`build`] returns the default, [`bvh::Bvh`] (a binned-SAH BVH in pure
+//! Rust, 8-wide with AVX2 where the CPU has it and 4-wide otherwise, see [`build`](mod@build),
+//! [`bvh4`] and [`bvh8`]); [`brute::BruteForce`] tests every primitive
 //! and is the reference in tests; [`obvhs_cwbvh::ObvhsCwBvh`] wraps the `obvhs` crate's CWBVH
 //! for comparison in the benchmark; [`raydump::Recording`] records a render's queries for the
 //! Embree comparison (`scripts/embree_rays.py`). All of them use the same watertight triangle test
