@@ -1,7 +1,12 @@
 //! The default accelerator: one BVH over all triangles of all meshes and one 4-wide BVH over all
 //! spheres, queried one after the other with a shrinking `t_max`. The triangle hierarchy is
 //! 8-wide ([`super::bvh8`], AVX2) when the CPU has AVX2 and FMA, and 4-wide ([`super::bvh4`],
-//! SSE) otherwise; both come from the same binary SAH tree and find the same hits.
+//! SSE) otherwise. Both come from the same binary SAH tree and find the same hits except on
+//! near-ties: when two triangles' distances are equal or within rounding (coplanar, touching
+//! geometry), which one is reported follows the visiting order, and the box test's rounding can
+//! cull a leaf whose triangle is nearer than the current hit by a few ulps. On living-room's
+//! 527 786 recorded closest-hit rays the two widths differ on two such rays (the 8-wide result
+//! is the brute-force one both times).
 //!
 //! Triangle vertices are copied into leaf order, four triangles to a [`Triangle4`] group in
 //! structure-of-arrays form (a leaf of n triangles owns ⌈n/4⌉ consecutive groups, the last one
