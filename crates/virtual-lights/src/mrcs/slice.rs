@@ -161,13 +161,17 @@ impl RowMatrix {
 }
 
 /// Each light's footprint on a slice: its power's luminance times the summed unshadowed transfer
-/// ([`unshadowed_transfer`]) to the first hits of the slice's pixels. Cheap (no rays), and
+/// to the first hits of the slice's pixels, c_l · c_q / max(d², r²) with each cosine widened by
+/// the sphere's angular radius, c = min(1, max(0, cos θ + r/d)) (|cos θ| at the light, which
+/// lights both sides): a VSL lying on the surface it lights has both cosines 0 at its centre but
+/// its sphere reaches over the surface, and within r it covers the whole hemisphere; r = 0 gives
+/// the point-light transfer ([`super::unshadowed_transfer`]). Cheap (no rays), and
 /// nonzero for a light that lights a pixel of the slice although no row near it saw the light —
 /// a VSL's small bright spot between rows, the case that makes a representative's scale blow up.
 pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> Vec<f32> {
-    // The points in structure-of-arrays groups of four SIMD lanes, padded with points of zero
-    // normal (which receive nothing), so that the inner loop has no branch.
-    let lanes: Vec<[Vec4; 6]> = points
+    // The points in structure-of-arrays groups of four SIMD lanes, padded with points of weight 0,
+    // so that the inner loop has no branch.
+    let lanes: Vec<[Vec4; 7]> = points
         .chunks(4)
         .map(|c| {
             let lane = |f: &dyn Fn(&(Vec3, Vec3)) -> f32| {
@@ -180,24 +184,28 @@ pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> Ve
                 lane(&|q| q.1.x),
                 lane(&|q| q.1.y),
                 lane(&|q| q.1.z),
+                lane(&|_| 1.0),
             ]
         })
         .collect();
     (0..lights.position.len())
         .map(|j| {
             let (p, nl) = (lights.position[j], lights.normal[j]);
-            let r2 = Vec4::splat(lights.radius.get(j).map_or(0.0, |r| r * r).max(1e-12));
+            let r = lights.radius.get(j).copied().unwrap_or(0.0);
+            let (r, r2) = (Vec4::splat(r), Vec4::splat((r * r).max(1e-12)));
             let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
             let (lx, ly, lz) = (Vec4::splat(nl.x), Vec4::splat(nl.y), Vec4::splat(nl.z));
             let mut acc = Vec4::ZERO;
-            for [qx, qy, qz, nx, ny, nz] in &lanes {
+            for [qx, qy, qz, nx, ny, nz, weight] in &lanes {
                 let (dx, dy, dz) = (*qx - px, *qy - py, *qz - pz);
-                // cos θ_l cos θ_q = |n_l·d| max(−n_q·d, 0) / d², so one division and no root;
-                // coincident points give d = 0 and so 0, not 0 · ∞.
+                // Cosines widened by the sphere's angular radius r/‖d‖; a point at the light's
+                // centre gets 1/r² (inside the sphere), or 0 for a point light, never 0 · ∞.
                 let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
-                let cos_light = (lx * dx + ly * dy + lz * dz).abs();
-                let cos_point = (-(*nx * dx + *ny * dy + *nz * dz)).max(Vec4::ZERO);
-                acc += cos_light * cos_point / (d2 * d2.max(r2));
+                let inv = Vec4::ONE / d2.sqrt();
+                let cos_light = (((lx * dx + ly * dy + lz * dz).abs() + r) * inv).min(Vec4::ONE);
+                let cos_point =
+                    ((r - (*nx * dx + *ny * dy + *nz * dz)) * inv).clamp(Vec4::ZERO, Vec4::ONE);
+                acc += *weight * cos_light * cos_point / d2.max(r2);
             }
             let w = lights.power[j] * acc.element_sum();
             if w.is_finite() { w } else { 0.0 }
@@ -312,7 +320,7 @@ mod tests {
         assert_eq!(neighbour_rows(&g, &flipped, 1.0, 1)[0], vec![0, 1, 2]);
     }
 
-    /// The vectorised footprint is the plain sum of `unshadowed_transfer` times the power, for
+    /// The vectorised footprint is the plain sum of the widened transfer times the power, for
     /// point counts that do not fill the lanes, coincident points and lights on both sides.
     #[test]
     fn footprints_are_power_times_summed_transfer() {
@@ -332,14 +340,21 @@ mod tests {
         };
         let got = footprint_weights(&lights, &points);
         for j in 0..7 {
-            let r2 = radius[j] * radius[j];
-            let want: f32 = power[j]
-                * points
-                    .iter()
-                    .map(|&(q, nq)| {
-                        super::super::unshadowed_transfer(position[j], normal[j], r2, q, nq)
-                    })
-                    .sum::<f32>();
+            let r = radius[j];
+            // The widened transfer, written out plainly; at the light's own position (inside
+            // its sphere) 1/r², and 0 for a point light.
+            let transfer = |(q, nq): (Vec3, Vec3)| {
+                let d = q - position[j];
+                if d.length() == 0.0 {
+                    return if r > 0.0 { 1.0 / (r * r) } else { 0.0 };
+                }
+                let w = d.normalize();
+                let spread = r / d.length();
+                let cl = (normal[j].dot(w).abs() + spread).min(1.0);
+                let cq = (nq.dot(-w) + spread).clamp(0.0, 1.0);
+                cl * cq / d.length_squared().max(r * r)
+            };
+            let want: f32 = power[j] * points.iter().map(|&p| transfer(p)).sum::<f32>();
             assert!(
                 (got[j] - want).abs() <= 1e-4 * want.abs().max(1e-6),
                 "light {j}: {} against {want}",
