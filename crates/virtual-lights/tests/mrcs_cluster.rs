@@ -326,9 +326,9 @@ fn slice_representatives_are_unbiased_at_every_row() {
     let local = RowMatrix::new(&c, 8).local_columns(&[0, 3, 5]);
     // Footprints on half of the lights only, unrelated to the columns.
     let mut f = Pcg32::new(9, 9);
-    let footprint: Vec<f32> = (0..400)
+    let footprints = [(0..400)
         .map(|j| if j % 2 == 0 { f.next_f32() } else { 0.0 })
-        .collect();
+        .collect::<Vec<f32>>()];
     let exact = total(&c, 0..400);
     let draws = 4000u64;
     let (mut sum, mut sum_sq) = (vec![0.0f64; c.dim], vec![0.0f64; c.dim]);
@@ -337,7 +337,7 @@ fn slice_representatives_are_unbiased_at_every_row() {
         let reps = slice_representatives(
             &global,
             &local,
-            &footprint,
+            &footprints,
             &norm,
             40,
             0.2,

@@ -583,11 +583,11 @@ pub fn reduce_lights(
             .map(|(s, rows)| {
                 let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
                 let local = by_row.local_columns(rows);
-                let footprint = footprint_weights(&lights, &slice_points[s]);
+                let footprints = footprint_weights(&lights, &slice_points[s]);
                 let reps = slice_representatives(
                     &clusters,
                     &local,
-                    &footprint,
+                    &footprints,
                     &weight,
                     config.slice_columns as usize,
                     config.defensive,

@@ -160,15 +160,16 @@ impl RowMatrix {
     }
 }
 
-/// Each light's footprint on a slice: its power's luminance times the summed unshadowed transfer
-/// to the first hits of the slice's pixels, c_l · c_q / max(d², r²) with each cosine widened by
-/// the sphere's angular radius, c = min(1, max(0, cos θ + r/d)) (|cos θ| at the light, which
-/// lights both sides): a VSL lying on the surface it lights has both cosines 0 at its centre but
-/// its sphere reaches over the surface, and within r it covers the whole hemisphere; r = 0 gives
-/// the point-light transfer ([`super::unshadowed_transfer`]). Cheap (no rays), and
-/// nonzero for a light that lights a pixel of the slice although no row near it saw the light —
-/// a VSL's small bright spot between rows, the case that makes a representative's scale blow up.
-pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> Vec<f32> {
+/// Each light's footprints on a slice: its power's luminance times the summed unshadowed,
+/// BSDF-free transfer to the first hits of the slice's pixels, c_l · c_q / max(d², r²), with
+/// plain cosines ([`super::unshadowed_transfer`]) and with each cosine widened by the sphere's
+/// angular radius, c = min(1, max(0, cos θ + r/d)) (|cos θ| at the light, which lights both
+/// sides). The widened one counts a VSL lying on the surface it lights — both cosines 0 at its
+/// centre, but its sphere reaches over the surface, and within r it covers the whole hemisphere;
+/// the plain one does not spread a light's share over surfaces it only grazes. Cheap (no rays),
+/// and nonzero for a light that lights a pixel of the slice although no row near it saw it — a
+/// VSL's small bright spot between rows, the case that makes a representative's scale blow up.
+pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> [Vec<f32>; 2] {
     // The points in structure-of-arrays groups of four SIMD lanes, padded with points of weight 0,
     // so that the inner loop has no branch.
     let lanes: Vec<[Vec4; 7]> = points
@@ -188,29 +189,35 @@ pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> Ve
             ]
         })
         .collect();
-    (0..lights.position.len())
-        .map(|j| {
-            let (p, nl) = (lights.position[j], lights.normal[j]);
-            let r = lights.radius.get(j).copied().unwrap_or(0.0);
-            let (r, r2) = (Vec4::splat(r), Vec4::splat((r * r).max(1e-12)));
-            let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
-            let (lx, ly, lz) = (Vec4::splat(nl.x), Vec4::splat(nl.y), Vec4::splat(nl.z));
-            let mut acc = Vec4::ZERO;
-            for [qx, qy, qz, nx, ny, nz, weight] in &lanes {
-                let (dx, dy, dz) = (*qx - px, *qy - py, *qz - pz);
-                // Cosines widened by the sphere's angular radius r/‖d‖; a point at the light's
-                // centre gets 1/r² (inside the sphere), or 0 for a point light, never 0 · ∞.
-                let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
-                let inv = Vec4::ONE / d2.sqrt();
-                let cos_light = (((lx * dx + ly * dy + lz * dz).abs() + r) * inv).min(Vec4::ONE);
-                let cos_point =
-                    ((r - (*nx * dx + *ny * dy + *nz * dz)) * inv).clamp(Vec4::ZERO, Vec4::ONE);
-                acc += *weight * cos_light * cos_point / d2.max(r2);
-            }
-            let w = lights.power[j] * acc.element_sum();
-            if w.is_finite() { w } else { 0.0 }
-        })
-        .collect()
+    let n = lights.position.len();
+    let (mut plain, mut widened) = (vec![0.0f32; n], vec![0.0f32; n]);
+    for j in 0..n {
+        let (p, nl) = (lights.position[j], lights.normal[j]);
+        let r = lights.radius.get(j).copied().unwrap_or(0.0);
+        let (r, r2) = (Vec4::splat(r), Vec4::splat((r * r).max(1e-12)));
+        let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
+        let (lx, ly, lz) = (Vec4::splat(nl.x), Vec4::splat(nl.y), Vec4::splat(nl.z));
+        let (mut acc_plain, mut acc_widened) = (Vec4::ZERO, Vec4::ZERO);
+        for [qx, qy, qz, nx, ny, nz, weight] in &lanes {
+            let (dx, dy, dz) = (*qx - px, *qy - py, *qz - pz);
+            // A point at the light's centre gets 1/r² widened (inside the sphere) and 0 plain
+            // (and 0 for a point light), never 0 · ∞.
+            let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
+            let inv = Vec4::ONE / d2.sqrt();
+            let cos_light = (lx * dx + ly * dy + lz * dz).abs() * inv;
+            let cos_point = -(*nx * dx + *ny * dy + *nz * dz) * inv;
+            let falloff = *weight / d2.max(r2);
+            acc_plain += cos_light * cos_point.max(Vec4::ZERO) * falloff;
+            let spread = r * inv;
+            acc_widened += (cos_light + spread).min(Vec4::ONE)
+                * (cos_point + spread).clamp(Vec4::ZERO, Vec4::ONE)
+                * falloff;
+        }
+        let finite = |w: f32| if w.is_finite() { w } else { 0.0 };
+        plain[j] = finite(lights.power[j] * acc_plain.element_sum());
+        widened[j] = finite(lights.power[j] * acc_widened.element_sum());
+    }
+    [plain, widened]
 }
 
 /// Where the lights are, for [`footprint_weights`].
@@ -225,14 +232,16 @@ pub struct LightPositions<'a> {
 
 /// One slice's representatives: `global` refined to at most `target` clusters by the local
 /// columns `local`, then one representative per cluster drawn with probability
-/// (1 − δ)(½ ‖ρ_j‖/Σ_C‖ρ‖ + ½ f_j/Σ_C f) + δ/|C| (δ = `defensive`): the local norms ρ say how
-/// the nearby rows see the lights, the footprints f (`footprint`) where a light can reach the
-/// slice's pixels at all; a cluster with no local norm uses the footprints alone, one with
-/// neither `fallback` (the global selection weight).
+/// p_j = (1 − δ) · mean_k (w_kj / Σ_C w_k) + δ/|C| (δ = `defensive`), the mean over the
+/// weightings w_k that are not all zero on the cluster: the local norms ‖ρ_j‖ (how the nearby
+/// rows see the lights) and each of `footprints` (where a light can reach the slice's pixels at
+/// all). A defensive mixture: a light that any weighting favours keeps at least 1/(k + 1) of
+/// that share, so no single proxy's blind spot can make its scale blow up. A cluster that no
+/// weighting sees uses `fallback` (the global selection weight).
 pub fn slice_representatives(
     global: &[Vec<u32>],
     local: &ReducedColumns,
-    footprint: &[f32],
+    footprints: &[Vec<f32>],
     fallback: &[f32],
     target: usize,
     defensive: f32,
@@ -240,21 +249,29 @@ pub fn slice_representatives(
 ) -> Vec<Representative> {
     let norm = local.norms();
     let clusters = refine_clusters(local, &norm, global.to_vec(), target, rng);
+    let weightings: Vec<&[f32]> = std::iter::once(norm.as_slice())
+        .chain(footprints.iter().map(|f| f.as_slice()))
+        .collect();
     let mut weight = vec![0.0f32; norm.len()];
     for members in &clusters {
-        let total = |w: &[f32]| members.iter().map(|&j| w[j as usize] as f64).sum::<f64>();
-        let (local_total, footprint_total) = (total(&norm), total(footprint));
+        let totals: Vec<f64> = weightings
+            .iter()
+            .map(|w| members.iter().map(|&j| w[j as usize] as f64).sum::<f64>())
+            .collect();
+        let used = totals.iter().filter(|&&t| t > 0.0).count();
         for &j in members {
             let j = j as usize;
-            let share = |w: &[f32], t: f64| if t > 0.0 { w[j] as f64 / t } else { 0.0 };
-            weight[j] = match (local_total > 0.0, footprint_total > 0.0) {
-                (true, true) => {
-                    0.5 * share(&norm, local_total) + 0.5 * share(footprint, footprint_total)
-                }
-                (true, false) => share(&norm, local_total),
-                (false, true) => share(footprint, footprint_total),
-                (false, false) => fallback[j] as f64,
-            } as f32;
+            weight[j] = if used == 0 {
+                fallback[j]
+            } else {
+                let share: f64 = weightings
+                    .iter()
+                    .zip(&totals)
+                    .filter(|&(_, &t)| t > 0.0)
+                    .map(|(w, &t)| w[j] as f64 / t)
+                    .sum();
+                (share / used as f64) as f32
+            };
         }
     }
     pick_representatives(&weight, &clusters, defensive, rng)
@@ -320,7 +337,7 @@ mod tests {
         assert_eq!(neighbour_rows(&g, &flipped, 1.0, 1)[0], vec![0, 1, 2]);
     }
 
-    /// The vectorised footprint is the plain sum of the widened transfer times the power, for
+    /// The vectorised footprints are the plain sums of the two transfers times the power, for
     /// point counts that do not fill the lanes, coincident points and lights on both sides.
     #[test]
     fn footprints_are_power_times_summed_transfer() {
@@ -338,28 +355,36 @@ mod tests {
             power: &power,
             radius: &radius,
         };
-        let got = footprint_weights(&lights, &points);
+        let [plain, widened] = footprint_weights(&lights, &points);
         for j in 0..7 {
             let r = radius[j];
+            let r2 = r * r;
             // The widened transfer, written out plainly; at the light's own position (inside
             // its sphere) 1/r², and 0 for a point light.
-            let transfer = |(q, nq): (Vec3, Vec3)| {
+            let wide = |(q, nq): (Vec3, Vec3)| {
                 let d = q - position[j];
                 if d.length() == 0.0 {
-                    return if r > 0.0 { 1.0 / (r * r) } else { 0.0 };
+                    return if r > 0.0 { 1.0 / r2 } else { 0.0 };
                 }
                 let w = d.normalize();
                 let spread = r / d.length();
                 let cl = (normal[j].dot(w).abs() + spread).min(1.0);
                 let cq = (nq.dot(-w) + spread).clamp(0.0, 1.0);
-                cl * cq / d.length_squared().max(r * r)
+                cl * cq / d.length_squared().max(r2)
             };
-            let want: f32 = power[j] * points.iter().map(|&p| transfer(p)).sum::<f32>();
-            assert!(
-                (got[j] - want).abs() <= 1e-4 * want.abs().max(1e-6),
-                "light {j}: {} against {want}",
-                got[j]
-            );
+            let flat = |(q, nq): (Vec3, Vec3)| {
+                super::super::unshadowed_transfer(position[j], normal[j], r2, q, nq)
+            };
+            for (got, transfer, name) in [
+                (plain[j], &flat as &dyn Fn((Vec3, Vec3)) -> f32, "plain"),
+                (widened[j], &wide, "widened"),
+            ] {
+                let want: f32 = power[j] * points.iter().map(|&p| transfer(p)).sum::<f32>();
+                assert!(
+                    (got - want).abs() <= 1e-4 * want.abs().max(1e-6),
+                    "light {j}, {name}: {got} against {want}"
+                );
+            }
         }
     }
 
@@ -380,7 +405,7 @@ mod tests {
         let mut rng = Pcg32::new(3, 4);
         let matrix = RowMatrix::new(&columns, 3);
         let near = matrix.local_columns(&[0, 1]);
-        let footprint = [0.0, 0.0];
+        let footprint = [vec![0.0, 0.0]];
         let reps = slice_representatives(&global, &near, &footprint, &fallback, 2, 0.2, &mut rng);
         assert_eq!(reps.len(), 2, "rows 0 and 1 tell the lights apart");
         assert!(reps.iter().all(|r| r.scale == 1.0));
