@@ -70,13 +70,14 @@ fn main() {
         .map(|s| s.split(',').filter_map(|t| t.trim().parse().ok()).collect())
         .unwrap_or_else(|| vec![10_000]);
     let defaults = MrcsConfig::default();
+    let columns = env_or("MRCS_COLUMNS", defaults.columns);
     let config = MrcsConfig {
         rows: env_or("MRCS_ROWS", defaults.rows),
-        columns: env_or("MRCS_COLUMNS", defaults.columns),
+        columns,
         unseen_rows: env_or("MRCS_UNSEEN_ROWS", defaults.unseen_rows),
         proxy_rows: env_or("MRCS_PROXY_ROWS", defaults.proxy_rows),
         defensive: env_or("MRCS_DEFENSIVE", defaults.defensive),
-        slice_columns: env_or("MRCS_SLICE_COLUMNS", defaults.slice_columns),
+        slice_columns: env_or("MRCS_SLICE_COLUMNS", 2 * columns),
         slice_neighbours: env_or("MRCS_SLICE_NEIGHBOURS", defaults.slice_neighbours),
         stream: 0,
     };

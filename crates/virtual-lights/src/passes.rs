@@ -129,11 +129,14 @@ impl VplRenderConfig {
         let gather = match p.choice("gather", &["brute", "mrcs"], "brute")? {
             "mrcs" => {
                 let d = MrcsConfig::default();
+                let columns = p.integer("columns", d.columns, 1)?;
                 let gather = Gather::Mrcs(MrcsConfig {
                     rows: p.integer("rows", d.rows, 1)?,
-                    columns: p.integer("columns", d.columns, 1)?,
+                    columns,
                     unseen_rows: p.integer("unseen_rows", d.unseen_rows, 0)?,
-                    slice_columns: p.integer("slice_columns", d.slice_columns, 0)?,
+                    // Twice the global columns unless given, so that `columns` still sets the
+                    // budget (the defaults: 1024 and 2048).
+                    slice_columns: p.integer("slice_columns", columns.saturating_mul(2), 0)?,
                     ..d
                 });
                 if let LightModel::Points(PointOptions {
