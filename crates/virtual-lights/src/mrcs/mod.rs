@@ -15,8 +15,12 @@
 //!   likely to be seen). Lights still unseen are clustered by position
 //!   ([`cluster::cluster_unseen`]) with a share of the columns proportional to their count, and
 //!   their representatives are drawn by power: no light is left out of the estimate.
-//! - **Columns**: the representatives with their scales become a reduced light set, which the
-//!   ordinary render driver gathers at every pixel (in parallel over pixels). Emission and direct
+//! - **Slices** ([`slice`]): each block of the row grid refines the global clusters by the rows
+//!   near it and draws its own representatives, so that occluded rooms are not served by one
+//!   clustering decided elsewhere (LightSlice, Ou and Pellacini 2011).
+//! - **Columns**: the representatives with their scales become a reduced light set (one per
+//!   slice), which the ordinary render driver gathers at every pixel (in parallel over pixels;
+//!   [`MrcsIntegrator`] picks the pixel's set). Emission and direct
 //!   light are not matrix terms and are computed as without MRCS.
 //!
 //! The reduced matrix takes 12 bytes per light and row (f32 RGB); at 10⁵ lights and 256 rows,
@@ -71,9 +75,10 @@ impl Default for MrcsConfig {
     /// rounded to a square grid, with a few more columns because VSL columns of glossy receivers
     /// differ more than shadow-mapped point lights.
     /// No second round of rows (it finds few unseen lights for its cost: docs/results/mrcs.md),
-    /// 256 proxy rows and δ = 0.2 (both measured there); slices refined to 2048 clusters from the
-    /// 8 nearest rows besides the image neighbours (staircase2 at 10⁵ lights: relMSE against
-    /// brute force 0.073 with 4096 global columns, 0.015 with slices, at less cost).
+    /// 256 proxy rows and δ = 0.2 (both measured there); slices refined to twice the columns
+    /// from the 8 nearest rows besides the image neighbours (at 10⁵ lights, relMSE against brute
+    /// force below 0.01 on every scene but staircase2, where 4 096 global columns gave 0.073 and
+    /// the slices 0.023: docs/results/mrcs.md).
     fn default() -> Self {
         Self {
             rows: 256,
