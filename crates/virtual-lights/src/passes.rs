@@ -134,9 +134,7 @@ impl VplRenderConfig {
                     rows: p.integer("rows", d.rows, 1)?,
                     columns,
                     unseen_rows: p.integer("unseen_rows", d.unseen_rows, 0)?,
-                    // Twice the global columns unless given, so that `columns` still sets the
-                    // budget (the defaults: 1024 and 2048).
-                    slice_columns: p.integer("slice_columns", columns.saturating_mul(2), 0)?,
+                    slice_columns: p.integer("slice_columns", d.slice_columns, 0)?,
                     ..d
                 });
                 if let LightModel::Points(PointOptions {

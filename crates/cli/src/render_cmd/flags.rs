@@ -35,7 +35,8 @@ pub struct IntegratorFlags {
     unseen_rows: Option<String>,
     /// mrcs: clusters per slice (one block of the row grid) after refining the global
     /// clustering by the rows near the slice; each pixel gathers its slice's representatives
-    /// (default twice --columns: 2048; 0: no slices, every pixel gathers the global clusters).
+    /// (default 0: no slices, every pixel gathers the global clusters; slices are more accurate
+    /// per pass but dearer, so at equal time they lose: docs/results/mrcs.md).
     #[arg(long, help_heading = "vpl and vsl")]
     slice_columns: Option<String>,
     /// vpl: relax the clamp per pass, B_t = B_0 · t^β; vsl: shrink the radii per pass.

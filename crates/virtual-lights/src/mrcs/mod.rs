@@ -75,10 +75,11 @@ impl Default for MrcsConfig {
     /// rounded to a square grid, with a few more columns because VSL columns of glossy receivers
     /// differ more than shadow-mapped point lights.
     /// No second round of rows (it finds few unseen lights for its cost: docs/results/mrcs.md),
-    /// 256 proxy rows and δ = 0.2 (both measured there); slices refined to twice the columns
-    /// from the 8 nearest rows besides the image neighbours (at 10⁵ lights, relMSE against brute
-    /// force below 0.01 on every scene but staircase2, where 4 096 global columns gave 0.073 and
-    /// the slices 0.023: docs/results/mrcs.md).
+    /// 256 proxy rows and δ = 0.2 (both measured there). No slices: they are more accurate per
+    /// pass (at 10⁵ lights, 2 048 per slice give relMSE against brute force below 0.01 on every
+    /// scene but staircase2) but dearer, and at equal time against `path` a render with them was
+    /// worse (staircase2 relMSE 0.266 against 0.184 without, cornell-box 0.042 against 0.018:
+    /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for.
     fn default() -> Self {
         Self {
             rows: 256,
@@ -86,7 +87,7 @@ impl Default for MrcsConfig {
             unseen_rows: 0,
             proxy_rows: 256,
             defensive: 0.2,
-            slice_columns: 2048,
+            slice_columns: 0,
             slice_neighbours: 8,
             stream: 0,
         }
