@@ -106,8 +106,17 @@ impl ShadingContext {
 }
 
 impl From<&SurfacePoint> for ShadingContext {
+    /// An unperturbed frame (its normal is the base normal, as for every BSDF but `bumpmap` and
+    /// `normalmap`, and for those where the perturbation vanishes) gets `base_n = +z` exactly,
+    /// without the projection and normalisation (two per path vertex, ~1.5% of a diffuse
+    /// path's time).
+    #[inline]
     fn from(sp: &SurfacePoint) -> Self {
-        Self::perturbed(sp.uv, &sp.shading, sp.ns_base)
+        if sp.shading.n == sp.ns_base {
+            Self::new(sp.uv)
+        } else {
+            Self::perturbed(sp.uv, &sp.shading, sp.ns_base)
+        }
     }
 }
 
