@@ -15,14 +15,17 @@ use super::{Hit, SurfacePoint, TriangleMesh};
 use crate::math::{Frame, Vec2, Vec3, Vec4};
 use glam::Vec3A;
 
-/// Per-ray data of the watertight test: the origin and the shear that maps the ray to +z.
+/// Per-ray data of the watertight test: the origin, the axis permutation that makes the ray's
+/// dominant axis z, and the shear that maps the ray to +z.
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
     /// Ray origin.
     pub origin: Vec3A,
-    /// Columns of the 3×3 shear `M`, so `M·a = c0·a.x + c1·a.y + c2·a.z` yields
-    /// `(a[kx] − Sx·a[kz], a[ky] − Sy·a[kz], Sz·a[kz])`.
-    cols: [Vec3A; 3],
+    /// `[kx, ky, kz]`: kz the dominant direction axis, kx and ky swapped when `dir[kz] < 0` so
+    /// the winding is kept.
+    axes: [usize; 3],
+    /// `(Sx, Sy, Sz)`: the sheared vertex `a` is `(a[kx] − Sx·a[kz], a[ky] − Sy·a[kz], Sz·a[kz])`.
+    shear: [f32; 3],
 }
 
 impl WatertightRay {
@@ -43,27 +46,23 @@ impl WatertightRay {
             std::mem::swap(&mut kx, &mut ky);
         }
         let sz = 1.0 / dir[kz];
-        let sx = dir[kx] * sz;
-        let sy = dir[ky] * sz;
-        // Rows of M: e_kx − Sx e_kz, e_ky − Sy e_kz, Sz e_kz. Store columns.
-        let mut m = [[0.0f32; 3]; 3]; // m[row][col]
-        m[0][kx] = 1.0;
-        m[0][kz] = -sx;
-        m[1][ky] = 1.0;
-        m[1][kz] = -sy;
-        m[2][kz] = sz;
-        let col = |j: usize| Vec3A::new(m[0][j], m[1][j], m[2][j]);
         Self {
             origin: Vec3A::from(origin),
-            cols: [col(0), col(1), col(2)],
+            axes: [kx, ky, kz],
+            shear: [dir[kx] * sz, dir[ky] * sz, sz],
         }
     }
 
-    /// Projects a vertex (relative to the origin) into the sheared ray space.
+    /// Projects a vertex (relative to the origin) into the sheared ray space: three
+    /// multiplications and two subtractions, the paper's form (a full 3×3 product with the
+    /// shear's zeros and ones gives the same values, but costs three times the arithmetic).
     #[inline(always)]
     fn project(&self, p: Vec3A) -> Vec3A {
         let a = p - self.origin;
-        self.cols[0] * a.x + self.cols[1] * a.y + self.cols[2] * a.z
+        let [kx, ky, kz] = self.axes;
+        let [sx, sy, sz] = self.shear;
+        let az = a[kz];
+        Vec3A::new(a[kx] - sx * az, a[ky] - sy * az, sz * az)
     }
 }
 
@@ -138,38 +137,35 @@ impl Triangle4 {
 /// [`WatertightRay`] with its origin and shear broadcast to four lanes.
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay4 {
+    /// The origin's coordinates in the ray's axis order `[kx, ky, kz]`, each in all lanes.
     origin: [Vec4; 3],
-    /// `cols[k][j]`: component j of shear column k.
-    cols: [[Vec4; 3]; 3],
+    axes: [usize; 3],
+    /// `Sx`, `Sy`, `Sz` in all lanes.
+    shear: [Vec4; 3],
 }
 
 impl WatertightRay4 {
     #[inline]
     pub fn new(ray: &WatertightRay) -> Self {
+        let [kx, ky, kz] = ray.axes;
         let o = ray.origin;
-        let c = |k: usize| {
-            let col = ray.cols[k];
-            [Vec4::splat(col.x), Vec4::splat(col.y), Vec4::splat(col.z)]
-        };
         Self {
-            origin: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
-            cols: [c(0), c(1), c(2)],
+            origin: [Vec4::splat(o[kx]), Vec4::splat(o[ky]), Vec4::splat(o[kz])],
+            axes: ray.axes,
+            shear: ray.shear.map(Vec4::splat),
         }
     }
 
     /// [`WatertightRay::project`] lane by lane, with the same operations in the same order.
     #[inline(always)]
     fn project(&self, p: &[Vec4; 3]) -> [Vec4; 3] {
-        let a = [
-            p[0] - self.origin[0],
-            p[1] - self.origin[1],
-            p[2] - self.origin[2],
-        ];
-        let [c0, c1, c2] = &self.cols;
+        let [kx, ky, kz] = self.axes;
+        let az = p[kz] - self.origin[2];
+        let [sx, sy, sz] = self.shear;
         [
-            c0[0] * a[0] + c1[0] * a[1] + c2[0] * a[2],
-            c0[1] * a[0] + c1[1] * a[1] + c2[1] * a[2],
-            c0[2] * a[0] + c1[2] * a[1] + c2[2] * a[2],
+            (p[kx] - self.origin[0]) - sx * az,
+            (p[ky] - self.origin[1]) - sy * az,
+            sz * az,
         ]
     }
 }
