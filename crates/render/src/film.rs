@@ -218,9 +218,16 @@ impl ReconstructionFilter {
     /// average over the part of their footprint inside the image; the truncated filter
     /// reproduces that.
     pub fn sample_film_position(&self, px: u32, py: u32, width: u32, height: u32, u: Vec2) -> Vec2 {
+        let r = self.radius() as f64;
+        let closed_form = !self.is_signed();
         let axis = |centre: f64, extent: f64, u: f32| -> f32 {
-            let lo = self.cdf_1d(-centre);
-            let hi = self.cdf_1d(extent - centre);
+            // A footprint inside the film has CDF bounds 0 and 1 exactly (the closed forms
+            // return them beyond the support); skip evaluating them for all but border pixels.
+            let (lo, hi) = if closed_form && centre >= r && centre + r <= extent {
+                (0.0, 1.0)
+            } else {
+                (self.cdf_1d(-centre), self.cdf_1d(extent - centre))
+            };
             let p = centre + self.quantile_1d(lo + (hi - lo) * u as f64);
             // Stay strictly inside the film.
             (p.clamp(0.0, extent) as f32).min((extent as f32).next_down())
