@@ -344,8 +344,9 @@ impl TriangleMesh {
     /// mesh has no uvs (uv is then the barycentric (b1, b2), so these are its derivatives too).
     /// A degenerate uv parameterisation keeps an edge for each (Mitsuba takes an arbitrary basis
     /// around the normal there). Inlined so that `surface_point_at`, which keeps only dp/du,
-    /// shares its loads and drops the dp/dv arithmetic.
-    #[inline]
+    /// shares its loads and drops the dp/dv arithmetic (`always`: left to itself the compiler
+    /// kept it a call, ~170 instructions per hit).
+    #[inline(always)]
     pub fn uv_derivatives(&self, prim: usize) -> (Vec3, Vec3) {
         let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
         let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
