@@ -79,6 +79,7 @@ impl AreaEmitter {
 
     /// Direct-light sample from `ref_p` (see [`super::Emitter::sample_direct`]); `None` when the
     /// sampled point faces away from `ref_p`.
+    #[inline]
     pub fn sample_direct(
         &self,
         geometry: &ShapeGeometry,

@@ -122,6 +122,7 @@ impl ShapeSampler {
 
     /// A point uniformly distributed over the surface (pdf = 1/area). `u_prim` chooses the
     /// primitive; `u` the point within it. A shape of zero area gives `pdf_area = 0`.
+    #[inline]
     pub fn sample_position(
         &self,
         geometry: &ShapeGeometry,
@@ -160,6 +161,7 @@ impl ShapeSampler {
     /// A point on the surface sampled as seen from `ref_p`, with solid-angle density at `ref_p`.
     /// Spheres use cone sampling of the visible cap when `ref_p` is outside. `None` when the
     /// sample is degenerate (zero distance, grazing, zero-area shape).
+    #[inline]
     pub fn sample_direction(
         &self,
         geometry: &ShapeGeometry,
