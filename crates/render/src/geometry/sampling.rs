@@ -15,6 +15,7 @@ use std::f32::consts::PI;
 
 impl ShapeGeometry {
     /// The surface point of a hit on this shape.
+    #[inline]
     pub fn surface_point(&self, hit: &Hit) -> SurfacePoint {
         match self {
             ShapeGeometry::Mesh(m) => m.surface_point(hit),

@@ -312,6 +312,7 @@ impl TriangleMesh {
 
     /// The surface point at barycentrics `bary = (b1, b2)` of triangle `prim` (Mitsuba's
     /// conventions, see the module docs of [`super`]).
+    #[inline]
     pub fn surface_point_at(&self, prim: usize, bary: Vec2) -> SurfacePoint {
         let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
         let (p, mut ng, b0) = self.point_and_normal(i0, i1, i2, bary);
