@@ -11,12 +11,33 @@ pub fn square_to_concentric_disk(u: Vec2) -> Vec2 {
     if a == 0.0 && b == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, phi) = if a * a > b * b {
-        (a, (PI / 4.0) * (b / a))
+    // φ = (π/4)(b/a), or π/2 − (π/4)(a/b) in the upper and lower wedges, whose cosine and sine
+    // are the sine and cosine of (π/4)(a/b): either way one angle in [−π/4, π/4].
+    if a * a > b * b {
+        let (sin, cos) = sin_cos_quarter_turn((PI / 4.0) * (b / a));
+        Vec2::new(a * cos, a * sin)
     } else {
-        (b, PI / 2.0 - (PI / 4.0) * (a / b))
-    };
-    Vec2::new(r * phi.cos(), r * phi.sin())
+        let (sin, cos) = sin_cos_quarter_turn((PI / 4.0) * (a / b));
+        Vec2::new(b * sin, b * cos)
+    }
+}
+
+/// `(sin x, cos x)` for |x| ≤ π/4 by their Taylor polynomials to x⁹ and x¹⁰ (truncation below
+/// 2·10⁻⁹ there, so the f32 rounding of Horner's rule dominates: within an ulp of the true
+/// values: 6.4·10⁻⁸ at worst, the test below). A libm `sincosf` call was 3% of a diffuse path
+/// tracer's time.
+#[inline]
+fn sin_cos_quarter_turn(x: f32) -> (f32, f32) {
+    let x2 = x * x;
+    let sin = x
+        * (1.0
+            + x2 * (-1.0 / 6.0
+                + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
+    let cos = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))));
+    (sin, cos)
 }
 
 /// Inverse of [`square_to_concentric_disk`].
@@ -113,6 +134,22 @@ pub fn interval_to_tent(u: f32, radius: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quarter_turn_sin_cos_is_within_a_few_ulp() {
+        // 100 001 angles over [−π/4, π/4] against f64 sin/cos, within 1 ulp of 1 (1.2e-7; measured
+        // 6.4e-8; without the x⁸ term of the cosine it is 3.6e-6).
+        let mut worst = 0.0f64;
+        for k in 0..=100_000 {
+            let x = (k as f32 / 50_000.0 - 1.0) * (PI / 4.0);
+            let (s, c) = sin_cos_quarter_turn(x);
+            let (s64, c64) = (x as f64).sin_cos();
+            worst = worst
+                .max((s as f64 - s64).abs())
+                .max((c as f64 - c64).abs());
+        }
+        assert!(worst < 1.2e-7, "worst error {worst:e}");
+    }
 
     fn grid(n: usize) -> impl Iterator<Item = Vec2> {
         (0..n * n).map(move |k| {
