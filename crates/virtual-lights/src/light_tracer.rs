@@ -1,6 +1,7 @@
 //! Light tracing to virtual point lights (docs/algorithms.md §3; Keller 1997, pbrt-v2's `igi`).
 //!
-//! Each path starts at an emitter chosen by power, with an emitted ray from the emitter's own
+//! Each path starts at an emitter chosen as light samples choose them
+//! (`render::emitter::selection_weights`: finite ones by power), with an emitted ray from the emitter's own
 //! emission sampling (`Emitter::sample_emission`: for area lights a point uniform over the area
 //! and a cosine-weighted direction; point and spot lights at their position; directional and
 //! environment lights from the scene's bounding disc); its weight is

@@ -340,8 +340,7 @@ impl DirectSample {
     }
 }
 
-/// All emitters of a scene, with the distribution used to pick one (proportional to the
-/// luminance of its power).
+/// All emitters of a scene, with the distribution used to pick one ([`selection_weights`]).
 #[derive(Clone, Debug, Default)]
 pub struct EmitterSet {
     /// Area emitters first (in shape order), then the scene's other emitters in file order.
@@ -355,8 +354,7 @@ pub struct EmitterSet {
 impl EmitterSet {
     /// Builds the set and its selection distribution.
     pub fn new(emitters: Vec<Emitter>) -> Self {
-        let weights: Vec<f32> = emitters.iter().map(|e| luminance(e.power())).collect();
-        let selection = Distribution1D::new(&weights);
+        let selection = Distribution1D::new(&selection_weights(&emitters));
         let environments = emitters
             .iter()
             .enumerate()
@@ -392,5 +390,76 @@ impl EmitterSet {
     /// Total emitted power of all emitters.
     pub fn total_power(&self) -> Rgb {
         self.emitters.iter().map(|e| e.power()).sum()
+    }
+}
+
+/// Weights of the emitter selection: of the N emitters that emit at all, each emitter at
+/// infinity (environments, directional lights) is picked with probability 1/N, as Mitsuba 3
+/// picks every emitter (uniformly, its default `sampling_weight` of 1), and the finite ones
+/// share the remaining N_finite/N in proportion to the luminance of their power.
+///
+/// Why not power for all: an environment's power is its radiance times the area of a disc as
+/// large as the scene, whatever reaches the inside, so in an interior lit by a few lamps and a
+/// constant sky it took 98.6% of the light samples (kitchen-1m: two 0.25 m² lamps against a sky
+/// of radiance 1.25), and the lamps' light was left to 1.4%.
+pub fn selection_weights(emitters: &[Emitter]) -> Vec<f32> {
+    let power = |e: &Emitter| {
+        let p = luminance(e.power()) as f64;
+        if p.is_finite() && p > 0.0 { p } else { 0.0 }
+    };
+    let lit = emitters.iter().filter(|e| power(e) > 0.0).count();
+    let finite: Vec<&Emitter> = emitters
+        .iter()
+        .filter(|e| !e.is_infinite() && power(e) > 0.0)
+        .collect();
+    let finite_power: f64 = finite.iter().map(|e| power(e)).sum();
+    let finite_share = finite.len() as f64 / lit.max(1) as f64;
+    emitters
+        .iter()
+        .map(|e| {
+            let p = power(e);
+            let w = if p == 0.0 {
+                0.0
+            } else if e.is_infinite() {
+                1.0 / lit as f64
+            } else {
+                finite_share * p / finite_power
+            };
+            w as f32
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{ShapeGeometry, primitives};
+
+    #[test]
+    fn environments_get_a_uniform_share_and_finite_lights_split_the_rest_by_power() {
+        // Two rectangles of area 4 with radiance 1 and 3 (luminance powers 4π and 12π), a
+        // constant sky, and a black point light that must never be picked.
+        let rect = ShapeGeometry::Mesh(primitives::rectangle());
+        let emitters = vec![
+            Emitter::Area(AreaEmitter::new(0, &rect, Rgb::ONE)),
+            Emitter::Area(AreaEmitter::new(1, &rect, Rgb::splat(3.0))),
+            Emitter::Constant(ConstantEmitter::new(Rgb::splat(0.5))),
+            Emitter::Point(PointEmitter {
+                position: Vec3::ZERO,
+                intensity: Rgb::ZERO,
+            }),
+        ];
+        let set = EmitterSet::new(emitters);
+        let want = [2.0 / 3.0 * 0.25, 2.0 / 3.0 * 0.75, 1.0 / 3.0, 0.0];
+        for (i, w) in want.iter().enumerate() {
+            assert!(
+                (set.pmf(i) - w).abs() < 1e-6,
+                "emitter {i}: {} vs {w}",
+                set.pmf(i)
+            );
+        }
+        // A sky alone is picked always; lamps alone by power.
+        let sky = EmitterSet::new(vec![Emitter::Constant(ConstantEmitter::new(Rgb::ONE))]);
+        assert_eq!(sky.pmf(0), 1.0);
     }
 }

@@ -27,7 +27,7 @@ pub fn mis_power(pdf_a: f32, pdf_b: f32) -> f32 {
 }
 
 /// Next-event estimate of reflected direct light at `sp` towards `wo` (local shading frame):
-/// one emitter picked by power, one sample on it ([`Emitter::sample_direct`]), one shadow ray;
+/// one emitter picked by [`crate::emitter::selection_weights`], one sample on it ([`Emitter::sample_direct`]), one shadow ray;
 /// weighted against BSDF sampling unless the light is a delta light. Uses four uniform
 /// numbers. Returns zero for delta BSDFs.
 pub fn next_event(
