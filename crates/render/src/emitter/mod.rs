@@ -16,7 +16,8 @@
 //!   their rays on a disc of the scene's bounding-sphere radius, perpendicular to the ray and
 //!   outside the scene, as Mitsuba's `sample_ray` does (Veach 1997, §8.3.2 — the flux through
 //!   the disc is all the flux that can reach the scene);
-//! - **power**, used to choose emitters ([`EmitterSet::selection`]).
+//! - **power**, by which the finite emitters are chosen ([`EmitterSet::selection`],
+//!   [`selection_weights`]; those at infinity get a uniform share).
 //!
 //! Infinite lights need the scene's bounding sphere; [`Emitter::set_scene_sphere`] gives it to
 //! them when the scene is compiled (Mitsuba's `set_scene`).
