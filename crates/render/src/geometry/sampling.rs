@@ -52,6 +52,10 @@ pub struct ShapeSampler {
     area: f32,
     /// Triangle selection ∝ area (meshes with non-zero area only).
     triangles: Option<Distribution1D>,
+    /// Each triangle's unit geometric normal as [`super::TriangleMesh::position_at`] gives it
+    /// (flip-aware, +z when degenerate), kept because a light sample otherwise recomputes it:
+    /// a cross product, a square root and a division on the latency path of every shadow ray.
+    normals: Vec<Vec3>,
 }
 
 /// Solid-angle density at `ref_p` of a point `p` (normal `n`) sampled with area density
@@ -60,10 +64,17 @@ pub struct ShapeSampler {
 fn area_to_solid_angle(pdf_area: f32, ref_p: Vec3, p: Vec3, n: Vec3) -> f32 {
     let d = p - ref_p;
     let dist2 = d.length_squared();
+    area_to_solid_angle_along(pdf_area, d, dist2, dist2.sqrt(), n)
+}
+
+/// [`area_to_solid_angle`] for the offset `d = p − ref_p` with `dist2 = |d|²` and `dist = √dist2`
+/// already at hand (the sampler needs them for the direction too).
+#[inline(always)]
+fn area_to_solid_angle_along(pdf_area: f32, d: Vec3, dist2: f32, dist: f32, n: Vec3) -> f32 {
     if !(dist2 > 0.0) {
         return 0.0;
     }
-    let cos = n.dot(d).abs() / dist2.sqrt();
+    let cos = n.dot(d).abs() / dist;
     let pdf = pdf_area * dist2 / cos;
     if cos > 0.0 && pdf.is_finite() {
         pdf
@@ -98,11 +109,19 @@ impl ShapeSampler {
                 let areas: Vec<f32> = (0..m.indices.len()).map(|i| m.triangle_area(i)).collect();
                 let triangles = Distribution1D::new(&areas);
                 let area = triangles.as_ref().map_or(0.0, |d| d.total() as f32);
-                Self { area, triangles }
+                let normals = (0..m.indices.len())
+                    .map(|i| m.position_at(i, Vec2::ZERO).1)
+                    .collect();
+                Self {
+                    area,
+                    triangles,
+                    normals,
+                }
             }
             ShapeGeometry::Sphere(s) => Self {
                 area: s.area(),
                 triangles: None,
+                normals: Vec::new(),
             },
         }
     }
@@ -143,8 +162,13 @@ impl ShapeSampler {
                 };
                 let (i, _, _) = dist.sample(u_prim);
                 // Position, normal and uv only: the shading frame is never used for a light sample.
-                let (p, n, uv) = m.position_at(i, warp::square_to_uniform_triangle(u));
-                PositionSample { p, n, uv, pdf_area }
+                let (p, uv) = m.point_and_uv_at(i, warp::square_to_uniform_triangle(u));
+                PositionSample {
+                    p,
+                    n: self.normals[i],
+                    uv,
+                    pdf_area,
+                }
             }
             ShapeGeometry::Sphere(s) => {
                 let w = warp::square_to_uniform_sphere(u);
@@ -198,12 +222,14 @@ impl ShapeSampler {
             });
         }
         let ps = self.sample_position(geometry, u, u_prim);
-        let pdf = area_to_solid_angle(ps.pdf_area, ref_p, ps.p, ps.n);
+        let d = ps.p - ref_p;
+        let dist2 = d.length_squared();
+        // `d.length()` is this square root: computed once for the density and the direction.
+        let dist = dist2.sqrt();
+        let pdf = area_to_solid_angle_along(ps.pdf_area, d, dist2, dist, ps.n);
         if !(pdf > 0.0) {
             return None;
         }
-        let d = ps.p - ref_p;
-        let dist = d.length();
         Some(DirectionSample {
             p: ps.p,
             n: ps.n,

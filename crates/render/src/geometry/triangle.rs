@@ -285,13 +285,30 @@ impl TriangleMesh {
         (p, if self.flip_normals { -ng } else { ng }, uv)
     }
 
-    /// Barycentric position, unflipped unit geometric normal (+z when degenerate) and `b0`.
+    /// Position and interpolated uv at barycentrics `bary` of triangle `prim`: what
+    /// [`Self::position_at`] gives without the normal, for samplers that keep the normals of
+    /// their triangles ([`super::sampling::ShapeSampler`]).
+    #[inline]
+    pub fn point_and_uv_at(&self, prim: usize, bary: Vec2) -> (Vec3, Vec2) {
+        let [i0, i1, i2] = self.indices[prim].map(|i| i as usize);
+        let (p, b0) = self.barycentric_point(i0, i1, i2, bary);
+        (p, self.interpolate_uv(i0, i1, i2, b0, bary))
+    }
+
+    /// `p0·b0 + p1·b1 + p2·b2` and `b0 = 1 − b1 − b2`.
     #[inline(always)]
-    fn point_and_normal(&self, i0: usize, i1: usize, i2: usize, bary: Vec2) -> (Vec3, Vec3, f32) {
+    fn barycentric_point(&self, i0: usize, i1: usize, i2: usize, bary: Vec2) -> (Vec3, f32) {
         let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
         let (b1, b2) = (bary.x, bary.y);
         let b0 = 1.0 - b1 - b2;
-        let p = p0 * b0 + p1 * b1 + p2 * b2;
+        (p0 * b0 + p1 * b1 + p2 * b2, b0)
+    }
+
+    /// Barycentric position, unflipped unit geometric normal (+z when degenerate) and `b0`.
+    #[inline(always)]
+    fn point_and_normal(&self, i0: usize, i1: usize, i2: usize, bary: Vec2) -> (Vec3, Vec3, f32) {
+        let (p, b0) = self.barycentric_point(i0, i1, i2, bary);
+        let (p0, p1, p2) = (self.positions[i0], self.positions[i1], self.positions[i2]);
         let mut ng = (p1 - p0).cross(p2 - p0).normalize_or_zero();
         if ng == Vec3::ZERO {
             ng = Vec3::Z;
@@ -510,6 +527,9 @@ mod tests {
                     let sp = mesh.surface_point_at(prim, bary);
                     let (p, n, uv) = mesh.position_at(prim, bary);
                     assert_eq!((p, n, uv), (sp.p, sp.ng, sp.uv), "{flip} {prim} {bary}");
+                    // What light sampling uses: position and uv here, the normal at any bary.
+                    assert_eq!(mesh.point_and_uv_at(prim, bary), (sp.p, sp.uv));
+                    assert_eq!(mesh.position_at(prim, Vec2::ZERO).1, sp.ng);
                 }
             }
         }
