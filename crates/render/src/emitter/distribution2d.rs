@@ -1,10 +1,18 @@
 //! A piecewise-constant 2D distribution on `[0, nx) × [0, ny)` (cells of unit size), sampled
-//! by inversion of a marginal distribution over rows and a conditional distribution over the
-//! cells of the chosen row (Pharr, Jakob and Humphreys, *Physically Based Rendering*, 3rd ed.,
-//! §13.6.7 "Piecewise-Constant 2D Distributions").
+//! by a marginal distribution over rows and a conditional distribution over the cells of the
+//! chosen row (Pharr, Jakob and Humphreys, *Physically Based Rendering*, 3rd ed., §13.6.7
+//! "Piecewise-Constant 2D Distributions"), both drawn by the alias method
+//! ([`crate::sampling::alias`]) instead of CDF inversion.
+//!
+//! Why alias tables: an environment map has millions of cells, so every table lookup is a cache
+//! miss; guided inversion touched a guide table, the CDF and the weights of the chosen row
+//! (three misses per sample), the alias method one 16-byte entry. All rows' entries live in one
+//! contiguous array, and each entry carries the joint pmf (weight / total) of its own cell and
+//! of its alias, so the sample's density and [`Distribution2D::pdf`] read the same stored f32:
+//! the density returned with a sample is exactly the one MIS evaluates for that point.
 
 use crate::math::Vec2;
-use crate::sampling::Distribution1D;
+use crate::sampling::alias::{AliasEntry, AliasTable, build_entries, slot};
 
 /// Piecewise-constant distribution over an `nx × ny` grid of cells.
 #[derive(Clone, Debug)]
@@ -12,9 +20,11 @@ pub struct Distribution2D {
     nx: usize,
     ny: usize,
     /// Row choice ∝ row sums.
-    marginal: Distribution1D,
-    /// Cell choice within each row (`None` for rows of zero weight, which are never chosen).
-    conditional: Vec<Option<Distribution1D>>,
+    marginal: AliasTable,
+    /// Cell choice within each row, row-major (`nx` entries per row, aliases relative to the
+    /// row); `pmf` fields are the joint cell probabilities. Rows of zero weight (never chosen)
+    /// hold entries of zero pmf.
+    conditional: Vec<AliasEntry>,
 }
 
 impl Distribution2D {
@@ -22,16 +32,46 @@ impl Distribution2D {
     /// negative and non-finite weights count as zero). `None` when every weight is zero or the
     /// sizes do not match.
     pub fn new(weights: &[f32], nx: usize, ny: usize) -> Option<Self> {
-        if nx == 0 || ny == 0 || weights.len() != nx * ny {
+        if nx == 0 || ny == 0 || weights.len() != nx * ny || nx > u32::MAX as usize {
             return None;
         }
-        let conditional: Vec<Option<Distribution1D>> =
-            weights.chunks(nx).map(Distribution1D::new).collect();
-        let rows: Vec<f32> = conditional
+        let clean: Vec<f64> = weights
             .iter()
-            .map(|c| c.as_ref().map_or(0.0, |d| d.total() as f32))
+            .map(|&w| {
+                if w.is_finite() && w > 0.0 {
+                    w as f64
+                } else {
+                    0.0
+                }
+            })
             .collect();
-        let marginal = Distribution1D::new(&rows)?;
+        let rows: Vec<f64> = clean.chunks(nx).map(|r| r.iter().sum()).collect();
+        let total: f64 = rows.iter().sum();
+        if !(total > 0.0) || !total.is_finite() {
+            return None;
+        }
+        let marginal = AliasTable::from_f64(&rows)?;
+        let mut conditional = Vec::with_capacity(nx * ny);
+        for (row, &sum) in clean.chunks(nx).zip(&rows) {
+            if sum > 0.0 {
+                // Thresholds and aliases from the row's own weights, pmf from the joint total.
+                let mut e = build_entries(row, sum);
+                for (entry, &w) in e.iter_mut().zip(row) {
+                    entry.pmf = (w / total) as f32;
+                }
+                for k in 0..e.len() {
+                    e[k].alias_pmf = e[e[k].alias as usize].pmf;
+                }
+                conditional.extend(e);
+            } else {
+                conditional.extend((0..nx).map(|k| AliasEntry {
+                    threshold: 1.0,
+                    alias: k as u32,
+                    pmf: 0.0,
+                    alias_pmf: 0.0,
+                }));
+            }
+        }
         Some(Self {
             nx,
             ny,
@@ -50,23 +90,20 @@ impl Distribution2D {
         if x >= self.nx || y >= self.ny {
             return 0.0;
         }
-        match &self.conditional[y] {
-            Some(c) => self.marginal.pmf(y) * c.pmf(x),
-            None => 0.0,
-        }
+        self.conditional[y * self.nx + x].pmf
     }
 
     /// A continuous point in `[0, nx) × [0, ny)` for uniform `u`, with its density with respect
-    /// to the area of the grid (cell pmf, since cells have unit area).
+    /// to the area of the grid (cell pmf, since cells have unit area). The point lies inside
+    /// the chosen cell (offsets rounded down where `x + offset` would round up to `x + 1`), so
+    /// [`Self::pdf`] of the point is the returned density.
     pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
-        let (y, pmf_y, uy) = self.marginal.sample(u.y);
-        let Some(cond) = &self.conditional[y] else {
-            // Unreachable: the marginal never picks an empty row.
-            return (Vec2::ZERO, 0.0);
-        };
-        let (x, pmf_x, ux) = cond.sample(u.x);
-        let p = Vec2::new(x as f32 + ux, y as f32 + uy);
-        (p, pmf_y * pmf_x)
+        let (y, _, uy) = self.marginal.sample(u.y);
+        let row = &self.conditional[y * self.nx..(y + 1) * self.nx];
+        let (x, f) = slot(u.x, self.nx);
+        let (x, pmf, ux) = row[x].choose(x, f);
+        let p = Vec2::new(inside(x, ux), inside(y, uy));
+        (p, pmf)
     }
 
     /// Density (per unit grid area) at continuous grid point `p`.
@@ -78,6 +115,14 @@ impl Distribution2D {
         let y = (p.y as usize).min(self.ny - 1);
         self.cell_pmf(x, y)
     }
+}
+
+/// `i + t` in f32, below `i + 1` (for `t` in [0, 1)).
+#[inline]
+fn inside(i: usize, t: f32) -> f32 {
+    let v = i as f32 + t;
+    let next = (i + 1) as f32;
+    if v < next { v } else { next.next_down() }
 }
 
 #[cfg(test)]

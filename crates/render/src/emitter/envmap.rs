@@ -26,13 +26,32 @@ use super::{DirectSample, EmissionSample, SceneSphere};
 use crate::math::{Mat3, Mat4, Rgb, Vec2, Vec3, luminance};
 use std::f32::consts::PI;
 
+/// Grid point `(i, j)` of the lookup grid stored with the point below it and the sampling
+/// density of cell `(i, j)`: the two records `(i, j)` and `(i + 1, j)` are the four corners of a
+/// bilinear cell and its pmf, 64 contiguous bytes (one cache line for even `i`, two adjacent
+/// ones otherwise) where the row-major image put the lower corners a whole row (`12·W` bytes,
+/// several pages) away and the pmf in a third table — three cache and TLB misses per lookup on
+/// a 2048 × 1024 map, which dominated the living-room profile. Rows carry a copy of column 0
+/// as column `W`, so the periodic neighbour needs no wrap. The image costs 32 bytes per pixel
+/// instead of 12.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(32))]
+struct Texel {
+    /// Pixel `(i, j)`.
+    top: [f32; 3],
+    /// Pixel `(i, j + 1)`.
+    bottom: [f32; 3],
+    /// [`Distribution2D::cell_pmf`] of cell `(i mod W, j)` (0 without a distribution).
+    pmf: f32,
+}
+
 /// An image-based environment light.
 #[derive(Clone, Debug)]
 pub struct EnvmapEmitter {
     width: usize,
     height: usize,
-    /// Row-major pixels (top row first), non-negative and finite.
-    pixels: Vec<Rgb>,
+    /// The cells' corners and densities, [`Texel`]s row-major over `(W + 1) × (H − 1)`.
+    texels: Vec<Texel>,
     /// Multiplier of every pixel (Mitsuba's `scale`).
     pub scale: f32,
     /// Local → world rotation (linear part of `to_world`).
@@ -85,7 +104,7 @@ impl EnvmapEmitter {
         let mut e = Self {
             width,
             height,
-            pixels,
+            texels: Vec::new(),
             scale,
             to_world,
             to_local,
@@ -93,16 +112,13 @@ impl EnvmapEmitter {
             integral: Rgb::ZERO,
             sphere: SceneSphere::default(),
         };
-        e.build();
+        e.build(&pixels);
         Ok(e)
     }
 
-    fn px(&self, i: usize, j: usize) -> Rgb {
-        self.pixels[j * self.width + i % self.width]
-    }
-
-    fn build(&mut self) {
+    fn build(&mut self, pixels: &[Rgb]) {
         let (w, h) = (self.width, self.height);
+        let px = |i: usize, j: usize| pixels[j * w + i % w];
         let rows = h - 1;
         let dtheta = PI as f64 / rows as f64;
         let dphi = 2.0 * std::f64::consts::PI / w as f64;
@@ -114,8 +130,8 @@ impl EnvmapEmitter {
             let ia = dtheta * t0.cos() - (t1.sin() - t0.sin());
             let ic = (t1.sin() - t0.sin()) - dtheta * t1.cos();
             for i in 0..w {
-                let (a, b) = (self.px(i, j), self.px(i + 1, j));
-                let (c, d) = (self.px(i, j + 1), self.px(i + 1, j + 1));
+                let (a, b) = (px(i, j), px(i + 1, j));
+                let (c, d) = (px(i, j + 1), px(i + 1, j + 1));
                 let lum = (luminance(a) + luminance(b) + luminance(c) + luminance(d)) as f64 / 4.0;
                 weights.push((lum * sin_c) as f32);
                 let top = (a + b) * 0.5;
@@ -126,6 +142,15 @@ impl EnvmapEmitter {
             }
         }
         self.distribution = Distribution2D::new(&weights, w, rows);
+        let d = self.distribution.as_ref();
+        self.texels = (0..rows)
+            .flat_map(|j| (0..=w).map(move |i| (i, j)))
+            .map(|(i, j)| Texel {
+                top: px(i, j).to_array(),
+                bottom: px(i, j + 1).to_array(),
+                pmf: d.map_or(0.0, |d| d.cell_pmf(i % w, j)),
+            })
+            .collect();
         let s = self.scale as f64;
         self.integral = Rgb::new(
             (integral[0] * s) as f32,
@@ -170,15 +195,32 @@ impl EnvmapEmitter {
         )
     }
 
-    /// Bilinear lookup at grid point `g` (scale included).
-    fn lookup(&self, g: Vec2) -> Rgb {
+    /// The two records of the cell holding grid point `g` (the cell's corners and pmf) and the
+    /// offsets of `g` within the cell.
+    #[inline]
+    fn cell(&self, g: Vec2) -> (&[Texel; 2], f32, f32) {
         let i = (g.x as usize).min(self.width - 1);
         let j = (g.y as usize).min(self.height - 2);
         let fx = (g.x - i as f32).clamp(0.0, 1.0);
         let fy = (g.y - j as f32).clamp(0.0, 1.0);
-        let top = self.px(i, j) * (1.0 - fx) + self.px(i + 1, j) * fx;
-        let bottom = self.px(i, j + 1) * (1.0 - fx) + self.px(i + 1, j + 1) * fx;
+        let k = j * (self.width + 1) + i;
+        let pair = self.texels[k..k + 2].try_into().expect("two records");
+        (pair, fx, fy)
+    }
+
+    /// Bilinear interpolation within a cell (scale included).
+    #[inline]
+    fn interpolate(&self, t: &[Texel; 2], fx: f32, fy: f32) -> Rgb {
+        let [a, b] = t;
+        let top = Rgb::from(a.top) * (1.0 - fx) + Rgb::from(b.top) * fx;
+        let bottom = Rgb::from(a.bottom) * (1.0 - fx) + Rgb::from(b.bottom) * fx;
         (top * (1.0 - fy) + bottom * fy) * self.scale
+    }
+
+    /// Bilinear lookup at grid point `g` (scale included).
+    fn lookup(&self, g: Vec2) -> Rgb {
+        let (t, fx, fy) = self.cell(g);
+        self.interpolate(t, fx, fy)
     }
 
     /// Radiance arriving from world direction `dir` (pointing towards the environment).
@@ -187,36 +229,39 @@ impl EnvmapEmitter {
         self.lookup(self.grid_of_uv(uv))
     }
 
-    /// Density of grid point `g` converted to solid angle at polar angle sin θ.
-    fn pdf_of_grid(&self, g: Vec2, sin_theta: f32) -> f32 {
-        let Some(d) = &self.distribution else {
-            return 0.0;
-        };
+    /// Solid-angle density of a point of grid-area density `pdf_grid` at polar angle sin θ.
+    fn solid_angle_pdf(&self, pdf_grid: f32, sin_theta: f32) -> f32 {
         if !(sin_theta > 1e-6) {
             return 0.0;
         }
         let cells = (self.width * (self.height - 1)) as f32;
-        d.pdf(g) * cells / (2.0 * PI * PI * sin_theta)
+        pdf_grid * cells / (2.0 * PI * PI * sin_theta)
     }
 
     /// Solid-angle density of [`Self::sample_direct`] for world direction `dir`.
     pub fn pdf_direct(&self, dir: Vec3) -> f32 {
+        let Some(d) = &self.distribution else {
+            return 0.0;
+        };
         let v = (self.to_local * dir).normalize_or_zero();
         let sin_theta = (v.x * v.x + v.z * v.z).sqrt();
         let g = self.grid_of_uv(Self::direction_to_uv(v));
-        self.pdf_of_grid(g, sin_theta)
+        // The record's pmf is `d.pdf(g)`, stored beside the texels the lookup reads.
+        debug_assert_eq!(self.cell(g).0[0].pmf, d.pdf(g));
+        self.solid_angle_pdf(self.cell(g).0[0].pmf, sin_theta)
     }
 
     /// A world direction towards the environment with its radiance and solid-angle density.
     fn sample_dir(&self, u: Vec2) -> Option<(Vec3, Rgb, f32)> {
         let d = self.distribution.as_ref()?;
-        let (g, _) = d.sample(u);
+        // The grid density comes with the sample: it is `d.pdf(g)` (g lies inside its cell).
+        let (g, pdf_grid) = d.sample(u);
         let w = self.width as f32;
         let mut tu = (g.x + 0.5) / w;
         tu -= tu.floor();
         let uv = Vec2::new(tu, g.y / (self.height - 1) as f32);
         let (local, sin_theta) = Self::uv_to_direction(uv);
-        let pdf = self.pdf_of_grid(g, sin_theta);
+        let pdf = self.solid_angle_pdf(pdf_grid, sin_theta);
         let dir = (self.to_world * local).normalize_or_zero();
         if !(pdf > 0.0) || !pdf.is_finite() || dir == Vec3::ZERO {
             return None;
