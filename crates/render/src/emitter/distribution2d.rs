@@ -51,7 +51,7 @@ impl Distribution2D {
             return None;
         }
         let marginal = AliasTable::from_f64(&rows)?;
-        let mut conditional = Vec::with_capacity(nx * ny);
+        let mut conditional = crate::sampling::huge::with_capacity(nx * ny);
         for (row, &sum) in clean.chunks(nx).zip(&rows) {
             if sum > 0.0 {
                 // Thresholds and aliases from the row's own weights, pmf from the joint total.
@@ -98,9 +98,20 @@ impl Distribution2D {
     /// the chosen cell (offsets rounded down where `x + offset` would round up to `x + 1`), so
     /// [`Self::pdf`] of the point is the returned density.
     pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
+        self.sample_touching(u, |_, _| {})
+    }
+
+    /// [`Self::sample`], calling `touch(x, y)` with the chosen row and the column of the alias
+    /// slot before that slot is read: the slot keeps its own cell `(x, y)` with probability
+    /// `threshold`, so a caller that needs the cell's data can start loading it while the slot
+    /// itself is still on its way from memory (two overlapping cache misses instead of two in
+    /// sequence).
+    #[inline]
+    pub fn sample_touching(&self, u: Vec2, touch: impl FnOnce(usize, usize)) -> (Vec2, f32) {
         let (y, _, uy) = self.marginal.sample(u.y);
         let row = &self.conditional[y * self.nx..(y + 1) * self.nx];
         let (x, f) = slot(u.x, self.nx);
+        touch(x, y);
         let (x, pmf, ux) = row[x].choose(x, f);
         let p = Vec2::new(inside(x, ux), inside(y, uy));
         (p, pmf)

@@ -143,14 +143,14 @@ impl EnvmapEmitter {
         }
         self.distribution = Distribution2D::new(&weights, w, rows);
         let d = self.distribution.as_ref();
-        self.texels = (0..rows)
-            .flat_map(|j| (0..=w).map(move |i| (i, j)))
-            .map(|(i, j)| Texel {
+        self.texels = crate::sampling::huge::vec_with(rows * (w + 1), |k| {
+            let (i, j) = (k % (w + 1), k / (w + 1));
+            Texel {
                 top: px(i, j).to_array(),
                 bottom: px(i, j + 1).to_array(),
                 pmf: d.map_or(0.0, |d| d.cell_pmf(i % w, j)),
-            })
-            .collect();
+            }
+        });
         let s = self.scale as f64;
         self.integral = Rgb::new(
             (integral[0] * s) as f32,
@@ -255,7 +255,11 @@ impl EnvmapEmitter {
     fn sample_dir(&self, u: Vec2) -> Option<(Vec3, Rgb, f32)> {
         let d = self.distribution.as_ref()?;
         // The grid density comes with the sample: it is `d.pdf(g)` (g lies inside its cell).
-        let (g, pdf_grid) = d.sample(u);
+        let (g, pdf_grid) = d.sample_touching(u, |x, y| {
+            let k = y * (self.width + 1) + x;
+            prefetch(&self.texels[k]);
+            prefetch(&self.texels[k + 1]);
+        });
         let w = self.width as f32;
         let mut tu = (g.x + 0.5) / w;
         tu -= tu.floor();
@@ -285,4 +289,19 @@ impl EnvmapEmitter {
     pub fn power(&self) -> Rgb {
         self.integral * self.sphere.disc_area()
     }
+}
+
+/// Asks the CPU to start loading the cache line of `r` (no effect off x86-64).
+#[inline(always)]
+fn prefetch<T>(r: &T) {
+    // SAFETY: a prefetch is a hint that never faults nor changes memory (and the pointer comes
+    // from a reference); SSE, the intrinsic's target feature, is part of every x86-64 CPU.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            (r as *const T).cast::<i8>(),
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = r;
 }

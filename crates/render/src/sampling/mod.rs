@@ -6,6 +6,7 @@
 
 pub mod alias;
 pub mod distribution;
+pub mod huge;
 pub mod rng;
 pub mod sobol;
 pub mod warp;
