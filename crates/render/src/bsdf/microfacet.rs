@@ -229,6 +229,19 @@ impl Microfacet {
     }
 
     pub(crate) fn sample_normal64(&self, wo: [f64; 3], u: [f64; 2]) -> Option<([f64; 3], f64)> {
+        let m = self.sample_normal_direction64(wo, u)?;
+        let pdf = self.pdf_normal64(wo, m);
+        if pdf > 0.0 && pdf.is_finite() {
+            Some((m, pdf))
+        } else {
+            None
+        }
+    }
+
+    /// The normal of [`Self::sample_normal64`] without its density, for callers that evaluate
+    /// the density of the whole BSDF afterwards anyway (the density would be computed twice).
+    /// Returns a normal where `sample_normal64` may still reject it for a zero density.
+    pub(crate) fn sample_normal_direction64(&self, wo: [f64; 3], u: [f64; 2]) -> Option<[f64; 3]> {
         let (au, av) = (self.alpha_u as f64, self.alpha_v as f64);
         let m = if self.samples_visible_normals() {
             if !(wo[2] > 0.0) {
@@ -279,12 +292,7 @@ impl Microfacet {
             let (sx, sy) = (au * r * phi.cos(), av * r * phi.sin());
             normalize3([-sx, -sy, 1.0])?
         };
-        let pdf = self.pdf_normal64(wo, m);
-        if pdf > 0.0 && pdf.is_finite() {
-            Some((m, pdf))
-        } else {
-            None
-        }
+        Some(m)
     }
 }
 

@@ -32,6 +32,7 @@ use super::quadrature::gauss_legendre;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};
 use crate::texture::Texture;
+use rayon::prelude::*;
 use std::f32::consts::FRAC_1_PI;
 
 /// Resolution of the transmittance table (Mitsuba's `MI_ROUGH_TRANSMITTANCE_RES`).
@@ -114,21 +115,27 @@ pub fn coating_quadrature(
     for (xa, wa) in x.iter().zip(w) {
         for (xb, wb) in x.iter().zip(w) {
             let u = [0.5 * xa + 0.5, 0.5 * xb + 0.5];
-            let Some((m, pdf_m)) = mf.sample_normal64(o, u) else {
+            let sampled = match mf.distribution {
+                // The sampler's density is D_o itself, so the weight D_o/pdf is 1 (computing both
+                // cost a third of the table); the same nodes are kept: those where the density
+                // is positive, i.e. D(m) > 0 and o·m > 0.
+                MicrofacetDistribution::Ggx => mf
+                    .sample_normal_direction64(o, u)
+                    .filter(|&m| mf.d64(m) > 0.0)
+                    .map(|m| (m, 1.0)),
+                MicrofacetDistribution::Beckmann => mf.sample_normal64(o, u).map(|(m, pdf_m)| {
+                    // The projected cosine of o about the facet's tilt plane is o's own.
+                    let g1_o = beckmann_g1_exact(mf.alpha_u as f64, o[2]);
+                    (m, g1_o * dot3(o, m) * mf.d64(m) / (o[2] * pdf_m))
+                }),
+            };
+            let Some((m, visible)) = sampled else {
                 continue;
             };
             let om = dot3(o, m);
-            if !(om > 0.0 && pdf_m > 0.0) {
+            if !(om > 0.0) {
                 continue;
             }
-            let g1_o = match mf.distribution {
-                MicrofacetDistribution::Ggx => mf.g1_64(o, m),
-                MicrofacetDistribution::Beckmann => {
-                    // The projected cosine of o about the facet's tilt plane is o's own.
-                    beckmann_g1_exact(mf.alpha_u as f64, o[2])
-                }
-            };
-            let visible = g1_o * om * mf.d64(m) / (o[2] * pdf_m);
             let (f, cos_t, _, eta_ti) = fresnel_dielectric64(om, eta as f64);
             let v = match flux {
                 CoatingFlux::Reflected => {
@@ -179,19 +186,30 @@ impl RoughPlastic {
         let microfacet = Microfacet::new(distribution, alpha, alpha, sample_visible);
         let nodes_ext = gauss_legendre(if eta > 1.0 { 32 } else { 128 });
         let nodes_int = gauss_legendre(if 1.0 / eta > 1.0 { 32 } else { 128 });
+        // The 64 cosines in parallel (about 10⁶ quadrature nodes per BSDF, most of a scene's
+        // loading time with a few rough plastics); summed in order, so the result does not
+        // depend on the thread count.
+        let rows: Vec<(f32, f64)> = (0..TRANSMITTANCE_RES)
+            .into_par_iter()
+            .map(|k| {
+                let mu = (k as f64 / (TRANSMITTANCE_RES - 1) as f64).max(1e-6);
+                let t =
+                    coating_quadrature(&microfacet, mu, eta, &nodes_ext, CoatingFlux::Refracted);
+                let r = coating_quadrature(
+                    &microfacet,
+                    mu,
+                    1.0 / eta,
+                    &nodes_int,
+                    CoatingFlux::Reflected,
+                );
+                (t as f32, r * mu)
+            })
+            .collect();
         let mut external_transmittance = [0f32; TRANSMITTANCE_RES];
         let mut internal = 0.0f64;
-        for (k, t) in external_transmittance.iter_mut().enumerate() {
-            let mu = (k as f64 / (TRANSMITTANCE_RES - 1) as f64).max(1e-6);
-            *t =
-                coating_quadrature(&microfacet, mu, eta, &nodes_ext, CoatingFlux::Refracted) as f32;
-            internal += coating_quadrature(
-                &microfacet,
-                mu,
-                1.0 / eta,
-                &nodes_int,
-                CoatingFlux::Reflected,
-            ) * mu;
+        for (t, &(tk, rk)) in external_transmittance.iter_mut().zip(&rows) {
+            *t = tk;
+            internal += rk;
         }
         let internal_reflectance = (2.0 * internal / TRANSMITTANCE_RES as f64) as f32;
         let (d, s) = (diffuse_reflectance.mean(), specular_reflectance.mean());
@@ -284,9 +302,10 @@ impl RoughPlastic {
         }
         let wi = if u_lobe < self.prob_coating(wo) {
             let o = dv(wo);
-            let (m, _) = self
+            // The normal's own density is not needed: the mixture's is computed below.
+            let m = self
                 .microfacet
-                .sample_normal64(o, [u.x as f64, u.y as f64])?;
+                .sample_normal_direction64(o, [u.x as f64, u.y as f64])?;
             let om = dot3(o, m);
             let i = [
                 2.0 * om * m[0] - o[0],
