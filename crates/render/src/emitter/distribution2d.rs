@@ -13,6 +13,7 @@
 
 use crate::math::Vec2;
 use crate::sampling::alias::{AliasEntry, AliasTable, build_entries, slot};
+use rayon::prelude::*;
 
 /// Piecewise-constant distribution over an `nx × ny` grid of cells.
 #[derive(Clone, Debug)]
@@ -51,27 +52,32 @@ impl Distribution2D {
             return None;
         }
         let marginal = AliasTable::from_f64(&rows)?;
-        let mut conditional = crate::sampling::huge::with_capacity(nx * ny);
-        for (row, &sum) in clean.chunks(nx).zip(&rows) {
-            if sum > 0.0 {
-                // Thresholds and aliases from the row's own weights, pmf from the joint total.
-                let mut e = build_entries(row, sum);
-                for (entry, &w) in e.iter_mut().zip(row) {
-                    entry.pmf = (w / total) as f32;
+        // Rows in parallel, each written in place.
+        let mut conditional = crate::sampling::huge::vec_with(nx * ny, |_| AliasEntry::default());
+        conditional
+            .par_chunks_mut(nx)
+            .zip(clean.par_chunks(nx).zip(&rows))
+            .for_each(|(out, (row, &sum))| {
+                if sum > 0.0 {
+                    // Thresholds and aliases from the row's own weights, pmf from the total.
+                    out.copy_from_slice(&build_entries(row, sum));
+                    for (entry, &w) in out.iter_mut().zip(row) {
+                        entry.pmf = (w / total) as f32;
+                    }
+                    for k in 0..out.len() {
+                        out[k].alias_pmf = out[out[k].alias as usize].pmf;
+                    }
+                } else {
+                    for (k, entry) in out.iter_mut().enumerate() {
+                        *entry = AliasEntry {
+                            threshold: 1.0,
+                            alias: k as u32,
+                            pmf: 0.0,
+                            alias_pmf: 0.0,
+                        };
+                    }
                 }
-                for k in 0..e.len() {
-                    e[k].alias_pmf = e[e[k].alias as usize].pmf;
-                }
-                conditional.extend(e);
-            } else {
-                conditional.extend((0..nx).map(|k| AliasEntry {
-                    threshold: 1.0,
-                    alias: k as u32,
-                    pmf: 0.0,
-                    alias_pmf: 0.0,
-                }));
-            }
-        }
+            });
         Some(Self {
             nx,
             ny,

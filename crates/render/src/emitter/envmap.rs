@@ -24,6 +24,7 @@
 use super::distribution2d::Distribution2D;
 use super::{DirectSample, EmissionSample, SceneSphere};
 use crate::math::{Mat3, Mat4, Rgb, Vec2, Vec3, luminance};
+use rayon::prelude::*;
 use std::f32::consts::PI;
 
 /// Grid point `(i, j)` of the lookup grid stored with the point below it and the sampling
@@ -122,35 +123,55 @@ impl EnvmapEmitter {
         let rows = h - 1;
         let dtheta = PI as f64 / rows as f64;
         let dphi = 2.0 * std::f64::consts::PI / w as f64;
-        let mut weights = Vec::with_capacity(w * rows);
-        let mut integral = [0.0f64; 3];
-        for j in 0..rows {
-            let (t0, t1) = (j as f64 * dtheta, (j + 1) as f64 * dtheta);
-            let sin_c = ((j as f64 + 0.5) * dtheta).sin();
-            let ia = dtheta * t0.cos() - (t1.sin() - t0.sin());
-            let ic = (t1.sin() - t0.sin()) - dtheta * t1.cos();
-            for i in 0..w {
-                let (a, b) = (px(i, j), px(i + 1, j));
-                let (c, d) = (px(i, j + 1), px(i + 1, j + 1));
-                let lum = (luminance(a) + luminance(b) + luminance(c) + luminance(d)) as f64 / 4.0;
-                weights.push((lum * sin_c) as f32);
-                let top = (a + b) * 0.5;
-                let bottom = (c + d) * 0.5;
-                for k in 0..3 {
-                    integral[k] += dphi / dtheta * (top[k] as f64 * ia + bottom[k] as f64 * ic);
+        // Rows in parallel (a 2048 × 1024 map is 2 M cells); the integral is summed row by row
+        // in order, so it does not depend on the thread count.
+        let mut weights = vec![0.0f32; w * rows];
+        let row_integrals: Vec<[f64; 3]> = weights
+            .par_chunks_mut(w)
+            .enumerate()
+            .map(|(j, out)| {
+                let (t0, t1) = (j as f64 * dtheta, (j + 1) as f64 * dtheta);
+                let sin_c = ((j as f64 + 0.5) * dtheta).sin();
+                let ia = dtheta * t0.cos() - (t1.sin() - t0.sin());
+                let ic = (t1.sin() - t0.sin()) - dtheta * t1.cos();
+                let mut integral = [0.0f64; 3];
+                for (i, weight) in out.iter_mut().enumerate() {
+                    let (a, b) = (px(i, j), px(i + 1, j));
+                    let (c, d) = (px(i, j + 1), px(i + 1, j + 1));
+                    let lum =
+                        (luminance(a) + luminance(b) + luminance(c) + luminance(d)) as f64 / 4.0;
+                    *weight = (lum * sin_c) as f32;
+                    let top = (a + b) * 0.5;
+                    let bottom = (c + d) * 0.5;
+                    for k in 0..3 {
+                        integral[k] += dphi / dtheta * (top[k] as f64 * ia + bottom[k] as f64 * ic);
+                    }
                 }
+                integral
+            })
+            .collect();
+        let mut integral = [0.0f64; 3];
+        for r in &row_integrals {
+            for k in 0..3 {
+                integral[k] += r[k];
             }
         }
         self.distribution = Distribution2D::new(&weights, w, rows);
         let d = self.distribution.as_ref();
-        self.texels = crate::sampling::huge::vec_with(rows * (w + 1), |k| {
-            let (i, j) = (k % (w + 1), k / (w + 1));
-            Texel {
-                top: px(i, j).to_array(),
-                bottom: px(i, j + 1).to_array(),
-                pmf: d.map_or(0.0, |d| d.cell_pmf(i % w, j)),
-            }
-        });
+        let mut texels = crate::sampling::huge::vec_with(rows * (w + 1), |_| Texel::default());
+        texels
+            .par_chunks_mut(w + 1)
+            .enumerate()
+            .for_each(|(j, out)| {
+                for (i, t) in out.iter_mut().enumerate() {
+                    *t = Texel {
+                        top: px(i, j).to_array(),
+                        bottom: px(i, j + 1).to_array(),
+                        pmf: d.map_or(0.0, |d| d.cell_pmf(i % w, j)),
+                    };
+                }
+            });
+        self.texels = texels;
         let s = self.scale as f64;
         self.integral = Rgb::new(
             (integral[0] * s) as f32,
