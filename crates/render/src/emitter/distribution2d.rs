@@ -172,4 +172,54 @@ mod tests {
         assert!(Distribution2D::new(&[0.0; 4], 2, 2).is_none());
         assert!(Distribution2D::new(&[1.0; 3], 2, 2).is_none());
     }
+
+    /// Cell frequencies against the pmf by Pearson's χ² on a 37 × 23 grid with empty rows,
+    /// empty cells and a spike (Pcg32 seed (5, 6), 10⁶ samples, rejected above the 1 − 10⁻⁴
+    /// quantile, z = 3.719); every returned density equals `pdf` at the point, and the points
+    /// are uniform inside their cells (quarters of the cells: χ² with 3 dof, critical 21.1 at
+    /// 1 − 10⁻⁴).
+    #[test]
+    fn chi2_on_a_larger_grid_and_uniform_within_cells() {
+        use crate::sampling::alias::tests::{chi2_critical, pearson};
+        let (nx, ny) = (37usize, 23usize);
+        let mut rng = Pcg32::new(1, 2);
+        let w: Vec<f32> = (0..nx * ny)
+            .map(|k| {
+                let (x, y) = (k % nx, k / nx);
+                if y % 5 == 2 || (x + y) % 7 == 0 {
+                    0.0
+                } else if (x, y) == (20, 11) {
+                    300.0
+                } else {
+                    rng.next_f32() * (1.0 + y as f32)
+                }
+            })
+            .collect();
+        let d = Distribution2D::new(&w, nx, ny).unwrap();
+        let n = 1_000_000u64;
+        let mut counts = vec![0u64; nx * ny];
+        let mut quarters = [0u64; 4];
+        let mut rng = Pcg32::new(5, 6);
+        for _ in 0..n {
+            let (p, pdf) = d.sample(rng.next_2d());
+            assert_eq!(pdf, d.pdf(p), "{p}");
+            let (x, y) = (p.x as usize, p.y as usize);
+            counts[y * nx + x] += 1;
+            let q = (p.x.fract() >= 0.5) as usize + 2 * (p.y.fract() >= 0.5) as usize;
+            quarters[q] += 1;
+        }
+        let pmf: Vec<f64> = (0..nx * ny)
+            .map(|k| d.cell_pmf(k % nx, k / nx) as f64)
+            .collect();
+        let total: f64 = w.iter().map(|&x| x as f64).sum();
+        for (k, &p) in pmf.iter().enumerate() {
+            assert!((p - w[k] as f64 / total).abs() < 1e-7, "cell {k}");
+        }
+        let (chi2, dof) = pearson(&counts, &pmf, n);
+        let crit = chi2_critical(dof, 3.719);
+        assert!(chi2 < crit, "cells: χ² {chi2:.1} ≥ {crit:.1} (dof {dof})");
+        let e = n as f64 / 4.0;
+        let chi2_q: f64 = quarters.iter().map(|&c| (c as f64 - e).powi(2) / e).sum();
+        assert!(chi2_q < 21.1, "quarters {quarters:?}: χ² {chi2_q:.1}");
+    }
 }
