@@ -16,9 +16,7 @@ pub struct Distribution1D {
     cdf: Vec<f32>,
     /// `guide[j]` = number of `cdf` entries ≤ j / (guide.len() − 1), for j = 0 … G.
     guide: Vec<u32>,
-    /// `pmf[i]` = weight / total rounded to f32, precomputed (the f64 division per sample was a
-    /// visible part of the emitter selection's cost); 0 exactly for the zero weights.
-    pmf: Vec<f32>,
+    weights: Vec<f32>,
     total: f64,
 }
 
@@ -48,21 +46,20 @@ impl Distribution1D {
         let guide = (0..=slices)
             .map(|j| cdf.partition_point(|&c| c <= j as f32 / slices as f32) as u32)
             .collect();
-        let pmf = weights.iter().map(|&w| (w as f64 / acc) as f32).collect();
         Some(Self {
             cdf,
             guide,
-            pmf,
+            weights,
             total: acc,
         })
     }
 
     pub fn len(&self) -> usize {
-        self.pmf.len()
+        self.weights.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.pmf.is_empty()
+        self.weights.is_empty()
     }
 
     /// Sum of the (clamped) weights.
@@ -72,21 +69,19 @@ impl Distribution1D {
 
     /// Probability of item `i`.
     pub fn pmf(&self, i: usize) -> f32 {
-        self.pmf[i]
+        (self.weights[i] as f64 / self.total) as f32
     }
 
     /// Picks an item for uniform `u`; returns the index, its pmf and `u` rescaled to [0, 1)
     /// within the chosen item so it can be reused.
     pub fn sample(&self, u: f32) -> (usize, f32, f32) {
         // Largest i with cdf[i] <= u, restricted to items of non-zero weight.
-        let n = self.pmf.len();
+        let n = self.weights.len();
         let mut i = self.count_at_most(u).saturating_sub(1).min(n - 1);
-        // Zero-weight items have zero-width CDF steps; step off them (to the item whose step
-        // holds u, up to rounding).
-        while self.is_zero(i) && i > 0 {
+        while self.weights[i] == 0.0 && i > 0 {
             i -= 1;
         }
-        while self.is_zero(i) && i + 1 < n {
+        while self.weights[i] == 0.0 && i + 1 < n {
             i += 1;
         }
         let lo = self.cdf[i];
@@ -96,14 +91,7 @@ impl Distribution1D {
         } else {
             0.5
         };
-        (i, self.pmf[i], u_rescaled)
-    }
-
-    /// Whether item `i` has pmf 0: a zero weight (an empty CDF step), or a weight so small
-    /// that its pmf rounds to zero, skipped as well so that no sample comes with pmf 0.
-    #[inline]
-    fn is_zero(&self, i: usize) -> bool {
-        self.pmf[i] == 0.0
+        (i, self.pmf(i), u_rescaled)
     }
 
     /// The number of CDF entries ≤ `u` (what `cdf.partition_point(|c| c <= u)` gives), found
