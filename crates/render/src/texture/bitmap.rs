@@ -30,24 +30,8 @@ pub struct BitmapImage {
     width: u32,
     height: u32,
     channels: u8,
-    data: Texels,
+    data: Vec<f32>,
     mean: f32,
-}
-
-/// The texel values, `channels` per texel.
-#[derive(Clone, Debug, PartialEq)]
-enum Texels {
-    /// Linear values.
-    Linear(Vec<f32>),
-    /// 8-bit code values with the linear value of each code (sRGB-decoded, or code/255 when
-    /// raw): the same values as decoding them up front, in a quarter of the memory. Texture
-    /// lookups at secondary hits are scattered over the image, so they miss the caches; a
-    /// 2048 × 910 RGB photograph is 22 MB as f32 but 5.6 MB as codes (issue 30's living room:
-    /// three photographs, 58 MB against a 16 MB L3).
-    Coded {
-        codes: Vec<u8>,
-        lut: Box<[f32; 256]>,
-    },
 }
 
 /// Rec. 709 / sRGB electro-optical transfer function (code value in [0, 1] → linear).
@@ -58,22 +42,6 @@ fn srgb_to_linear(x: f32) -> f32 {
     } else {
         ((x + 0.055) / 1.055).powf(2.4)
     }
-}
-
-/// Mean luminance (mean value for grey images) of linear `values`, `channels` per pixel.
-fn mean_of(width: u32, height: u32, channels: u8, values: impl Iterator<Item = f32>) -> f32 {
-    let n = (width as usize) * (height as usize);
-    let sum: f64 = if channels == 1 {
-        values.map(|v| v as f64).sum()
-    } else {
-        let mut values = values;
-        let mut sum = 0.0f64;
-        while let (Some(r), Some(g), Some(b)) = (values.next(), values.next(), values.next()) {
-            sum += super::luminance(Rgb::new(r, g, b)) as f64;
-        }
-        sum
-    };
-    (sum / n as f64) as f32
 }
 
 #[inline]
@@ -102,49 +70,21 @@ impl BitmapImage {
         {
             return None;
         }
-        let mean = mean_of(width, height, channels, data.iter().copied());
+        let n = (width as usize) * (height as usize);
+        let mean = if channels == 1 {
+            data.iter().map(|&v| v as f64).sum::<f64>() / n as f64
+        } else {
+            data.chunks_exact(3)
+                .map(|p| super::luminance(Rgb::new(p[0], p[1], p[2])) as f64)
+                .sum::<f64>()
+                / n as f64
+        };
         Some(Self {
             width,
             height,
             channels,
-            data: Texels::Linear(data),
-            mean,
-        })
-    }
-
-    /// An image from 8-bit code values (`channels` per pixel, row-major from the top) and the
-    /// linear value of each code. `None` when the sizes disagree, a dimension is zero or a
-    /// value of `lut` is not finite.
-    pub fn from_codes(
-        width: u32,
-        height: u32,
-        channels: u8,
-        codes: Vec<u8>,
-        lut: [f32; 256],
-    ) -> Option<Self> {
-        if width == 0
-            || height == 0
-            || !(channels == 1 || channels == 3)
-            || codes.len() as u64 != width as u64 * height as u64 * channels as u64
-            || lut.iter().any(|v| !v.is_finite())
-        {
-            return None;
-        }
-        let mean = mean_of(
-            width,
-            height,
-            channels,
-            codes.iter().map(|&c| lut[c as usize]),
-        );
-        Some(Self {
-            width,
-            height,
-            channels,
-            data: Texels::Coded {
-                codes,
-                lut: Box::new(lut),
-            },
-            mean,
+            data,
+            mean: mean as f32,
         })
     }
 
@@ -197,13 +137,19 @@ impl BitmapImage {
                 let x = i as f32 / 255.0;
                 *v = if raw { x } else { srgb_to_linear(x) };
             }
-            let codes = if grey {
-                img.to_luma8().into_raw()
+            if grey {
+                img.to_luma8()
+                    .into_raw()
+                    .into_iter()
+                    .map(|c| lut[c as usize])
+                    .collect()
             } else {
-                img.to_rgb8().into_raw()
-            };
-            return Self::from_codes(w, h, channels, codes, lut)
-                .ok_or_else(|| "empty image or non-finite pixels".to_string());
+                img.to_rgb8()
+                    .into_raw()
+                    .into_iter()
+                    .map(|c| lut[c as usize])
+                    .collect()
+            }
         };
         Self::from_linear(w, h, channels, data)
             .ok_or_else(|| "empty image or non-finite pixels".to_string())
@@ -233,27 +179,12 @@ impl BitmapImage {
     #[inline]
     pub fn texel(&self, x: usize, y: usize) -> Rgb {
         let i = y * self.width as usize + x;
-        match &self.data {
-            Texels::Linear(data) => {
-                if self.channels == 1 {
-                    Rgb::splat(data.get(i).copied().unwrap_or(0.0))
-                } else {
-                    match data.get(3 * i..3 * i + 3) {
-                        Some(p) => Rgb::new(p[0], p[1], p[2]),
-                        None => Rgb::ZERO,
-                    }
-                }
-            }
-            Texels::Coded { codes, lut } => {
-                let v = |c: u8| lut[c as usize];
-                if self.channels == 1 {
-                    Rgb::splat(codes.get(i).map_or(0.0, |&c| v(c)))
-                } else {
-                    match codes.get(3 * i..3 * i + 3) {
-                        Some(p) => Rgb::new(v(p[0]), v(p[1]), v(p[2])),
-                        None => Rgb::ZERO,
-                    }
-                }
+        if self.channels == 1 {
+            Rgb::splat(self.data.get(i).copied().unwrap_or(0.0))
+        } else {
+            match self.data.get(3 * i..3 * i + 3) {
+                Some(p) => Rgb::new(p[0], p[1], p[2]),
+                None => Rgb::ZERO,
             }
         }
     }
@@ -322,40 +253,5 @@ impl BitmapImage {
                 top * (1.0 - wy) + bottom * wy
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// 8-bit codes with their table read exactly the values of the decoded f32 image.
-    #[test]
-    fn coded_texels_equal_the_decoded_ones() {
-        let mut lut = [0f32; 256];
-        for (i, v) in lut.iter_mut().enumerate() {
-            *v = srgb_to_linear(i as f32 / 255.0);
-        }
-        for channels in [1u8, 3] {
-            let (w, h) = (7u32, 5u32);
-            let codes: Vec<u8> = (0..w * h * channels as u32)
-                .map(|k| (k * 37 % 256) as u8)
-                .collect();
-            let linear: Vec<f32> = codes.iter().map(|&c| lut[c as usize]).collect();
-            let a = BitmapImage::from_codes(w, h, channels, codes, lut).unwrap();
-            let b = BitmapImage::from_linear(w, h, channels, linear).unwrap();
-            assert_eq!(a.mean(), b.mean());
-            for k in 0..200 {
-                let uv = Vec2::new(k as f32 * 0.0137 - 0.4, k as f32 * 0.0291 - 1.1);
-                for f in [FilterType::Nearest, FilterType::Bilinear] {
-                    for m in [WrapMode::Repeat, WrapMode::Mirror, WrapMode::Clamp] {
-                        assert_eq!(a.lookup(uv, f, m), b.lookup(uv, f, m), "{uv} {f:?} {m:?}");
-                    }
-                }
-            }
-        }
-        assert!(BitmapImage::from_codes(2, 2, 3, vec![0; 11], lut).is_none());
-        lut[3] = f32::NAN;
-        assert!(BitmapImage::from_codes(2, 2, 1, vec![0; 4], lut).is_none());
     }
 }
