@@ -10,8 +10,11 @@
 //! **Sampling**: the `W × (H − 1)` cells between those grid points get the weight
 //! (mean luminance of their four corners) × sin θ at the cell centre, and a piecewise-constant
 //! 2D distribution ([`super::distribution2d::Distribution2D`], marginal over rows and
-//! conditional within a row, Pharr et al., *PBRT* 3rd ed. §13.6.7 and §14.2.4) picks a point in
-//! (u, v); the solid-angle density is `p(u, v) / (2π² sin θ)`. A cell where all four corners
+//! conditional within a row, Pharr et al., *PBRT* 3rd ed. §13.6.7 and §14.2.4, both drawn by
+//! the alias method) picks a point in (u, v); the solid-angle density is
+//! `p(u, v) / (2π² sin θ)`. The grid is stored for the sampler's access pattern (see
+//! `Texel`): a light sample reads one alias slot and one cell record, whose loads overlap,
+//! and an escaped ray's lookup and density read one cell record. A cell where all four corners
 //! are black has zero radiance everywhere, so the density is positive wherever light arrives.
 //! (Mitsuba uses a piecewise-bilinear warp instead; both are unbiased estimators of the same
 //! integral.)
