@@ -34,6 +34,15 @@ use crate::math::{Vec2, Vec3};
 use crate::texture::Texture;
 use std::f64::consts::PI;
 
+/// The stretched view `vh` of the visible-normal sampler and its tangents `t1`, `t2`
+/// ([`Microfacet::visible_frame`]), shared by every sample for one view.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct VisibleFrame {
+    vh: [f64; 3],
+    t1: [f64; 3],
+    t2: [f64; 3],
+}
+
 /// Which normal distribution function.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MicrofacetDistribution {
@@ -238,6 +247,54 @@ impl Microfacet {
         }
     }
 
+    /// The view-dependent part of Heitz 2018's visible-normal sampler (Listing 1): the view
+    /// stretched to the α = 1 configuration and its tangent frame. `None` below the horizon.
+    pub(crate) fn visible_frame(&self, wo: [f64; 3]) -> Option<VisibleFrame> {
+        if !(wo[2] > 0.0) {
+            return None;
+        }
+        let (au, av) = (self.alpha_u as f64, self.alpha_v as f64);
+        let vh = normalize3([au * wo[0], av * wo[1], wo[2]])?;
+        let lensq = vh[0] * vh[0] + vh[1] * vh[1];
+        let t1 = if lensq > 0.0 {
+            let l = lensq.sqrt();
+            [-vh[1] / l, vh[0] / l, 0.0]
+        } else {
+            [1.0, 0.0, 0.0]
+        };
+        // t2 = vh × t1.
+        let t2 = [
+            vh[1] * t1[2] - vh[2] * t1[1],
+            vh[2] * t1[0] - vh[0] * t1[2],
+            vh[0] * t1[1] - vh[1] * t1[0],
+        ];
+        Some(VisibleFrame { vh, t1, t2 })
+    }
+
+    /// The visible normal for the uniform disk point (`p1`, `p2`) in `frame`: the half of the
+    /// disk the view partly hides is warped, the point lifted onto the hemisphere and the
+    /// normal unstretched (Heitz 2018, Listing 1).
+    #[inline]
+    pub(crate) fn visible_normal(
+        &self,
+        frame: &VisibleFrame,
+        p1: f64,
+        p2: f64,
+    ) -> Option<[f64; 3]> {
+        let (au, av) = (self.alpha_u as f64, self.alpha_v as f64);
+        let VisibleFrame { vh, t1, t2 } = frame;
+        let s = 0.5 * (1.0 + vh[2]);
+        let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * p2;
+        let pz = (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
+        let nh = [
+            p1 * t1[0] + p2 * t2[0] + pz * vh[0],
+            p1 * t1[1] + p2 * t2[1] + pz * vh[1],
+            p1 * t1[2] + p2 * t2[2] + pz * vh[2],
+        ];
+        // Unstretch.
+        normalize3([au * nh[0], av * nh[1], nh[2].max(0.0)])
+    }
+
     /// The normal of [`Self::sample_normal64`] without its density, for callers that evaluate
     /// the density of the whole BSDF afterwards anyway (the density would be computed twice).
     /// Returns a normal where `sample_normal64` may still reject it for a zero density.
@@ -247,36 +304,11 @@ impl Microfacet {
             if !(wo[2] > 0.0) {
                 return None;
             }
-            // Heitz 2018, Listing 1. Stretch the view to the α = 1 configuration.
-            let vh = normalize3([au * wo[0], av * wo[1], wo[2]])?;
-            let lensq = vh[0] * vh[0] + vh[1] * vh[1];
-            let t1 = if lensq > 0.0 {
-                let l = lensq.sqrt();
-                [-vh[1] / l, vh[0] / l, 0.0]
-            } else {
-                [1.0, 0.0, 0.0]
-            };
-            // t2 = vh × t1.
-            let t2 = [
-                vh[1] * t1[2] - vh[2] * t1[1],
-                vh[2] * t1[0] - vh[0] * t1[2],
-                vh[0] * t1[1] - vh[1] * t1[0],
-            ];
-            // Uniform point on the disk, then warp the half that the view partly hides.
+            let frame = self.visible_frame(wo)?;
+            // Uniform point on the disk.
             let r = u[0].sqrt();
             let phi = 2.0 * PI * u[1];
-            let p1 = r * phi.cos();
-            let mut p2 = r * phi.sin();
-            let s = 0.5 * (1.0 + vh[2]);
-            p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * p2;
-            let pz = (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
-            let nh = [
-                p1 * t1[0] + p2 * t2[0] + pz * vh[0],
-                p1 * t1[1] + p2 * t2[1] + pz * vh[1],
-                p1 * t1[2] + p2 * t2[2] + pz * vh[2],
-            ];
-            // Unstretch.
-            normalize3([au * nh[0], av * nh[1], nh[2].max(0.0)])?
+            self.visible_normal(&frame, r * phi.cos(), r * phi.sin())?
         } else {
             // Radially symmetric normalised slopes: r² by inversion of its CDF, φ uniform.
             let u0 = u[0].clamp(0.0, 1.0);

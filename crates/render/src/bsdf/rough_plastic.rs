@@ -111,23 +111,45 @@ pub fn coating_quadrature(
     };
     let o = [(1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu];
     let (x, w) = nodes;
+    // GGX samples visible normals: the view's frame once, and the disk's radius and angle once
+    // per node coordinate (what `sample_normal_direction64` computes per node, the same values).
+    let frame = match mf.distribution {
+        MicrofacetDistribution::Ggx => match mf.visible_frame(o) {
+            Some(f) => Some(f),
+            None => return 0.0,
+        },
+        MicrofacetDistribution::Beckmann => None,
+    };
+    let radius: Vec<f64> = x.iter().map(|xa| (0.5 * xa + 0.5).sqrt()).collect();
+    let angle: Vec<(f64, f64)> = x
+        .iter()
+        .map(|xb| {
+            let phi = 2.0 * std::f64::consts::PI * (0.5 * xb + 0.5);
+            (phi.cos(), phi.sin())
+        })
+        .collect();
     let mut acc = 0.0;
-    for (xa, wa) in x.iter().zip(w) {
-        for (xb, wb) in x.iter().zip(w) {
+    for (a, (xa, wa)) in x.iter().zip(w).enumerate() {
+        for (b, (xb, wb)) in x.iter().zip(w).enumerate() {
             let u = [0.5 * xa + 0.5, 0.5 * xb + 0.5];
-            let sampled = match mf.distribution {
+            let sampled = match (mf.distribution, &frame) {
                 // The sampler's density is D_o itself, so the weight D_o/pdf is 1 (computing both
                 // cost a third of the table); the same nodes are kept: those where the density
                 // is positive, i.e. D(m) > 0 and o·m > 0.
-                MicrofacetDistribution::Ggx => mf
-                    .sample_normal_direction64(o, u)
-                    .filter(|&m| mf.d64(m) > 0.0)
-                    .map(|m| (m, 1.0)),
-                MicrofacetDistribution::Beckmann => mf.sample_normal64(o, u).map(|(m, pdf_m)| {
-                    // The projected cosine of o about the facet's tilt plane is o's own.
-                    let g1_o = beckmann_g1_exact(mf.alpha_u as f64, o[2]);
-                    (m, g1_o * dot3(o, m) * mf.d64(m) / (o[2] * pdf_m))
-                }),
+                (MicrofacetDistribution::Ggx, Some(frame)) => {
+                    let (r, (c, s)) = (radius[a], angle[b]);
+                    mf.visible_normal(frame, r * c, r * s)
+                        .filter(|&m| mf.d64(m) > 0.0)
+                        .map(|m| (m, 1.0))
+                }
+                (MicrofacetDistribution::Ggx, None) => None,
+                (MicrofacetDistribution::Beckmann, _) => {
+                    mf.sample_normal64(o, u).map(|(m, pdf_m)| {
+                        // The projected cosine of o about the facet's tilt plane is o's own.
+                        let g1_o = beckmann_g1_exact(mf.alpha_u as f64, o[2]);
+                        (m, g1_o * dot3(o, m) * mf.d64(m) / (o[2] * pdf_m))
+                    })
+                }
             };
             let Some((m, visible)) = sampled else {
                 continue;
@@ -324,5 +346,86 @@ impl RoughPlastic {
             return None;
         }
         BsdfSample::reflection(wi, self.eval(uv, wo, wi), pdf)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The GGX table's shortcuts (the view's frame and the disk coordinates computed once, the
+    /// weight D_o/pdf taken as 1) against the plain per-node evaluation through
+    /// `sample_normal64`, for both fluxes, both sides of the interface and a range of cosines
+    /// and roughnesses: equal to 10⁻¹² relative (the quotient is 1 up to rounding).
+    #[test]
+    fn ggx_table_shortcuts_match_the_per_node_quadrature() {
+        let reference = |mf: &Microfacet, mu: f64, eta: f32, nodes: &(Vec<f64>, Vec<f64>), flux| {
+            let mf = Microfacet {
+                sample_visible: true,
+                ..*mf
+            };
+            let o = [(1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu];
+            let mut acc = 0.0;
+            for (xa, wa) in nodes.0.iter().zip(&nodes.1) {
+                for (xb, wb) in nodes.0.iter().zip(&nodes.1) {
+                    let Some((m, pdf_m)) = mf.sample_normal64(o, [0.5 * xa + 0.5, 0.5 * xb + 0.5])
+                    else {
+                        continue;
+                    };
+                    let om = dot3(o, m);
+                    if !(om > 0.0) {
+                        continue;
+                    }
+                    let visible = mf.g1_64(o, m) * om * mf.d64(m) / (o[2] * pdf_m);
+                    let (f, cos_t, _, eta_ti) = fresnel_dielectric64(om, eta as f64);
+                    let v = match flux {
+                        CoatingFlux::Reflected => {
+                            let i = [
+                                2.0 * om * m[0] - o[0],
+                                2.0 * om * m[1] - o[1],
+                                2.0 * om * m[2] - o[2],
+                            ];
+                            if !(i[2] > 0.0) {
+                                continue;
+                            }
+                            f * mf.g1_64(i, m)
+                        }
+                        CoatingFlux::Refracted => {
+                            let k = om * eta_ti + cos_t;
+                            let t = [
+                                m[0] * k - o[0] * eta_ti,
+                                m[1] * k - o[1] * eta_ti,
+                                m[2] * k - o[2] * eta_ti,
+                            ];
+                            if !(t[2] < 0.0) {
+                                continue;
+                            }
+                            (1.0 - f) * mf.g1_64(t, m)
+                        }
+                    };
+                    let v = v * visible;
+                    if v.is_finite() {
+                        acc += v * wa * wb;
+                    }
+                }
+            }
+            acc * 0.25
+        };
+        let nodes = gauss_legendre(24);
+        for alpha in [0.02f32, 0.15, 0.6] {
+            let mf = Microfacet::new(MicrofacetDistribution::Ggx, alpha, alpha, false);
+            for eta in [1.5f32, 1.0 / 1.5] {
+                for mu in [1e-6, 0.05, 0.3, 0.7, 1.0] {
+                    for flux in [CoatingFlux::Reflected, CoatingFlux::Refracted] {
+                        let fast = coating_quadrature(&mf, mu, eta, &nodes, flux);
+                        let slow = reference(&mf, mu, eta, &nodes, flux);
+                        assert!(
+                            (fast - slow).abs() <= 1e-12 * slow.abs().max(1e-3),
+                            "α {alpha} η {eta} μ {mu} {flux:?}: {fast} vs {slow}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }
