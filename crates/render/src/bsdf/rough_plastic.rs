@@ -32,6 +32,7 @@ use super::quadrature::gauss_legendre;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp::{cosine_hemisphere_pdf_solid_angle, square_to_cosine_hemisphere};
 use crate::texture::Texture;
+use rayon::prelude::*;
 use std::f32::consts::FRAC_1_PI;
 
 /// Resolution of the transmittance table (Mitsuba's `MI_ROUGH_TRANSMITTANCE_RES`).
@@ -110,25 +111,53 @@ pub fn coating_quadrature(
     };
     let o = [(1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu];
     let (x, w) = nodes;
+    // GGX samples visible normals: the view's frame once, and the disk's radius and angle once
+    // per node coordinate (what `sample_normal_direction64` computes per node, the same values).
+    let frame = match mf.distribution {
+        MicrofacetDistribution::Ggx => match mf.visible_frame(o) {
+            Some(f) => Some(f),
+            None => return 0.0,
+        },
+        MicrofacetDistribution::Beckmann => None,
+    };
+    let radius: Vec<f64> = x.iter().map(|xa| (0.5 * xa + 0.5).sqrt()).collect();
+    let angle: Vec<(f64, f64)> = x
+        .iter()
+        .map(|xb| {
+            let phi = 2.0 * std::f64::consts::PI * (0.5 * xb + 0.5);
+            (phi.cos(), phi.sin())
+        })
+        .collect();
     let mut acc = 0.0;
-    for (xa, wa) in x.iter().zip(w) {
-        for (xb, wb) in x.iter().zip(w) {
+    for (a, (xa, wa)) in x.iter().zip(w).enumerate() {
+        for (b, (xb, wb)) in x.iter().zip(w).enumerate() {
             let u = [0.5 * xa + 0.5, 0.5 * xb + 0.5];
-            let Some((m, pdf_m)) = mf.sample_normal64(o, u) else {
+            let sampled = match (mf.distribution, &frame) {
+                // The sampler's density is D_o itself, so the weight D_o/pdf is 1 (computing both
+                // cost a third of the table); the same nodes are kept: those where the density
+                // is positive, i.e. D(m) > 0 and o·m > 0.
+                (MicrofacetDistribution::Ggx, Some(frame)) => {
+                    let (r, (c, s)) = (radius[a], angle[b]);
+                    mf.visible_normal(frame, r * c, r * s)
+                        .filter(|&m| mf.d64(m) > 0.0)
+                        .map(|m| (m, 1.0))
+                }
+                (MicrofacetDistribution::Ggx, None) => None,
+                (MicrofacetDistribution::Beckmann, _) => {
+                    mf.sample_normal64(o, u).map(|(m, pdf_m)| {
+                        // The projected cosine of o about the facet's tilt plane is o's own.
+                        let g1_o = beckmann_g1_exact(mf.alpha_u as f64, o[2]);
+                        (m, g1_o * dot3(o, m) * mf.d64(m) / (o[2] * pdf_m))
+                    })
+                }
+            };
+            let Some((m, visible)) = sampled else {
                 continue;
             };
             let om = dot3(o, m);
-            if !(om > 0.0 && pdf_m > 0.0) {
+            if !(om > 0.0) {
                 continue;
             }
-            let g1_o = match mf.distribution {
-                MicrofacetDistribution::Ggx => mf.g1_64(o, m),
-                MicrofacetDistribution::Beckmann => {
-                    // The projected cosine of o about the facet's tilt plane is o's own.
-                    beckmann_g1_exact(mf.alpha_u as f64, o[2])
-                }
-            };
-            let visible = g1_o * om * mf.d64(m) / (o[2] * pdf_m);
             let (f, cos_t, _, eta_ti) = fresnel_dielectric64(om, eta as f64);
             let v = match flux {
                 CoatingFlux::Reflected => {
@@ -179,19 +208,30 @@ impl RoughPlastic {
         let microfacet = Microfacet::new(distribution, alpha, alpha, sample_visible);
         let nodes_ext = gauss_legendre(if eta > 1.0 { 32 } else { 128 });
         let nodes_int = gauss_legendre(if 1.0 / eta > 1.0 { 32 } else { 128 });
+        // The 64 cosines in parallel (about 10⁶ quadrature nodes per BSDF, most of a scene's
+        // loading time with a few rough plastics); summed in order, so the result does not
+        // depend on the thread count.
+        let rows: Vec<(f32, f64)> = (0..TRANSMITTANCE_RES)
+            .into_par_iter()
+            .map(|k| {
+                let mu = (k as f64 / (TRANSMITTANCE_RES - 1) as f64).max(1e-6);
+                let t =
+                    coating_quadrature(&microfacet, mu, eta, &nodes_ext, CoatingFlux::Refracted);
+                let r = coating_quadrature(
+                    &microfacet,
+                    mu,
+                    1.0 / eta,
+                    &nodes_int,
+                    CoatingFlux::Reflected,
+                );
+                (t as f32, r * mu)
+            })
+            .collect();
         let mut external_transmittance = [0f32; TRANSMITTANCE_RES];
         let mut internal = 0.0f64;
-        for (k, t) in external_transmittance.iter_mut().enumerate() {
-            let mu = (k as f64 / (TRANSMITTANCE_RES - 1) as f64).max(1e-6);
-            *t =
-                coating_quadrature(&microfacet, mu, eta, &nodes_ext, CoatingFlux::Refracted) as f32;
-            internal += coating_quadrature(
-                &microfacet,
-                mu,
-                1.0 / eta,
-                &nodes_int,
-                CoatingFlux::Reflected,
-            ) * mu;
+        for (t, &(tk, rk)) in external_transmittance.iter_mut().zip(&rows) {
+            *t = tk;
+            internal += rk;
         }
         let internal_reflectance = (2.0 * internal / TRANSMITTANCE_RES as f64) as f32;
         let (d, s) = (diffuse_reflectance.mean(), specular_reflectance.mean());
@@ -284,9 +324,10 @@ impl RoughPlastic {
         }
         let wi = if u_lobe < self.prob_coating(wo) {
             let o = dv(wo);
-            let (m, _) = self
+            // The normal's own density is not needed: the mixture's is computed below.
+            let m = self
                 .microfacet
-                .sample_normal64(o, [u.x as f64, u.y as f64])?;
+                .sample_normal_direction64(o, [u.x as f64, u.y as f64])?;
             let om = dot3(o, m);
             let i = [
                 2.0 * om * m[0] - o[0],
@@ -305,5 +346,86 @@ impl RoughPlastic {
             return None;
         }
         BsdfSample::reflection(wi, self.eval(uv, wo, wi), pdf)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The GGX table's shortcuts (the view's frame and the disk coordinates computed once, the
+    /// weight D_o/pdf taken as 1) against the plain per-node evaluation through
+    /// `sample_normal64`, for both fluxes, both sides of the interface and a range of cosines
+    /// and roughnesses: equal to 10⁻¹² relative (the quotient is 1 up to rounding).
+    #[test]
+    fn ggx_table_shortcuts_match_the_per_node_quadrature() {
+        let reference = |mf: &Microfacet, mu: f64, eta: f32, nodes: &(Vec<f64>, Vec<f64>), flux| {
+            let mf = Microfacet {
+                sample_visible: true,
+                ..*mf
+            };
+            let o = [(1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu];
+            let mut acc = 0.0;
+            for (xa, wa) in nodes.0.iter().zip(&nodes.1) {
+                for (xb, wb) in nodes.0.iter().zip(&nodes.1) {
+                    let Some((m, pdf_m)) = mf.sample_normal64(o, [0.5 * xa + 0.5, 0.5 * xb + 0.5])
+                    else {
+                        continue;
+                    };
+                    let om = dot3(o, m);
+                    if !(om > 0.0) {
+                        continue;
+                    }
+                    let visible = mf.g1_64(o, m) * om * mf.d64(m) / (o[2] * pdf_m);
+                    let (f, cos_t, _, eta_ti) = fresnel_dielectric64(om, eta as f64);
+                    let v = match flux {
+                        CoatingFlux::Reflected => {
+                            let i = [
+                                2.0 * om * m[0] - o[0],
+                                2.0 * om * m[1] - o[1],
+                                2.0 * om * m[2] - o[2],
+                            ];
+                            if !(i[2] > 0.0) {
+                                continue;
+                            }
+                            f * mf.g1_64(i, m)
+                        }
+                        CoatingFlux::Refracted => {
+                            let k = om * eta_ti + cos_t;
+                            let t = [
+                                m[0] * k - o[0] * eta_ti,
+                                m[1] * k - o[1] * eta_ti,
+                                m[2] * k - o[2] * eta_ti,
+                            ];
+                            if !(t[2] < 0.0) {
+                                continue;
+                            }
+                            (1.0 - f) * mf.g1_64(t, m)
+                        }
+                    };
+                    let v = v * visible;
+                    if v.is_finite() {
+                        acc += v * wa * wb;
+                    }
+                }
+            }
+            acc * 0.25
+        };
+        let nodes = gauss_legendre(24);
+        for alpha in [0.02f32, 0.15, 0.6] {
+            let mf = Microfacet::new(MicrofacetDistribution::Ggx, alpha, alpha, false);
+            for eta in [1.5f32, 1.0 / 1.5] {
+                for mu in [1e-6, 0.05, 0.3, 0.7, 1.0] {
+                    for flux in [CoatingFlux::Reflected, CoatingFlux::Refracted] {
+                        let fast = coating_quadrature(&mf, mu, eta, &nodes, flux);
+                        let slow = reference(&mf, mu, eta, &nodes, flux);
+                        assert!(
+                            (fast - slow).abs() <= 1e-12 * slow.abs().max(1e-3),
+                            "α {alpha} η {eta} μ {mu} {flux:?}: {fast} vs {slow}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }
