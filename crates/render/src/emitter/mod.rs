@@ -40,7 +40,7 @@ pub use spot::SpotEmitter;
 pub use sunsky::{SunskyEmitter, SunskyParams};
 
 use crate::math::{Frame, Rgb, Vec2, Vec3, luminance};
-use crate::sampling::Distribution1D;
+use crate::sampling::alias::AliasTable;
 use crate::sampling::warp::square_to_concentric_disk;
 use crate::scene::ShapeDesc;
 
@@ -347,7 +347,7 @@ pub struct EmitterSet {
     /// Area emitters first (in shape order), then the scene's other emitters in file order.
     pub emitters: Vec<Emitter>,
     /// Selection distribution over `emitters`; `None` when the scene emits nothing.
-    pub selection: Option<Distribution1D>,
+    pub selection: Option<AliasTable>,
     /// Indices (into `emitters`) of the environment emitters, which rays that escape see.
     pub environments: Vec<u32>,
 }
@@ -355,7 +355,7 @@ pub struct EmitterSet {
 impl EmitterSet {
     /// Builds the set and its selection distribution.
     pub fn new(emitters: Vec<Emitter>) -> Self {
-        let selection = Distribution1D::new(&selection_weights(&emitters));
+        let selection = AliasTable::new(&selection_weights(&emitters));
         let environments = emitters
             .iter()
             .enumerate()

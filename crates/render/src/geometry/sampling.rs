@@ -10,7 +10,8 @@
 
 use super::{DirectionSample, Hit, PositionSample, ShapeGeometry, Sphere, SurfacePoint};
 use crate::math::{Frame, Vec2, Vec3};
-use crate::sampling::{Distribution1D, warp};
+use crate::sampling::alias::AliasTable;
+use crate::sampling::warp;
 use std::f32::consts::PI;
 
 impl ShapeGeometry {
@@ -51,7 +52,7 @@ impl ShapeGeometry {
 pub struct ShapeSampler {
     area: f32,
     /// Triangle selection ∝ area (meshes with non-zero area only).
-    triangles: Option<Distribution1D>,
+    triangles: Option<AliasTable>,
     /// Each triangle's unit geometric normal as [`super::TriangleMesh::position_at`] gives it
     /// (flip-aware, +z when degenerate), kept because a light sample otherwise recomputes it:
     /// a cross product, a square root and a division on the latency path of every shadow ray.
@@ -107,7 +108,7 @@ impl ShapeSampler {
         match geometry {
             ShapeGeometry::Mesh(m) => {
                 let areas: Vec<f32> = (0..m.indices.len()).map(|i| m.triangle_area(i)).collect();
-                let triangles = Distribution1D::new(&areas);
+                let triangles = AliasTable::new(&areas);
                 let area = triangles.as_ref().map_or(0.0, |d| d.total() as f32);
                 let normals = (0..m.indices.len())
                     .map(|i| m.position_at(i, Vec2::ZERO).1)

@@ -16,6 +16,8 @@
 //! per cache line), so a sample costs one memory access wherever the table lives — against the
 //! two or three dependent accesses (guide table, CDF, weights) of guided inversion, which is
 //! what made the environment map's per-row tables slow (issue 30's profile).
+//! Emitter selection and the triangle choice of area lights use it too (6–7% of a diffuse path
+//! tracer's time went to the guided inversion's search there).
 
 /// One slot of an alias table.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
