@@ -9,6 +9,7 @@ use crate::geometry::sampling::ShapeSampler;
 use crate::geometry::{ShapeGeometry, Sphere, TriangleMesh, primitives};
 use crate::math::{Mat4, Ray, Vec3};
 use crate::sampling::{Pcg32, warp};
+use std::f32::consts::FRAC_PI_2;
 
 fn rand_vec(rng: &mut Pcg32, lo: f32, hi: f32) -> Vec3 {
     Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * (hi - lo) + Vec3::splat(lo)
@@ -291,5 +292,56 @@ fn rays_at_shared_edges_and_vertices_never_escape_closed_meshes() {
             }
         }
         assert!(tested > 500);
+    }
+}
+
+/// Rays spawned (`spawn_ray`) from points of large planes, through the origin and away from it,
+/// axis-aligned and tilted, never find their own plane again, on either side. Before the offset
+/// scaled with the largest coordinate, 1.4% of such rays on a 400 × 400 ground (as in
+/// scenes/sunsky) hit it again at t ≈ 2·10⁻⁵, and the BVH hid some of them depending on its
+/// tree, so images depended on the build.
+#[test]
+fn rays_spawned_from_large_planes_never_hit_them_again() {
+    let placements = [
+        // scenes/sunsky's ground: rotate x by −90°, scale 400 (vertices y ≈ 0).
+        Mat4::from_scale(Vec3::new(400.0, 1.0, 400.0)) * Mat4::from_rotation_x(-FRAC_PI_2),
+        // Tilted and moved off the origin.
+        Mat4::from_translation(Vec3::new(30.0, -7.0, 120.0))
+            * Mat4::from_rotation_z(0.3)
+            * Mat4::from_rotation_x(-1.2)
+            * Mat4::from_scale(Vec3::splat(250.0)),
+        // A plane of unit size far from the origin.
+        Mat4::from_translation(Vec3::new(1.0e3, 2.0e3, -500.0)) * Mat4::from_rotation_y(0.8),
+    ];
+    let mut rng = Pcg32::new(5, 9);
+    for (k, world) in placements.iter().enumerate() {
+        let mut mesh = primitives::rectangle();
+        mesh.transform(*world);
+        let shapes = [ShapeGeometry::Mesh(mesh.clone())];
+        let brute = BruteForce::new(&shapes);
+        let mut self_hits = 0;
+        let rays = 20_000;
+        for i in 0..rays {
+            let prim = i % mesh.indices.len();
+            let (u, v) = (rng.next_f32(), rng.next_f32());
+            let bary = if u + v > 1.0 {
+                crate::math::Vec2::new(1.0 - u, 1.0 - v)
+            } else {
+                crate::math::Vec2::new(u, v)
+            };
+            let sp = mesh.surface_point_at(prim, bary);
+            let dir = warp::square_to_uniform_sphere(crate::math::Vec2::new(
+                rng.next_f32(),
+                rng.next_f32(),
+            ));
+            let ray = crate::math::spawn_ray(sp.p, sp.ng, dir);
+            if brute.closest_hit(&ray, f32::INFINITY).is_some() {
+                self_hits += 1;
+            }
+        }
+        assert_eq!(
+            self_hits, 0,
+            "placement {k}: {self_hits} of {rays} rays hit their plane"
+        );
     }
 }
