@@ -22,8 +22,12 @@ pub const MAX_LEAF: usize = 8;
 pub const PARALLEL_THRESHOLD: usize = 4096;
 /// Past this depth splits are object medians, which bounds the depth (and the traversal stack).
 const MAX_DEPTH: usize = 48;
-/// SAH cost of one traversal step relative to one primitive test.
-const TRAVERSAL_COST: f32 = 1.0;
+/// SAH cost of one traversal step relative to one primitive test. Leaves test four triangles in
+/// one SIMD step and a node tests all its boxes in one, so a step costs about four triangle
+/// tests, not one. Measured (renders, 2 threads): kitchen-1m (1.24 M triangles) 160×90 at 64 spp
+/// 3.1–3.2 s with 1, 2.6–2.8 s with 2, 2.3 s with 4 or 8, and its build 1.1–1.5 → 0.6–0.9 s;
+/// living-room about 3% faster; the 36-triangle cornell-box 10% slower (its leaves grow).
+const TRAVERSAL_COST: f32 = 4.0;
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug)]
