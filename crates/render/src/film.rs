@@ -164,20 +164,14 @@ impl ReconstructionFilter {
             ReconstructionFilter::Mitchell { .. } | ReconstructionFilter::Lanczos { .. } => {
                 unreachable!("tabulated above")
             }
-            ReconstructionFilter::Gaussian { stddev, .. } => {
-                // ∫ exp(−x²/2σ²) − exp(−r²/2σ²) from −r to x, normalised.
-                let s = stddev as f64;
-                let k = s * (std::f64::consts::PI / 2.0).sqrt();
-                let bias = (-r * r / (2.0 * s * s)).exp();
-                let z = |x: f64| erf(x / (s * std::f64::consts::SQRT_2));
-                let integral = |x: f64| k * (z(x) + z(r)) - bias * (x + r);
-                integral(x) / integral(r)
+            ReconstructionFilter::Gaussian { stddev, radius } => {
+                GaussianCdf::of(stddev, radius).cdf(x)
             }
         }
     }
 
     /// Inverse of [`cdf_1d`](Self::cdf_1d): the offset whose CDF is `u` (closed form for box and
-    /// tent, bisection for the Gaussian, table search for the signed filters).
+    /// tent, safeguarded Newton iteration for the Gaussian, table search for the signed filters).
     pub fn quantile_1d(&self, u: f64) -> f64 {
         let r = self.radius() as f64;
         let u = u.clamp(0.0, 1.0);
@@ -196,17 +190,8 @@ impl ReconstructionFilter {
                     r * (1.0 - (2.0 - 2.0 * u).sqrt())
                 }
             }
-            ReconstructionFilter::Gaussian { .. } => {
-                let (mut lo, mut hi) = (-r, r);
-                for _ in 0..40 {
-                    let mid = 0.5 * (lo + hi);
-                    if self.cdf_1d(mid) < u {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                0.5 * (lo + hi)
+            ReconstructionFilter::Gaussian { stddev, radius } => {
+                GaussianCdf::of(stddev, radius).quantile(u)
             }
         }
     }
@@ -346,6 +331,155 @@ fn erf(x: f64) -> f64 {
             + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
     let y = 1.0 - poly * (-x * x).exp();
     if x >= 0.0 { y } else { -y }
+}
+
+/// The Gaussian filter's CDF in closed form, ∫ exp(−t²/2σ²) − exp(−r²/2σ²) dt from −r to x over
+/// the same from −r to r, its constants, and its inverse: safeguarded Newton iteration started
+/// from a table of quantiles. Each camera sample inverts it twice; 40 bisection steps of the
+/// closed form there made a render with Mitsuba's default filter 4.5 times as expensive as one
+/// with a tent.
+#[derive(Debug)]
+struct GaussianCdf {
+    stddev: f32,
+    radius: f32,
+    /// 1 / (σ√2): the argument scale of erf.
+    erf_scale: f64,
+    /// σ√(π/2): ∫ exp(−t²/2σ²) dt from 0 to x is this times erf(x / σ√2).
+    erf_factor: f64,
+    /// exp(−r²/2σ²), the value subtracted so that the filter ends at 0.
+    bias: f64,
+    /// erf(r / σ√2).
+    erf_radius: f64,
+    /// 1 / the unnormalised integral over [−r, r].
+    inv_total: f64,
+    /// The quantiles at u = k / [`GAUSSIAN_STARTS`], k = 0 ..= it: brackets and starting points.
+    starts: [f64; GAUSSIAN_STARTS + 1],
+}
+
+/// Intervals of the quantile table of [`GaussianCdf`].
+const GAUSSIAN_STARTS: usize = 128;
+
+impl GaussianCdf {
+    fn new(stddev: f32, radius: f32) -> Self {
+        let (s, r) = (stddev as f64, radius as f64);
+        let erf_scale = 1.0 / (s * std::f64::consts::SQRT_2);
+        let erf_factor = s * (std::f64::consts::PI / 2.0).sqrt();
+        let bias = (-r * r / (2.0 * s * s)).exp();
+        let erf_radius = erf(r * erf_scale);
+        let total = 2.0 * (erf_factor * erf_radius - bias * r);
+        let mut g = Self {
+            stddev,
+            radius,
+            erf_scale,
+            erf_factor,
+            bias,
+            erf_radius,
+            inv_total: 1.0 / total,
+            starts: [0.0; GAUSSIAN_STARTS + 1],
+        };
+        for k in 0..=GAUSSIAN_STARTS {
+            g.starts[k] = g.bisect(k as f64 / GAUSSIAN_STARTS as f64, -r, r);
+        }
+        g.starts[0] = -r;
+        g.starts[GAUSSIAN_STARTS] = r;
+        g
+    }
+
+    /// The CDF of a parameter set, built once per process and found without a lock by the
+    /// thread that asked last.
+    fn of(stddev: f32, radius: f32) -> &'static GaussianCdf {
+        thread_local! {
+            static LAST: Cell<Option<&'static GaussianCdf>> = const { Cell::new(None) };
+        }
+        if let Some(g) = LAST.get()
+            && g.stddev == stddev
+            && g.radius == radius
+        {
+            return g;
+        }
+        static ALL: Mutex<Vec<&'static GaussianCdf>> = Mutex::new(Vec::new());
+        let mut all = ALL.lock().unwrap_or_else(|e| e.into_inner());
+        let g = match all
+            .iter()
+            .find(|g| g.stddev == stddev && g.radius == radius)
+        {
+            Some(g) => *g,
+            None => {
+                let g: &'static GaussianCdf = Box::leak(Box::new(Self::new(stddev, radius)));
+                all.push(g);
+                g
+            }
+        };
+        LAST.set(Some(g));
+        g
+    }
+
+    fn cdf(&self, x: f64) -> f64 {
+        let r = self.radius as f64;
+        if x <= -r {
+            return 0.0;
+        }
+        if x >= r {
+            return 1.0;
+        }
+        let integral =
+            self.erf_factor * (erf(x * self.erf_scale) + self.erf_radius) - self.bias * (x + r);
+        integral * self.inv_total
+    }
+
+    /// The normalised filter at x: the derivative of [`Self::cdf`] (up to erf's approximation,
+    /// which only slows Newton's convergence, not where it converges to).
+    fn density(&self, x: f64) -> f64 {
+        let s = self.stddev as f64;
+        ((-x * x / (2.0 * s * s)).exp() - self.bias) * self.inv_total
+    }
+
+    /// The x in [lo, hi] with cdf(x) = u, by 40 halvings.
+    fn bisect(&self, u: f64, mut lo: f64, mut hi: f64) -> f64 {
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if self.cdf(mid) < u {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// The x with cdf(x) = u: Newton steps from the table's linear interpolation, kept inside
+    /// the table's bracket (a step that leaves it halves the bracket instead), until the step or
+    /// the residual is at rounding level. Converges in three to four steps.
+    fn quantile(&self, u: f64) -> f64 {
+        let t = u.clamp(0.0, 1.0) * GAUSSIAN_STARTS as f64;
+        let k = (t as usize).min(GAUSSIAN_STARTS - 1);
+        let (mut lo, mut hi) = (self.starts[k], self.starts[k + 1]);
+        let mut x = lo + (hi - lo) * (t - k as f64);
+        for _ in 0..60 {
+            let f = self.cdf(x) - u;
+            if f.abs() <= 1e-15 {
+                break;
+            }
+            if f < 0.0 {
+                lo = x;
+            } else {
+                hi = x;
+            }
+            let step = f / self.density(x);
+            let next = x - step;
+            let next = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+            let moved = (next - x).abs();
+            x = next;
+            if moved <= 1e-13 || hi - lo <= 1e-13 {
+                break;
+            }
+        }
+        x
+    }
 }
 
 /// Cells of a signed filter's |w| table per pixel: pixel centres and the film's edges fall on
@@ -639,6 +773,44 @@ mod tests {
             let u = Vec2::new((k as f32 * 0.618).fract(), (k as f32 * 0.371).fract());
             let p = f.sample_film_position(0, 4, 5, 5, u);
             assert!((0.0..5.0).contains(&p.x) && (0.0..5.0).contains(&p.y) && p.x < 2.5);
+        }
+    }
+
+    /// The Gaussian's quantile (Newton from a table) against plain bisection of its CDF, for
+    /// Mitsuba's default and a wider filter, at random u, at the table's nodes and next to
+    /// them, and in both tails where the density vanishes.
+    #[test]
+    fn gaussian_quantile_matches_bisection_of_its_cdf() {
+        for (stddev, radius) in [(0.5f32, 2.0f32), (1.3, 3.0)] {
+            let f = ReconstructionFilter::Gaussian { stddev, radius };
+            let r = radius as f64;
+            let bisect = |u: f64| {
+                let (mut lo, mut hi) = (-r, r);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if f.cdf_1d(mid) < u {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                0.5 * (lo + hi)
+            };
+            let mut rng = crate::sampling::Pcg32::new(4, 1);
+            let mut us: Vec<f64> = (0..2000).map(|_| rng.next_f32() as f64).collect();
+            for k in 0..=GAUSSIAN_STARTS {
+                let node = k as f64 / GAUSSIAN_STARTS as f64;
+                us.extend([node, node + 1e-9, node - 1e-9]);
+            }
+            us.extend([1e-12, 1e-7, 1e-4, 1.0 - 1e-4, 1.0 - 1e-7, 1.0 - 1e-12]);
+            for u in us.into_iter().filter(|u| (0.0..=1.0).contains(u)) {
+                let (x, reference) = (f.quantile_1d(u), bisect(u));
+                // Where the density is tiny the CDF is flat and x is set by the residual.
+                assert!(
+                    (x - reference).abs() < 1e-9 || (f.cdf_1d(x) - u).abs() < 1e-14,
+                    "σ {stddev} r {radius} u {u}: {x} against {reference}"
+                );
+            }
         }
     }
 
