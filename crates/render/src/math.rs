@@ -100,18 +100,22 @@ pub fn reflect(w: Vec3, n: Vec3) -> Vec3 {
 /// Offsets a surface point along its geometric normal, towards the side of `dir`, far enough that
 /// a ray leaving it cannot hit the surface it starts on.
 ///
-/// The distance is `2⁻¹³·(1 + max|pᵢ|)`, the same for every coordinate. Per-coordinate rules
+/// The distance is `2⁻¹⁵·(1 + max|pᵢ|)`, the same for every coordinate. Per-coordinate rules
 /// (Wächter and Binder, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing
 /// Gems ch. 6, which this replaced) bound how well each coordinate of `p` is represented, but
 /// the watertight triangle test (Woop, Benthin, Wald 2013) mixes coordinates: it shears the
-/// vertices, relative to the origin, by the ray's slopes, so its rounding reaches about
-/// 4ε·max|v − o| in every projected coordinate (ε = 2⁻²⁴). On a 400 × 400 ground plane through
-/// the origin, a point at (13.6, 0, 335.8) got 1.5·10⁻⁵ in y from the per-coordinate rule while
-/// the test's error was ~10⁻⁴: 1.4% of the rays spawned there found the ground again at
-/// t ≈ 2·10⁻⁵. Scaling with the largest coordinate covers vertices up to ~2⁻¹³/(4ε) ≈ 500 times
-/// (1 + max|pᵢ|) away from the origin; Mitsuba 3 likewise offsets by (1 + max|pᵢ|) times a
-/// constant. The offset is ~1.2·10⁻⁴ of the scene's scale: far below a pixel's footprint in
-/// any scene we render, so contact shadows do not visibly leak.
+/// vertices, relative to the origin, by the ray's slopes, so its rounding reaches a few
+/// ε·max|v − o| in every projected coordinate (ε = 2⁻²⁴). On a 400 × 400 ground plane through
+/// the origin, a point at (13.6, 0, 335.8) got 1.5·10⁻⁵ in y from the per-coordinate rule:
+/// 1.4% of the rays spawned there found the ground again at t ≈ 2·10⁻⁵. Mitsuba 3 likewise
+/// offsets by (1 + max|pᵢ|) times a constant. The constant is a compromise, measured (the
+/// accel tests' `rays_spawned_from_large_planes_never_hit_them_again`): 2⁻¹⁶ lets 3 of 20 000
+/// rays from within 4 units of that ground's centre hit it again, and a larger offset biases MIS
+/// where a ray leaves nearly tangent to a curved surface (it starts off the surface, so it
+/// meets the surface elsewhere than the direction's light-sampling density assumes): 2⁻¹³ made
+/// the unit furnace sphere 2·10⁻⁴ too dark (the analytic test). Without the hit triangle's
+/// extent no rule of `p` alone is safe for every scene: a plane much larger than 10⁴·(1 + |p|)
+/// around a point near the origin would need more.
 #[inline]
 pub fn offset_ray_origin(p: Vec3, ng: Vec3, dir: Vec3) -> Vec3 {
     let n = if ng.dot(dir) < 0.0 { -ng } else { ng };
@@ -119,7 +123,7 @@ pub fn offset_ray_origin(p: Vec3, ng: Vec3, dir: Vec3) -> Vec3 {
 }
 
 /// The offset of [`offset_ray_origin`] per unit of (1 + the largest coordinate's magnitude).
-const OFFSET_RELATIVE: f32 = 1.0 / 8192.0;
+const OFFSET_RELATIVE: f32 = 1.0 / 32768.0;
 
 /// A ray leaving surface point `p` (geometric normal `ng`) in direction `dir`.
 #[inline]

@@ -344,4 +344,40 @@ fn rays_spawned_from_large_planes_never_hit_them_again() {
             "placement {k}: {self_hits} of {rays} rays hit their plane"
         );
     }
+    // Points within 4 units of the origin on the 400 × 400 ground, where the offset is smallest
+    // relative to the triangles' extent (their far corners are ~565 away).
+    let mut mesh = primitives::rectangle();
+    mesh.transform(placements[0]);
+    let brute = BruteForce::new(&[ShapeGeometry::Mesh(mesh.clone())]);
+    let (mut self_hits, mut rays) = (0, 0);
+    while rays < 20_000 {
+        let q = crate::math::Vec2::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5) * 8.0;
+        for (prim, tri) in mesh.indices.iter().enumerate() {
+            let [a, b, c] = tri.map(|i| mesh.positions[i as usize]);
+            // Barycentrics of (q.x, 0, q.y) from the x and z coordinates.
+            let (e1, e2) = (b - a, c - a);
+            let det = e1.x * e2.z - e1.z * e2.x;
+            let (dx, dz) = (q.x - a.x, q.y - a.z);
+            let b1 = (dx * e2.z - dz * e2.x) / det;
+            let b2 = (e1.x * dz - e1.z * dx) / det;
+            if b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0 {
+                continue;
+            }
+            let sp = mesh.surface_point_at(prim, crate::math::Vec2::new(b1, b2));
+            let dir = warp::square_to_uniform_sphere(crate::math::Vec2::new(
+                rng.next_f32(),
+                rng.next_f32(),
+            ));
+            let ray = crate::math::spawn_ray(sp.p, sp.ng, dir);
+            if brute.closest_hit(&ray, f32::INFINITY).is_some() {
+                self_hits += 1;
+            }
+            rays += 1;
+            break;
+        }
+    }
+    assert_eq!(
+        self_hits, 0,
+        "near the origin: {self_hits} of {rays} rays hit the ground"
+    );
 }
