@@ -204,11 +204,11 @@ impl ReconstructionFilter {
     /// reproduces that.
     pub fn sample_film_position(&self, px: u32, py: u32, width: u32, height: u32, u: Vec2) -> Vec2 {
         let r = self.radius() as f64;
-        let closed_form = !self.is_signed();
         let axis = |centre: f64, extent: f64, u: f32| -> f32 {
-            // A footprint inside the film has CDF bounds 0 and 1 exactly (the closed forms
-            // return them beyond the support); skip evaluating them for all but border pixels.
-            let (lo, hi) = if closed_form && centre >= r && centre + r <= extent {
+            // A footprint inside the film has CDF bounds 0 and 1 exactly (the closed forms and
+            // the tables return them at and beyond the support); skip evaluating them for all but
+            // border pixels.
+            let (lo, hi) = if footprint_inside(centre, r, extent) {
                 (0.0, 1.0)
             } else {
                 (self.cdf_1d(-centre), self.cdf_1d(extent - centre))
@@ -300,7 +300,11 @@ impl ReconstructionFilter {
             return self.axis_scale(index, extent);
         };
         let centre = index as f64 + 0.5;
-        let w = t.signed_cumulative(extent as f64 - centre) - t.signed_cumulative(-centre);
+        let w = if footprint_inside(centre, t.radius, extent as f64) {
+            t.signed_total()
+        } else {
+            t.signed_cumulative(extent as f64 - centre) - t.signed_cumulative(-centre)
+        };
         if w > 1e-9 * t.total_abs() {
             1.0 / w
         } else {
@@ -313,7 +317,11 @@ impl ReconstructionFilter {
     /// [`film_density`](Self::film_density).
     pub fn axis_scale(&self, index: u32, extent: u32) -> f64 {
         let centre = index as f64 + 0.5;
-        let inside = self.cdf_1d(extent as f64 - centre) - self.cdf_1d(-centre);
+        let inside = if footprint_inside(centre, self.radius() as f64, extent as f64) {
+            1.0
+        } else {
+            self.cdf_1d(extent as f64 - centre) - self.cdf_1d(-centre)
+        };
         if inside > 0.0 {
             1.0 / (self.integral_1d() * inside)
         } else {
@@ -322,14 +330,29 @@ impl ReconstructionFilter {
     }
 }
 
+/// Whether the filter support [centre − r, centre + r] lies inside the film [0, `extent`]: then
+/// the clipped integrals are the whole ones, bit for bit (the CDFs are exactly 0 and 1 at and
+/// beyond the support), and border-only arithmetic can be skipped.
+#[inline]
+fn footprint_inside(centre: f64, radius: f64, extent: f64) -> bool {
+    centre >= radius && centre + radius <= extent
+}
+
 /// The error function, by Abramowitz & Stegun 7.1.26 (absolute error below 1.5·10⁻⁷), enough
 /// for filter sampling where it is inverted numerically against itself.
 fn erf(x: f64) -> f64 {
+    erf_given_gaussian(x, (-x * x).exp())
+}
+
+/// [`erf`] at `x` from `gaussian` = exp(−x²), which callers that also need that value compute
+/// once.
+#[inline]
+fn erf_given_gaussian(x: f64, gaussian: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.3275911 * x.abs());
     let poly = t
         * (0.254829592
             + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
-    let y = 1.0 - poly * (-x * x).exp();
+    let y = 1.0 - poly * gaussian;
     if x >= 0.0 { y } else { -y }
 }
 
@@ -427,11 +450,19 @@ impl GaussianCdf {
         integral * self.inv_total
     }
 
-    /// The normalised filter at x: the derivative of [`Self::cdf`] (up to erf's approximation,
-    /// which only slows Newton's convergence, not where it converges to).
-    fn density(&self, x: f64) -> f64 {
-        let s = self.stddev as f64;
-        ((-x * x / (2.0 * s * s)).exp() - self.bias) * self.inv_total
+    /// [`Self::cdf`] at x inside (−r, r) and the normalised filter there, its derivative (up to
+    /// erf's approximation, which only slows Newton's convergence, not where it converges to):
+    /// both from one exponential, exp(−x²/2σ²) being erf's exp(−(x/σ√2)²).
+    fn cdf_and_density(&self, x: f64) -> (f64, f64) {
+        let z = x * self.erf_scale;
+        let gaussian = (-z * z).exp();
+        let r = self.radius as f64;
+        let integral = self.erf_factor * (erf_given_gaussian(z, gaussian) + self.erf_radius)
+            - self.bias * (x + r);
+        (
+            integral * self.inv_total,
+            (gaussian - self.bias) * self.inv_total,
+        )
     }
 
     /// The x in [lo, hi] with cdf(x) = u, by 40 halvings.
@@ -456,7 +487,8 @@ impl GaussianCdf {
         let (mut lo, mut hi) = (self.starts[k], self.starts[k + 1]);
         let mut x = lo + (hi - lo) * (t - k as f64);
         for _ in 0..60 {
-            let f = self.cdf(x) - u;
+            let (cdf, density) = self.cdf_and_density(x);
+            let f = cdf - u;
             if f.abs() <= 1e-15 {
                 break;
             }
@@ -465,7 +497,7 @@ impl GaussianCdf {
             } else {
                 hi = x;
             }
-            let step = f / self.density(x);
+            let step = f / density;
             let next = x - step;
             let next = if next > lo && next < hi {
                 next
@@ -591,6 +623,11 @@ impl AbsTable {
 
     fn signed_cumulative(&self, x: f64) -> f64 {
         self.interpolate(&self.signed_cumulative, x)
+    }
+
+    /// ∫ w over the whole support: what [`Self::signed_cumulative`] returns at and beyond r.
+    fn signed_total(&self) -> f64 {
+        *self.signed_cumulative.last().unwrap_or(&0.0)
     }
 
     /// The piecewise-constant density of the table at `x` (the cell's ∫|w| over its width).
