@@ -113,9 +113,9 @@ pub fn reflect(w: Vec3, n: Vec3) -> Vec3 {
 /// rays from within 4 units of that ground's centre hit it again, and a larger offset biases MIS
 /// where a ray leaves nearly tangent to a curved surface (it starts off the surface, so it
 /// meets the surface elsewhere than the direction's light-sampling density assumes): 2⁻¹³ made
-/// the unit furnace sphere 2·10⁻⁴ too dark (the analytic test). Without the hit triangle's
-/// extent no rule of `p` alone is safe for every scene: a plane much larger than 10⁴·(1 + |p|)
-/// around a point near the origin would need more.
+/// the unit furnace sphere 2·10⁻⁴ too dark (the analytic test). No rule of `p` alone is safe for
+/// every scene: near the centre of that ground the margin is below 2× (2⁻¹⁶ fails there), and a
+/// plane larger still around a point near the origin would need the hit triangle's extent.
 #[inline]
 pub fn offset_ray_origin(p: Vec3, ng: Vec3, dir: Vec3) -> Vec3 {
     let n = if ng.dot(dir) < 0.0 { -ng } else { ng };
