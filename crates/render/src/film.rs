@@ -258,10 +258,7 @@ impl ReconstructionFilter {
             ReconstructionFilter::Box { radius } => 2.0 * radius as f64,
             ReconstructionFilter::Tent { radius } => radius as f64,
             ReconstructionFilter::Gaussian { stddev, radius } => {
-                let (s, r) = (stddev as f64, radius as f64);
-                let k = s * (2.0 * std::f64::consts::PI).sqrt();
-                k * erf(r / (s * std::f64::consts::SQRT_2))
-                    - 2.0 * r * (-r * r / (2.0 * s * s)).exp()
+                1.0 / GaussianCdf::of(stddev, radius).inv_total
             }
         }
     }
