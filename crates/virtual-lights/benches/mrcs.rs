@@ -78,22 +78,27 @@ fn main() {
         proxy_rows: env_or("MRCS_PROXY_ROWS", defaults.proxy_rows),
         defensive: env_or("MRCS_DEFENSIVE", defaults.defensive),
         slice_columns: env_or("MRCS_SLICE_COLUMNS", 2 * columns),
+        slice_tolerance: env_or("MRCS_SLICE_TOLERANCE", defaults.slice_tolerance),
+        slice_probes: env_or("MRCS_SLICE_PROBES", defaults.slice_probes),
         slice_neighbours: env_or("MRCS_SLICE_NEIGHBOURS", defaults.slice_neighbours),
         stream: 0,
     };
     println!(
-        "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, {} per slice ({} neighbours), median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
+        "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, at most {} per slice (tolerance {}, {} probes, {} neighbours), median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
         rayon::current_num_threads(),
         config.rows,
         config.unseen_rows,
         config.columns,
         config.slice_columns,
+        config.slice_tolerance,
+        config.slice_probes,
         config.slice_neighbours
     );
     println!(
-        "{:<22} {:>7} {:>9} {:>9} {:>7} {:>7} {:>7} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",
+        "{:<22} {:>7} {:>9} {:>9} {:>7} {:>7} {:>7} {:>7} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",
         "scene",
         "VSLs",
+        "per sl",
         "brute s",
         "full s",
         "rows s",
@@ -184,6 +189,7 @@ fn main() {
                 (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             let (mut errors, mut mean_diffs, mut all_errors) = (Vec::new(), Vec::new(), Vec::new());
             let (mut unseen, mut first_unseen) = (0, 0);
+            let mut per_slice = Vec::new();
             let mean = |p: &[Rgb]| p.iter().map(|c| luminance(*c) as f64).sum::<f64>();
             for run in 0..runs {
                 let t0 = Instant::now();
@@ -213,6 +219,7 @@ fn main() {
                 cluster_s.push(reduced.stats.cluster_s);
                 unseen = reduced.stats.unseen_lights;
                 first_unseen = reduced.stats.first_round_unseen;
+                per_slice.push(reduced.stats.slice_columns as f64);
                 let mrcs_subset: Vec<Rgb> = subset
                     .iter()
                     .map(|&(x, y)| out.image.pixels[(y * side + x) as usize])
@@ -242,9 +249,10 @@ fn main() {
             }
             let mrcs_s = median(total_s);
             println!(
-                "{:<22} {:>7} {:>9.2} {:>9.1} {:>7.2} {:>7.2} {:>7.2} {:>8.2} {:>8.1}× {:>9.5} {:>+8.2}% {:>7} {:>7}",
+                "{:<22} {:>7} {:>7.0} {:>9.2} {:>9.1} {:>7.2} {:>7.2} {:>7.2} {:>8.2} {:>8.1}× {:>9.5} {:>+8.2}% {:>7} {:>7}",
                 name,
                 vpls.len(),
+                median(per_slice),
                 brute_subset_s,
                 brute_full_s,
                 median(rows_s),

@@ -307,10 +307,38 @@ impl VplIntegrator<'_> {
         if x.segments + 1 + bounce > self.depth_cap() {
             return Rgb::ZERO;
         }
-        let sp = &x.sp;
         let v = self.vpls.get(i);
+        let c = self.unshadowed_contribution(x, scene, receiver, i, &v, pair_seed);
+        if c == Rgb::ZERO {
+            return Rgb::ZERO;
+        }
+        let (shadow, dist) = spawn_segment(x.sp.p, x.sp.ng, v.position, v.normal_geometric);
+        counters.shadow += 1;
+        if scene.accel.occluded(&shadow, dist) {
+            return Rgb::ZERO;
+        }
+        match self.light_scale {
+            Some(scale) => c * scale[i],
+            None => c,
+        }
+    }
+
+    /// [`Self::light_contribution`] of light `i` (`v`, within the depth cap) before visibility
+    /// and `light_scale`: both ends' BSDFs, the geometry (the cone integral for spheres) and
+    /// the clamp.
+    #[inline]
+    fn unshadowed_contribution(
+        &self,
+        x: &GatherVertex,
+        scene: &Scene,
+        receiver: Option<&ReceiverEnd>,
+        i: usize,
+        v: &crate::vpl::Vpl,
+        pair_seed: u64,
+    ) -> Rgb {
+        let sp = &x.sp;
         let bsdf_y = scene.bsdf_of(v.shape);
-        let c = match (self.lights, receiver) {
+        match (self.lights, receiver) {
             (LightShape::Spheres(spheres), Some(receiver)) => {
                 let radius = spheres.radius.get(i).copied().unwrap_or(0.0);
                 // A VPL is the `bounce`-th vertex of light path `path`: a key unique in its set.
@@ -319,7 +347,7 @@ impl VplIntegrator<'_> {
                 sphere_contribution(
                     sp,
                     receiver,
-                    &v,
+                    v,
                     bsdf_y,
                     radius,
                     spheres.max_samples,
@@ -327,22 +355,10 @@ impl VplIntegrator<'_> {
                 )
             }
             (LightShape::Points(points), _) => {
-                pair_terms(sp, x.bsdf, x.wo, &v, bsdf_y, points.emission)
+                pair_terms(sp, x.bsdf, x.wo, v, bsdf_y, points.emission)
                     .map_or(Rgb::ZERO, |t| points.clamp.apply(t.power_bsdfs, t.g))
             }
             (LightShape::Spheres(_), None) => Rgb::ZERO,
-        };
-        if c == Rgb::ZERO {
-            return Rgb::ZERO;
-        }
-        let (shadow, dist) = spawn_segment(sp.p, sp.ng, v.position, v.normal_geometric);
-        counters.shadow += 1;
-        if scene.accel.occluded(&shadow, dist) {
-            return Rgb::ZERO;
-        }
-        match self.light_scale {
-            Some(scale) => c * scale[i],
-            None => c,
         }
     }
 
@@ -428,6 +444,49 @@ impl VplIntegrator<'_> {
         for (i, entry) in row.iter_mut().enumerate().take(self.vpls.len()) {
             let c = self.light_contribution(scene, &x, receiver.as_ref(), i, pair_seed, counters);
             *entry += x.throughput * c;
+        }
+    }
+
+    /// [`Self::add_light_contributions`] without `light_scale`, as luminance, twice: adds to
+    /// `unshadowed[i]` how much light `i` would add along `camera_ray` if nothing stood between
+    /// (the receiver's and the light's actual BSDFs and the cone integral, no shadow ray) and to
+    /// `shadowed[i]` what it adds (the matrix entry's luminance). Probes of MRCS slices
+    /// ([`crate::mrcs::slice`]).
+    pub fn add_probe_luminance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+        unshadowed: &mut [f32],
+        shadowed: &mut [f32],
+    ) {
+        let (_, Some(x)) = self.first_gather_vertex(scene, camera_ray, t_max, rng, counters) else {
+            return;
+        };
+        if x.segments >= self.depth_cap() {
+            return;
+        }
+        let pair_seed = self.pair_seed(rng);
+        let receiver = self.receiver(&x);
+        let n = self.vpls.len().min(unshadowed.len()).min(shadowed.len());
+        for i in 0..n {
+            if x.segments + 1 + self.vpls.bounce[i] as i32 > self.depth_cap() {
+                continue;
+            }
+            let v = self.vpls.get(i);
+            let c = self.unshadowed_contribution(&x, scene, receiver.as_ref(), i, &v, pair_seed);
+            let l = luminance(x.throughput * c);
+            if !(l.is_finite() && l > 0.0) {
+                continue;
+            }
+            unshadowed[i] += l;
+            let (shadow, dist) = spawn_segment(x.sp.p, x.sp.ng, v.position, v.normal_geometric);
+            counters.shadow += 1;
+            if !scene.accel.occluded(&shadow, dist) {
+                shadowed[i] += l;
+            }
         }
     }
 }

@@ -4,9 +4,10 @@
 
 use render::sampling::Pcg32;
 use virtual_lights::mrcs::cluster::{
-    ReducedColumns, cluster_columns, cluster_unseen, dot, pick_representatives,
+    ReducedColumns, cluster_columns, cluster_unseen, dot, pick_representatives, predicted_error,
+    refine_clusters,
 };
-use virtual_lights::mrcs::slice::{RowMatrix, slice_representatives};
+use virtual_lights::mrcs::slice::{Probes, RowMatrix, slice_representatives};
 
 /// `n` columns of length `dim` with entries from `entry(light, k)`.
 fn columns(n: usize, dim: usize, mut entry: impl FnMut(usize, usize) -> f32) -> ReducedColumns {
@@ -314,10 +315,13 @@ fn zero_weight_clusters_are_drawn_uniformly() {
     );
 }
 
-/// A slice's representatives (global clusters refined by three local rows, drawn by local norms
-/// and footprints, defensive share 0.2) estimate the sum of all columns without bias at every
-/// row — the rows the slice saw and the five it did not (the slice's other pixels). 4 000
-/// draws, each with its own refinement; |z| < 4 per entry over 24 entries.
+/// A slice's representatives (global clusters refined by three local rows, drawn by local norms,
+/// footprints and, in the adaptive case, probes; defensive share 0.2) estimate the sum of all
+/// columns without bias at every row — the rows the slice saw and the five it did not (the
+/// slice's other pixels) — whether the refinement runs to its cap of 40 (tolerance 0) or stops
+/// where the predicted errors fall to the tolerance (checked to stop between 20 and 40). 4 000
+/// draws per case, each with its own refinement; |z| < 4 per entry over 24 entries (a false
+/// alarm has probability < 2·10⁻³ per case).
 #[test]
 fn slice_representatives_are_unbiased_at_every_row() {
     let c = family_columns(400, 24, 6, 13);
@@ -329,47 +333,132 @@ fn slice_representatives_are_unbiased_at_every_row() {
     let footprints = [(0..400)
         .map(|j| if j % 2 == 0 { f.next_f32() } else { 0.0 })
         .collect::<Vec<f32>>()];
+    // Probes at two hidden rows (6 and 7): unshadowed, a light's row entries plus a random
+    // amount; shadowed, the row entries' sum.
+    let probes = Probes {
+        unshadowed: (6..8)
+            .map(|r| {
+                (0..400)
+                    .map(|j| c.column(j)[3 * r..3 * r + 3].iter().sum::<f32>() + f.next_f32())
+                    .collect()
+            })
+            .collect(),
+        shadowed: (6..8)
+            .map(|r| {
+                (0..400)
+                    .map(|j| c.column(j)[3 * r..3 * r + 3].iter().sum::<f32>())
+                    .collect()
+            })
+            .collect(),
+    };
     let exact = total(&c, 0..400);
     let draws = 4000u64;
-    let (mut sum, mut sum_sq) = (vec![0.0f64; c.dim], vec![0.0f64; c.dim]);
-    let mut sizes = 0usize;
-    for d in 0..draws {
-        let reps = slice_representatives(
-            &global,
-            &local,
-            &footprints,
-            &norm,
-            40,
-            0.2,
-            &mut Pcg32::new(d, 5),
-        );
-        sizes += reps.len();
-        let mut est = vec![0.0f64; c.dim];
-        for r in &reps {
-            for (e, &x) in est.iter_mut().zip(c.column(r.light as usize)) {
-                *e += r.scale as f64 * x as f64;
+    for (tolerance, probes, name) in [
+        (0.0, Probes::default(), "to the cap"),
+        (ADAPTIVE_TOLERANCE, probes, "adaptive"),
+    ] {
+        let (mut sum, mut sum_sq) = (vec![0.0f64; c.dim], vec![0.0f64; c.dim]);
+        let mut sizes = 0usize;
+        for d in 0..draws {
+            let reps = slice_representatives(
+                &global,
+                &local,
+                &probes,
+                &footprints,
+                &norm,
+                40,
+                tolerance,
+                0.2,
+                &mut Pcg32::new(d, 5),
+            );
+            sizes += reps.len();
+            let mut est = vec![0.0f64; c.dim];
+            for r in &reps {
+                for (e, &x) in est.iter_mut().zip(c.column(r.light as usize)) {
+                    *e += r.scale as f64 * x as f64;
+                }
+            }
+            for k in 0..c.dim {
+                sum[k] += est[k];
+                sum_sq[k] += est[k] * est[k];
             }
         }
+        let mean_size = sizes as f64 / draws as f64;
+        eprintln!("{name}: {mean_size} representatives per draw");
+        assert!(
+            mean_size > 20.0,
+            "{name}: the local rows refined nothing: {mean_size} representatives per draw"
+        );
+        if tolerance > 0.0 {
+            assert!(
+                mean_size < 39.0,
+                "{name}: the tolerance never stopped the refinement ({mean_size} per draw)"
+            );
+        }
+        let n = draws as f64;
         for k in 0..c.dim {
-            sum[k] += est[k];
-            sum_sq[k] += est[k] * est[k];
+            let mean = sum[k] / n;
+            let se = ((sum_sq[k] / n - mean * mean).max(0.0) / (n - 1.0)).sqrt();
+            assert!(se > 0.0, "{name}, entry {k}: draws do not vary");
+            let z = (mean - exact[k]) / se;
+            assert!(
+                z.abs() < 4.0,
+                "{name}, entry {k}: mean {mean}, exact {}, z = {z}",
+                exact[k]
+            );
         }
     }
-    assert!(
-        sizes > 20 * draws as usize,
-        "the local rows refined nothing: {} representatives per draw",
-        sizes as f64 / draws as f64
+}
+
+/// Tolerance of the adaptive case above.
+const ADAPTIVE_TOLERANCE: f64 = 1e-2;
+
+/// The adaptive refinement stops where its predicted error falls to the tolerance: columns in
+/// four exactly parallel families with 1% noise (the rows see four kinds of light) stay at
+/// their 4 global clusters, against 200 (the cap) with tolerance 0; columns that each light one
+/// or two of 24 rows (no two alike) refine to the cap. The predicted error of what it returns
+/// is at most the tolerance, or it hit the cap.
+#[test]
+fn adaptive_refinement_stops_early_on_an_easy_matrix_and_refines_a_hard_one() {
+    let mut rng = Pcg32::new(21, 1);
+    let directions: Vec<Vec<f32>> = (0..4)
+        .map(|_| (0..24).map(|_| rng.next_f32()).collect())
+        .collect();
+    let easy = columns(400, 24, |j, k| {
+        directions[j % 4][k]
+            * (1.0 + (j as f32 * 0.37).sin().abs())
+            * (1.0 + 0.01 * (2.0 * rng.next_f32() - 1.0))
+    });
+    let hard = columns(400, 24, |j, k| {
+        let (a, b) = ((j * 7) % 24, (j * 13 + j / 24) % 24);
+        if k == a {
+            1.0 + (j as f32).cos().abs()
+        } else if k == b {
+            0.5
+        } else {
+            0.0
+        }
+    });
+    let (cap, tolerance) = (200, 1e-3);
+    let refine = |c: &ReducedColumns, tol: f64| {
+        let norm = c.norms();
+        let global = cluster_columns(c, &norm, 4, &mut Pcg32::new(3, 3));
+        let refined = refine_clusters(c, &norm, global, cap, tol, &mut Pcg32::new(5, 5));
+        let error = predicted_error(c, &norm, &refined);
+        (refined.len(), error)
+    };
+    let (easy_count, easy_error) = refine(&easy, tolerance);
+    let (easy_full, _) = refine(&easy, 0.0);
+    let (hard_count, hard_error) = refine(&hard, tolerance);
+    eprintln!(
+        "easy: {easy_count} clusters (error {easy_error:.2e}), {easy_full} with tolerance 0; hard: {hard_count} (error {hard_error:.2e})"
     );
-    let n = draws as f64;
-    for k in 0..c.dim {
-        let mean = sum[k] / n;
-        let se = ((sum_sq[k] / n - mean * mean).max(0.0) / (n - 1.0)).sqrt();
-        assert!(se > 0.0, "entry {k}: draws do not vary");
-        let z = (mean - exact[k]) / se;
-        assert!(
-            z.abs() < 4.0,
-            "entry {k}: mean {mean}, exact {}, z = {z}",
-            exact[k]
-        );
-    }
+    assert!(easy_count <= 8, "easy matrix refined to {easy_count}");
+    assert!(easy_error <= tolerance, "easy: error {easy_error}");
+    assert_eq!(easy_full, cap, "tolerance 0 refines to the cap");
+    assert_eq!(hard_count, cap, "hard matrix stopped at {hard_count}");
+    assert!(
+        hard_error > tolerance,
+        "hard: error {hard_error} at the cap"
+    );
 }

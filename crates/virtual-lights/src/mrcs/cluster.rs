@@ -120,24 +120,67 @@ pub fn cluster_columns(
     }
     let sampled = (2 * target / 3).max(1);
     let mut out = sampling_clustering(columns, norm, &seen, sampled, rng);
-    split_top_down(columns, norm, &mut out, target, f64::NEG_INFINITY, rng);
+    split_top_down(
+        columns,
+        norm,
+        &mut out,
+        target,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+        rng,
+    );
     out
 }
 
 /// Splits `clusters` further, top down by cost in `columns` (another set of rows of the same
-/// lights, with their norms `norm`), until there are `target` clusters or no cluster has a
-/// positive cost: where the columns of a cluster are parallel or all zero these rows cannot tell
-/// its lights apart, and it is left whole. Used for the per-slice refinement of
-/// [`crate::mrcs::slice`].
+/// lights, with their norms `norm`), until there are `cap` clusters, no cluster has a positive
+/// cost (where the columns of a cluster are parallel or all zero these rows cannot tell its
+/// lights apart, and it is left whole), or the summed cost falls to `tolerance` times ‖Σ_j ρ_j‖²
+/// ([`predicted_error`] ≤ `tolerance`; 0: refine to the cap). Used for the per-slice refinement
+/// of [`crate::mrcs::slice`].
 pub fn refine_clusters(
     columns: &ReducedColumns,
     norm: &[f32],
     mut clusters: Vec<Vec<u32>>,
-    target: usize,
+    cap: usize,
+    tolerance: f64,
     rng: &mut Pcg32,
 ) -> Vec<Vec<u32>> {
-    split_top_down(columns, norm, &mut clusters, target, 0.0, rng);
+    let budget = if tolerance > 0.0 {
+        tolerance * squared_norm_of_sum(columns)
+    } else {
+        f64::NEG_INFINITY
+    };
+    split_top_down(columns, norm, &mut clusters, cap, 0.0, budget, rng);
     clusters
+}
+
+/// ‖Σ_j ρ_j‖² over all columns: the squared norm of the rows' true sums.
+pub fn squared_norm_of_sum(columns: &ReducedColumns) -> f64 {
+    let mut sum = vec![0.0f64; columns.dim];
+    for j in 0..columns.len() {
+        for (s, &x) in sum.iter_mut().zip(columns.column(j)) {
+            *s += x as f64;
+        }
+    }
+    sum.iter().map(|s| s * s).sum()
+}
+
+/// The clustering's predicted relative squared error over the rows of `columns`,
+/// Σ_C cost(C) / ‖Σ_j ρ_j‖² (0 where every column is zero). For representatives drawn with
+/// p_j = ‖ρ_j‖/Σ_C ‖ρ_i‖ (δ = 0) the cluster cost (Σ_C ‖ρ_i‖)² − ‖Σ_C ρ_i‖² is exactly the
+/// variance of that cluster's estimate summed over the rows, E‖X_C‖² − ‖E X_C‖² with
+/// X_C = ρ_j/p_j; so this is E‖X − Σρ‖²/‖Σρ‖² of the whole estimate at those rows.
+pub fn predicted_error(columns: &ReducedColumns, norm: &[f32], clusters: &[Vec<u32>]) -> f64 {
+    let total = squared_norm_of_sum(columns);
+    if !(total > 0.0) {
+        return 0.0;
+    }
+    clusters
+        .iter()
+        .map(|c| cluster_cost(columns, norm, c))
+        .sum::<f64>()
+        / total
 }
 
 /// Phase one: `k` centres drawn ∝ α_i, every seen column assigned to its nearest weighted centre.
@@ -258,19 +301,22 @@ impl Ord for ByCost {
 }
 
 /// Phase two: splits the costliest cluster until there are `target` clusters, all are single
-/// columns, or the costliest costs no more than `min_cost`.
+/// columns, the costliest costs no more than `min_cost`, or all together cost no more than
+/// `max_total`.
 fn split_top_down(
     columns: &ReducedColumns,
     norm: &[f32],
     clusters: &mut Vec<Vec<u32>>,
     target: usize,
     min_cost: f64,
+    max_total: f64,
     rng: &mut Pcg32,
 ) {
     let costs: Vec<f64> = clusters
         .par_iter()
         .map(|c| cluster_cost(columns, norm, c))
         .collect();
+    let mut total: f64 = costs.iter().sum();
     let mut heap: BinaryHeap<ByCost> = costs
         .into_iter()
         .enumerate()
@@ -280,13 +326,14 @@ fn split_top_down(
             index,
         })
         .collect();
-    while clusters.len() < target {
+    while clusters.len() < target && total > max_total {
         let Some(top) = heap.pop() else { break };
         if top.size < 2 || top.cost <= min_cost {
             break;
         }
         let members = std::mem::take(&mut clusters[top.index]);
         let (a, b, cost_a, cost_b) = split_on_random_line(columns, norm, members, rng);
+        total += cost_a + cost_b - top.cost;
         clusters[top.index] = a;
         clusters.push(b);
         let new = clusters.len() - 1;

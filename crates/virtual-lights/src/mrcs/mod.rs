@@ -39,10 +39,15 @@ use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
 use slice::{
-    LightPositions, RowMatrix, SliceGrid, footprint_weights, neighbour_rows, slice_representatives,
+    LightPositions, Probes, RowMatrix, SliceGrid, footprint_weights, neighbour_rows,
+    slice_representatives,
 };
 use std::collections::HashSet;
 use std::time::Instant;
+
+/// Most cone-integral samples per strategy at a slice's probes (a weighting of the lights, not
+/// an estimate that is summed).
+pub const PROBE_CONE_SAMPLES: u32 = 8;
 
 /// Rows and columns of matrix row-column sampling.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,6 +66,13 @@ pub struct MrcsConfig {
     /// Clusters per slice after the per-slice refinement ([`slice`]); 0: no slices, the global
     /// clustering serves every pixel.
     pub slice_columns: u32,
+    /// Predicted relative error at which a slice's refinement stops before `slice_columns`
+    /// ([`cluster::refine_clusters`]: summed cluster cost over the slice's rows, relative to the
+    /// squared norm of their sums); 0: every slice refines to `slice_columns`.
+    pub slice_tolerance: f32,
+    /// Pixels per slice at which every light's unshadowed contribution (actual BSDFs and cone
+    /// integral, no shadow ray) is one more weighting of the slice's representatives (0: none).
+    pub slice_probes: u32,
     /// Rows nearest in first-hit position and normal that refine a slice's clustering, beside
     /// its own and those of the neighbouring blocks.
     pub slice_neighbours: u32,
@@ -88,6 +100,8 @@ impl Default for MrcsConfig {
             proxy_rows: 256,
             defensive: 0.2,
             slice_columns: 0,
+            slice_tolerance: 5e-4,
+            slice_probes: 2,
             slice_neighbours: 8,
             stream: 0,
         }
@@ -583,6 +597,18 @@ pub fn reduce_lights(
         let salt = (u64::from(rng.next_u32()) << 32) | u64::from(rng.next_u32());
         let by_row = RowMatrix::new(&row_columns, first_rows);
         drop(row_columns);
+        let camera = scene.camera.prepare(width, height);
+        // The probes' cone integrals with fewer samples: they weigh lights, they are not summed.
+        let probe_integrator = VplIntegrator {
+            lights: match integrator.lights {
+                LightShape::Spheres(s) => LightShape::Spheres(SphereLights {
+                    max_samples: s.max_samples.min(PROBE_CONE_SAMPLES),
+                    ..s
+                }),
+                points => points,
+            },
+            ..*integrator
+        };
         neighbours
             .par_iter()
             .enumerate()
@@ -590,12 +616,42 @@ pub fn reduce_lights(
                 let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
                 let local = by_row.local_columns(rows);
                 let footprints = footprint_weights(&lights, &slice_points[s]);
+                let mut probes = Probes::default();
+                if config.slice_probes > 0 {
+                    // Unshadowed contributions at a few random pixels of the slice, along their
+                    // first camera samples of the render (as the rows).
+                    let (bx, by) = ((s as u32) % grid.gx, (s as u32) / grid.gx);
+                    let (x0, x1) = SliceGrid::block_range(bx, grid.gx, width);
+                    let (y0, y1) = SliceGrid::block_range(by, grid.gy, height);
+                    let mut counters = RayCounters::default();
+                    for _ in 0..config.slice_probes {
+                        let (mut unshadowed, mut shadowed) = (vec![0.0f32; n], vec![0.0f32; n]);
+                        let x = x0 + ((rng.next_f32() * (x1 - x0) as f32) as u32).min(x1 - x0 - 1);
+                        let y = y0 + ((rng.next_f32() * (y1 - y0) as f32) as u32).min(y1 - y0 - 1);
+                        let cs =
+                            camera_sample(scene, &camera, (x, y, width, height), render_seed, 0);
+                        let mut cs_rng = cs.rng;
+                        probe_integrator.add_probe_luminance(
+                            scene,
+                            &cs.ray,
+                            cs.t_max,
+                            &mut cs_rng,
+                            &mut counters,
+                            &mut unshadowed,
+                            &mut shadowed,
+                        );
+                        probes.unshadowed.push(unshadowed);
+                        probes.shadowed.push(shadowed);
+                    }
+                }
                 let reps = slice_representatives(
                     &clusters,
                     &local,
+                    &probes,
                     &footprints,
                     &weight,
                     config.slice_columns as usize,
+                    config.slice_tolerance as f64,
                     config.defensive,
                     &mut rng,
                 );

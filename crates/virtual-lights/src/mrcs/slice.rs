@@ -230,30 +230,92 @@ pub struct LightPositions<'a> {
     pub radius: &'a [f32],
 }
 
-/// One slice's representatives: `global` refined to at most `target` clusters by the local
-/// columns `local`, then one representative per cluster drawn with probability
+/// One slice's representatives: `global` refined by the local columns `local`, extended by the
+/// unshadowed probe rows `probes` (one luminance per light and probe pixel, counted as a grey RGB
+/// entry), to at most `target` clusters, or fewer where the refinement's predicted relative
+/// error over those rows falls to `tolerance` first ([`refine_clusters`]; 0: always to
+/// `target`); then one representative per cluster drawn with probability
 /// p_j = (1 − δ) · mean_k (w_kj / Σ_C w_k) + δ/|C| (δ = `defensive`), the mean over the
 /// weightings w_k that are not all zero on the cluster: the local norms ‖ρ_j‖ (how the nearby
-/// rows see the lights) and each of `footprints` (where a light can reach the slice's pixels at
-/// all). A defensive mixture: a light that any weighting favours keeps at least 1/(k + 1) of
-/// that share, so no single proxy's blind spot can make its scale blow up. A cluster that no
-/// weighting sees uses `fallback` (the global selection weight).
+/// rows see the lights), each of `footprints` (where a light can reach the slice's pixels at
+/// all) and the probes' sum (how much it would add there, glossy lobes included). A defensive
+/// mixture: a light that any weighting favours keeps at least 1/(k + 1) of that share, so no
+/// single proxy's blind spot can make its scale blow up. A cluster that no weighting sees uses
+/// `fallback` (the global selection weight).
+#[allow(clippy::too_many_arguments)]
 pub fn slice_representatives(
     global: &[Vec<u32>],
     local: &ReducedColumns,
+    probes: &Probes,
     footprints: &[Vec<f32>],
     fallback: &[f32],
     target: usize,
+    tolerance: f64,
     defensive: f32,
     rng: &mut Pcg32,
 ) -> Vec<Representative> {
     let norm = local.norms();
-    let clusters = refine_clusters(local, &norm, global.to_vec(), target, rng);
+    let probe_sum: Option<Vec<f32>> = (!probes.unshadowed.is_empty()).then(|| {
+        (0..norm.len())
+            .map(|j| probes.unshadowed.iter().map(|p| p[j]).sum())
+            .collect()
+    });
+    // The refinement sees each local row relative to its true sum (its luminance plus 0.01, as
+    // relMSE's ε), so that the predicted error is the rows' mean relative variance.
+    let relative = relative_rows(local);
+    let relative_norm = relative.norms();
+    let mut clusters = refine_clusters(
+        &relative,
+        &relative_norm,
+        global.to_vec(),
+        target,
+        tolerance,
+        rng,
+    );
     let weightings: Vec<&[f32]> = std::iter::once(norm.as_slice())
         .chain(footprints.iter().map(|f| f.as_slice()))
+        .chain(probe_sum.as_deref())
         .collect();
-    let mut weight = vec![0.0f32; norm.len()];
-    for members in &clusters {
+    let mut weight = mixture_weights(&clusters, &weightings, fallback);
+    // The rows' predicted error is in-sample (they chose the splits); the probes say what the
+    // drawn representatives would miss at other pixels of the slice. Refine on, by the rows'
+    // cost order, in steps of a sixteenth of the cap, until the probes' error is down too.
+    if tolerance > 0.0 && !probes.shadowed.is_empty() {
+        let step = target.div_ceil(16).max(1);
+        while clusters.len() < target
+            && probe_error(&probes.shadowed, &weight, &clusters, defensive) > tolerance
+        {
+            let before = clusters.len();
+            clusters = refine_clusters(
+                &relative,
+                &relative_norm,
+                clusters,
+                (before + step).min(target),
+                0.0,
+                rng,
+            );
+            if clusters.len() == before {
+                break;
+            }
+            weight = mixture_weights(&clusters, &weightings, fallback);
+        }
+    }
+    pick_representatives(&weight, &clusters, defensive, rng)
+}
+
+/// A slice's probes: at a few of its pixels, every light's contribution (luminance) without and
+/// with visibility ([`crate::VplIntegrator::add_probe_luminance`]), one vector per pixel.
+#[derive(Clone, Debug, Default)]
+pub struct Probes {
+    pub unshadowed: Vec<Vec<f32>>,
+    pub shadowed: Vec<Vec<f32>>,
+}
+
+/// Each light's selection weight in its cluster, mean_k (w_kj / Σ_C w_k) over the weightings
+/// that are not all zero on the cluster; `fallback` where all are.
+fn mixture_weights(clusters: &[Vec<u32>], weightings: &[&[f32]], fallback: &[f32]) -> Vec<f32> {
+    let mut weight = vec![0.0f32; fallback.len()];
+    for members in clusters {
         let totals: Vec<f64> = weightings
             .iter()
             .map(|w| members.iter().map(|&j| w[j as usize] as f64).sum::<f64>())
@@ -274,7 +336,83 @@ pub fn slice_representatives(
             };
         }
     }
-    pick_representatives(&weight, &clusters, defensive, rng)
+    weight
+}
+
+/// The representatives' relative variance at the probe pixels, mean over probes q of
+/// Σ_C (Σ_{j∈C} a_qj²/p_j − (Σ_{j∈C} a_qj)²) / ((Σ_j a_qj)² + 0.01), with p_j the probabilities
+/// [`pick_representatives`] draws by (`weight`, δ = `defensive`) and a_qj the probes' unshadowed
+/// luminances.
+pub fn probe_error(
+    probes: &[Vec<f32>],
+    weight: &[f32],
+    clusters: &[Vec<u32>],
+    defensive: f32,
+) -> f64 {
+    if probes.is_empty() {
+        return 0.0;
+    }
+    let defensive = defensive.clamp(0.0, 1.0) as f64;
+    let (mut variance, mut total) = (vec![0.0f64; probes.len()], vec![0.0f64; probes.len()]);
+    for members in clusters {
+        let w: Vec<f64> = members
+            .iter()
+            .map(|&j| weight[j as usize].max(0.0) as f64)
+            .map(|w| if w.is_finite() { w } else { 0.0 })
+            .collect();
+        let w_total: f64 = w.iter().sum();
+        let m = members.len() as f64;
+        for (q, probe) in probes.iter().enumerate() {
+            let (mut second, mut first) = (0.0f64, 0.0f64);
+            for (&j, &wj) in members.iter().zip(&w) {
+                let a = probe[j as usize] as f64;
+                first += a;
+                if members.len() > 1 && a > 0.0 {
+                    let p = if w_total > 0.0 {
+                        (1.0 - defensive) * wj / w_total + defensive / m
+                    } else {
+                        1.0 / m
+                    };
+                    second += a * a / p;
+                }
+            }
+            total[q] += first;
+            if members.len() > 1 {
+                variance[q] += (second - first * first).max(0.0);
+            }
+        }
+    }
+    variance
+        .iter()
+        .zip(&total)
+        .map(|(v, t)| v / (t * t + 0.01))
+        .sum::<f64>()
+        / probes.len() as f64
+}
+
+/// `local` with each row's RGB entries divided by the luminance of the row's sum over all
+/// lights plus 0.01.
+fn relative_rows(local: &ReducedColumns) -> ReducedColumns {
+    let rows = local.dim / 3;
+    let mut sum = vec![0.0f64; local.dim];
+    for j in 0..local.len() {
+        for (s, &x) in sum.iter_mut().zip(local.column(j)) {
+            *s += x as f64;
+        }
+    }
+    let scale: Vec<f32> = (0..rows)
+        .map(|k| {
+            let l = 0.2126 * sum[3 * k] + 0.7152 * sum[3 * k + 1] + 0.0722 * sum[3 * k + 2];
+            (1.0 / (l.max(0.0) + 0.01)) as f32
+        })
+        .collect();
+    let mut out = local.clone();
+    for j in 0..out.len() {
+        for (k, x) in out.column_mut(j).iter_mut().enumerate() {
+            *x *= scale[k / 3];
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -406,11 +544,31 @@ mod tests {
         let matrix = RowMatrix::new(&columns, 3);
         let near = matrix.local_columns(&[0, 1]);
         let footprint = [vec![0.0, 0.0]];
-        let reps = slice_representatives(&global, &near, &footprint, &fallback, 2, 0.2, &mut rng);
+        let reps = slice_representatives(
+            &global,
+            &near,
+            &Probes::default(),
+            &footprint,
+            &fallback,
+            2,
+            0.0,
+            0.2,
+            &mut rng,
+        );
         assert_eq!(reps.len(), 2, "rows 0 and 1 tell the lights apart");
         assert!(reps.iter().all(|r| r.scale == 1.0));
         let far = matrix.local_columns(&[2]);
-        let reps = slice_representatives(&global, &far, &footprint, &fallback, 2, 0.2, &mut rng);
+        let reps = slice_representatives(
+            &global,
+            &far,
+            &Probes::default(),
+            &footprint,
+            &fallback,
+            2,
+            0.0,
+            0.2,
+            &mut rng,
+        );
         assert_eq!(reps.len(), 1, "row 2 sees the two alike");
         assert!((reps[0].scale - 2.0).abs() < 1e-6, "{:?}", reps);
     }
