@@ -29,6 +29,8 @@ pub const INTEGRATOR_OPTIONS: &[(&str, bool)] = &[
     ("columns", false),
     ("unseen_rows", false),
     ("slice_columns", false),
+    ("slice_tolerance", false),
+    ("slice_probes", false),
     ("progressive", true),
     ("emission", false),
     ("clamp", false),

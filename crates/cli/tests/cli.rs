@@ -359,7 +359,7 @@ fn mrcs_gather_runs_reports_and_rejects_bad_options() {
         ),
         (
             &["--integrator", "vpl", "--columns", "8"][..],
-            "--columns: integrator 'vpl': rows, columns, unseen_rows and slice_columns are options of gather = mrcs",
+            "--columns: integrator 'vpl': rows, columns, unseen_rows and slice_* are options of gather = mrcs",
         ),
         (
             &["--integrator", "vsl", "--gather-fraction", "0"][..],

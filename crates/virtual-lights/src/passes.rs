@@ -135,6 +135,10 @@ impl VplRenderConfig {
                     columns,
                     unseen_rows: p.integer("unseen_rows", d.unseen_rows, 0)?,
                     slice_columns: p.integer("slice_columns", d.slice_columns, 0)?,
+                    slice_tolerance: p
+                        .number_in("slice_tolerance", (0.0, f32::INFINITY), false)?
+                        .unwrap_or(d.slice_tolerance),
+                    slice_probes: p.integer("slice_probes", d.slice_probes, 0)?,
                     ..d
                 });
                 if let LightModel::Points(PointOptions {
@@ -149,11 +153,18 @@ impl VplRenderConfig {
                 gather
             }
             _ => {
-                for name in ["rows", "columns", "unseen_rows", "slice_columns"] {
+                for name in [
+                    "rows",
+                    "columns",
+                    "unseen_rows",
+                    "slice_columns",
+                    "slice_tolerance",
+                    "slice_probes",
+                ] {
                     if p.contains(name) {
                         return Err(p.error_at(
                             name,
-                            "rows, columns, unseen_rows and slice_columns are options of gather = mrcs",
+                            "rows, columns, unseen_rows and slice_* are options of gather = mrcs",
                         ));
                     }
                 }

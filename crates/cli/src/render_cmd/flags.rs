@@ -39,6 +39,15 @@ pub struct IntegratorFlags {
     /// per pass but dearer, so at equal time they lose: docs/results/mrcs.md).
     #[arg(long, help_heading = "vpl and vsl")]
     slice_columns: Option<String>,
+    /// mrcs: a slice refines only until the predicted relative error of its representatives,
+    /// over its rows and at its probes, is at most this; --slice-columns is the cap (default
+    /// 0.0005; 0: always to the cap).
+    #[arg(long, help_heading = "vpl and vsl")]
+    slice_tolerance: Option<String>,
+    /// mrcs: probe pixels per slice, whose unshadowed contributions weigh the slice's
+    /// representatives and whose shadowed ones check its error (default 2).
+    #[arg(long, help_heading = "vpl and vsl")]
+    slice_probes: Option<String>,
     /// vpl: relax the clamp per pass, B_t = B_0 · t^β; vsl: shrink the radii per pass.
     #[arg(long, help_heading = "vpl and vsl")]
     progressive: bool,
@@ -101,6 +110,8 @@ impl IntegratorFlags {
             ("columns", &self.columns),
             ("unseen_rows", &self.unseen_rows),
             ("slice_columns", &self.slice_columns),
+            ("slice_tolerance", &self.slice_tolerance),
+            ("slice_probes", &self.slice_probes),
             ("emission", &self.emission),
             ("clamp", &self.clamp),
             ("clamp_value", &self.clamp_value),

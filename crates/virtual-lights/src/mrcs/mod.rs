@@ -16,8 +16,9 @@
 //!   ([`cluster::cluster_unseen`]) with a share of the columns proportional to their count, and
 //!   their representatives are drawn by power: no light is left out of the estimate.
 //! - **Slices** ([`slice`]): each block of the row grid refines the global clusters by the rows
-//!   near it and draws its own representatives, so that occluded rooms are not served by one
-//!   clustering decided elsewhere (LightSlice, Ou and Pellacini 2011).
+//!   near it, as far as its predicted error asks (at most `slice_columns`), and draws its own
+//!   representatives, so that occluded rooms are not served by one clustering decided elsewhere
+//!   (LightSlice, Ou and Pellacini 2011).
 //! - **Columns**: the representatives with their scales become a reduced light set (one per
 //!   slice), which the ordinary render driver gathers at every pixel (in parallel over pixels;
 //!   [`MrcsIntegrator`] picks the pixel's set). Emission and direct
@@ -558,9 +559,14 @@ pub fn reduce_lights(
         pick_representatives(&weight, &clusters, config.defensive, &mut rng);
     let global = LightSubset::of(integrator, radius, &representatives);
 
-    // Slices: the first-round rows' blocks, each refining the global clusters by its nearby rows.
+    // Slices: the first-round rows' blocks, each refining the global clusters by its nearby rows
+    // — unless no row saw any light (then no local row could refine anything, and the global
+    // clustering by position serves every pixel).
     let grid = SliceGrid::new(width, height, config.rows);
-    let slices: Vec<LightSubset> = if config.slice_columns > 0 && grid.len() == first_rows {
+    let slices: Vec<LightSubset> = if config.slice_columns > 0
+        && grid.len() == first_rows
+        && unseen.len() < n
+    {
         let hits = first_hits(scene, (width, height), &pixels[..first_rows], render_seed);
         // A length of a tenth of the scene's radius weighs as much as a right angle of normals.
         let neighbours = neighbour_rows(

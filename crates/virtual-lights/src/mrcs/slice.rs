@@ -8,9 +8,13 @@
 //! are split further by the rows *near* it: the rows of the neighbouring blocks in the image and
 //! the rows whose first hits lie closest in position and orientation
 //! ([`neighbour_rows`]). Splitting uses the same cost and random-line cuts as the global
-//! clustering, on these local columns only, and stops where the local rows see no difference.
-//! Each slice then draws its own representatives, in proportion to the local norms, and its
-//! pixels gather only those.
+//! clustering, on these local columns only (each row relative to its sum), and stops where the
+//! local rows see no difference, at the cap, or — adaptive — where the predicted relative error
+//! is at most a tolerance both over the local rows (the clustering cost of Hašan et al. 2007 is
+//! the estimate's variance summed over the rows) and at a few probe pixels of the slice, where
+//! every light's contribution is evaluated with and without visibility ([`Probes`]). Each slice
+//! then draws its own representatives, by a mixture of the local norms, BSDF-free footprints
+//! and the probes' unshadowed contributions, and its pixels gather only those.
 //!
 //! Every slice's clustering is a partition of all lights and every light of a cluster has a
 //! positive probability (the defensive share), so each pixel's estimate stays unbiased over the
