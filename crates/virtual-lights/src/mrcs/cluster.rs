@@ -272,7 +272,16 @@ fn cluster_cost(columns: &ReducedColumns, norm: &[f32], members: &[u32]) -> f64 
         }
         norm_sum += norm[j as usize] as f64;
     }
-    (norm_sum * norm_sum - sum.iter().map(|s| s * s).sum::<f64>()).max(0.0)
+    cost_of(norm_sum, sum.iter().map(|s| s * s).sum::<f64>())
+}
+
+/// (Σ‖ρ_i‖)² − ‖Σρ_i‖² from its two terms, 0 where it is below f32 rounding of the columns
+/// (10⁻⁶ of (Σ‖ρ_i‖)²): parallel columns whose entries are not exact in f32 cost nothing.
+#[inline]
+fn cost_of(norm_sum: f64, sum_sq: f64) -> f64 {
+    let square = norm_sum * norm_sum;
+    let cost = square - sum_sq;
+    if cost > 1e-6 * square { cost } else { 0.0 }
 }
 
 /// Heap entry: the cluster of largest cost first; among equal costs, the largest.
@@ -383,7 +392,7 @@ fn split_on_random_line(
             }
             sum_sq += 2.0 * s_dot + n * n;
             norm_sum += n;
-            out.push((norm_sum * norm_sum - sum_sq).max(0.0));
+            out.push(cost_of(norm_sum, sum_sq));
         }
         out
     };

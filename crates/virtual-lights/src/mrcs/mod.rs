@@ -64,15 +64,17 @@ pub struct MrcsConfig {
     /// Defensive share δ of the representative probabilities: p_j = (1 − δ)‖ρ_j‖/Σ‖ρ‖ + δ/|C|
     /// (0: the paper's).
     pub defensive: f32,
-    /// Clusters per slice after the per-slice refinement ([`slice`]); 0: no slices, the global
-    /// clustering serves every pixel.
+    /// Most clusters per slice after the per-slice refinement ([`slice`]); 0: no slices, the
+    /// global clustering serves every pixel.
     pub slice_columns: u32,
-    /// Predicted relative error at which a slice's refinement stops before `slice_columns`
-    /// ([`cluster::refine_clusters`]: summed cluster cost over the slice's rows, relative to the
-    /// squared norm of their sums); 0: every slice refines to `slice_columns`.
+    /// Predicted relative error at which a slice's refinement stops before `slice_columns`:
+    /// both the summed cluster cost over the slice's rows relative to the squared norm of their
+    /// sums ([`cluster::refine_clusters`]) and the representatives' relative variance at the
+    /// probes ([`slice::probe_error`]); 0: every slice refines to `slice_columns`.
     pub slice_tolerance: f32,
-    /// Pixels per slice at which every light's unshadowed contribution (actual BSDFs and cone
-    /// integral, no shadow ray) is one more weighting of the slice's representatives (0: none).
+    /// Pixels per slice at which every light's contribution is evaluated without visibility
+    /// (actual BSDFs and cone integral: one more weighting of the slice's representatives) and
+    /// with it (the out-of-sample check of `slice_tolerance`); 0: none.
     pub slice_probes: u32,
     /// Rows nearest in first-hit position and normal that refine a slice's clustering, beside
     /// its own and those of the neighbouring blocks.
@@ -92,7 +94,10 @@ impl Default for MrcsConfig {
     /// pass (at 10⁵ lights, 2 048 per slice give relMSE against brute force below 0.01 on every
     /// scene but staircase2) but dearer, and at equal time against `path` a render with them was
     /// worse (staircase2 relMSE 0.266 against 0.184 without, cornell-box 0.042 against 0.018:
-    /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for.
+    /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for,
+    /// and refinement up to the cap only while the predicted error exceeds 5·10⁻⁴, with 2 probes
+    /// per slice (at 10⁴ lights relMSE below 0.01 on every scene with 520–830 of a cap of 1 024
+    /// per slice: docs/results/mrcs.md).
     fn default() -> Self {
         Self {
             rows: 256,
@@ -624,8 +629,9 @@ pub fn reduce_lights(
                 let footprints = footprint_weights(&lights, &slice_points[s]);
                 let mut probes = Probes::default();
                 if config.slice_probes > 0 {
-                    // Unshadowed contributions at a few random pixels of the slice, along their
-                    // first camera samples of the render (as the rows).
+                    // Every light's contribution, without and with visibility, at a few random
+                    // pixels of the slice, along their first camera samples of the render (as
+                    // the rows).
                     let (bx, by) = ((s as u32) % grid.gx, (s as u32) / grid.gx);
                     let (x0, x1) = SliceGrid::block_range(bx, grid.gx, width);
                     let (y0, y1) = SliceGrid::block_range(by, grid.gy, height);
