@@ -459,8 +459,7 @@ impl VplIntegrator<'_> {
         t_max: f32,
         rng: &mut Pcg32,
         counters: &mut RayCounters,
-        unshadowed: &mut [f32],
-        shadowed: &mut [f32],
+        (unshadowed, shadowed): (&mut [f32], &mut [f32]),
     ) {
         let (_, Some(x)) = self.first_gather_vertex(scene, camera_ray, t_max, rng, counters) else {
             return;

@@ -649,8 +649,7 @@ pub fn reduce_lights(
                             cs.t_max,
                             &mut cs_rng,
                             &mut counters,
-                            &mut unshadowed,
-                            &mut shadowed,
+                            (&mut unshadowed, &mut shadowed),
                         );
                         probes.unshadowed.push(unshadowed);
                         probes.shadowed.push(shadowed);
