@@ -13,7 +13,9 @@
 //!   clusters and representatives; the relMSE is the median over runs too), with the CLI
 //!   defaults unless
 //!   `MRCS_ROWS`, `MRCS_UNSEEN_ROWS`, `MRCS_PROXY_ROWS`, `MRCS_DEFENSIVE`, `MRCS_COLUMNS`,
-//!   `MRCS_SLICE_COLUMNS`, `MRCS_SLICE_NEIGHBOURS` say otherwise;
+//!   `MRCS_SLICE_COLUMNS` (default twice the columns: slices on), `MRCS_SLICE_TOLERANCE`,
+//!   `MRCS_SLICE_PROBES`, `MRCS_SLICE_NEIGHBOURS` say otherwise; "per sl" is the mean number of
+//!   clusters per slice (median over runs);
 //! - the speed-up, brute force (scaled) / MRCS, both measured in this run;
 //! - relMSE of the MRCS image against brute force on the brute-force pixels, and the relative
 //!   difference of their means;
