@@ -16,8 +16,9 @@
 //!   ([`cluster::cluster_unseen`]) with a share of the columns proportional to their count, and
 //!   their representatives are drawn by power: no light is left out of the estimate.
 //! - **Slices** ([`slice`]): each block of the row grid refines the global clusters by the rows
-//!   near it and draws its own representatives, so that occluded rooms are not served by one
-//!   clustering decided elsewhere (LightSlice, Ou and Pellacini 2011).
+//!   near it, as far as its predicted error asks (at most `slice_columns`), and draws its own
+//!   representatives, so that occluded rooms are not served by one clustering decided elsewhere
+//!   (LightSlice, Ou and Pellacini 2011).
 //! - **Columns**: the representatives with their scales become a reduced light set (one per
 //!   slice), which the ordinary render driver gathers at every pixel (in parallel over pixels;
 //!   [`MrcsIntegrator`] picks the pixel's set). Emission and direct
@@ -39,10 +40,15 @@ use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
 use slice::{
-    LightPositions, RowMatrix, SliceGrid, footprint_weights, neighbour_rows, slice_representatives,
+    LightPositions, Probes, RowMatrix, SliceGrid, footprint_weights, neighbour_rows,
+    slice_representatives,
 };
 use std::collections::HashSet;
 use std::time::Instant;
+
+/// Most cone-integral samples per strategy at a slice's probes (a weighting of the lights, not
+/// an estimate that is summed).
+pub const PROBE_CONE_SAMPLES: u32 = 8;
 
 /// Rows and columns of matrix row-column sampling.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,9 +64,18 @@ pub struct MrcsConfig {
     /// Defensive share δ of the representative probabilities: p_j = (1 − δ)‖ρ_j‖/Σ‖ρ‖ + δ/|C|
     /// (0: the paper's).
     pub defensive: f32,
-    /// Clusters per slice after the per-slice refinement ([`slice`]); 0: no slices, the global
-    /// clustering serves every pixel.
+    /// Most clusters per slice after the per-slice refinement ([`slice`]); 0: no slices, the
+    /// global clustering serves every pixel.
     pub slice_columns: u32,
+    /// Predicted relative error at which a slice's refinement stops before `slice_columns`:
+    /// both the summed cluster cost over the slice's rows relative to the squared norm of their
+    /// sums ([`cluster::refine_clusters`]) and the representatives' relative variance at the
+    /// probes ([`slice::probe_error`]); 0: every slice refines to `slice_columns`.
+    pub slice_tolerance: f32,
+    /// Pixels per slice at which every light's contribution is evaluated without visibility
+    /// (actual BSDFs and cone integral: one more weighting of the slice's representatives) and
+    /// with it (the out-of-sample check of `slice_tolerance`); 0: none.
+    pub slice_probes: u32,
     /// Rows nearest in first-hit position and normal that refine a slice's clustering, beside
     /// its own and those of the neighbouring blocks.
     pub slice_neighbours: u32,
@@ -76,10 +91,13 @@ impl Default for MrcsConfig {
     /// differ more than shadow-mapped point lights.
     /// No second round of rows (it finds few unseen lights for its cost: docs/results/mrcs.md),
     /// 256 proxy rows and δ = 0.2 (both measured there). No slices: they are more accurate per
-    /// pass (at 10⁵ lights, 2 048 per slice give relMSE against brute force below 0.01 on every
-    /// scene but staircase2) but dearer, and at equal time against `path` a render with them was
+    /// pass (at 10⁴ lights, a cap of 1 024 per slice gives relMSE against brute force below 0.01
+    /// on every scene) but dearer, and at equal time against `path` a render with them was
     /// worse (staircase2 relMSE 0.266 against 0.184 without, cornell-box 0.042 against 0.018:
-    /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for.
+    /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for,
+    /// and refinement up to the cap only while the predicted error exceeds 5·10⁻⁴, with 2 probes
+    /// per slice (at 10⁴ lights relMSE below 0.01 on every scene with 520–830 of a cap of 1 024
+    /// per slice: docs/results/mrcs.md).
     fn default() -> Self {
         Self {
             rows: 256,
@@ -88,6 +106,8 @@ impl Default for MrcsConfig {
             proxy_rows: 256,
             defensive: 0.2,
             slice_columns: 0,
+            slice_tolerance: 5e-4,
+            slice_probes: 2,
             slice_neighbours: 8,
             stream: 0,
         }
@@ -544,9 +564,14 @@ pub fn reduce_lights(
         pick_representatives(&weight, &clusters, config.defensive, &mut rng);
     let global = LightSubset::of(integrator, radius, &representatives);
 
-    // Slices: the first-round rows' blocks, each refining the global clusters by its nearby rows.
+    // Slices: the first-round rows' blocks, each refining the global clusters by its nearby rows
+    // — unless no row saw any light (then no local row could refine anything, and the global
+    // clustering by position serves every pixel).
     let grid = SliceGrid::new(width, height, config.rows);
-    let slices: Vec<LightSubset> = if config.slice_columns > 0 && grid.len() == first_rows {
+    let slices: Vec<LightSubset> = if config.slice_columns > 0
+        && grid.len() == first_rows
+        && unseen.len() < n
+    {
         let hits = first_hits(scene, (width, height), &pixels[..first_rows], render_seed);
         // A length of a tenth of the scene's radius weighs as much as a right angle of normals.
         let neighbours = neighbour_rows(
@@ -583,6 +608,18 @@ pub fn reduce_lights(
         let salt = (u64::from(rng.next_u32()) << 32) | u64::from(rng.next_u32());
         let by_row = RowMatrix::new(&row_columns, first_rows);
         drop(row_columns);
+        let camera = scene.camera.prepare(width, height);
+        // The probes' cone integrals with fewer samples: they weigh lights, they are not summed.
+        let probe_integrator = VplIntegrator {
+            lights: match integrator.lights {
+                LightShape::Spheres(s) => LightShape::Spheres(SphereLights {
+                    max_samples: s.max_samples.min(PROBE_CONE_SAMPLES),
+                    ..s
+                }),
+                points => points,
+            },
+            ..*integrator
+        };
         neighbours
             .par_iter()
             .enumerate()
@@ -590,12 +627,42 @@ pub fn reduce_lights(
                 let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
                 let local = by_row.local_columns(rows);
                 let footprints = footprint_weights(&lights, &slice_points[s]);
+                let mut probes = Probes::default();
+                if config.slice_probes > 0 {
+                    // Every light's contribution, without and with visibility, at a few random
+                    // pixels of the slice, along their first camera samples of the render (as
+                    // the rows).
+                    let (bx, by) = ((s as u32) % grid.gx, (s as u32) / grid.gx);
+                    let (x0, x1) = SliceGrid::block_range(bx, grid.gx, width);
+                    let (y0, y1) = SliceGrid::block_range(by, grid.gy, height);
+                    let mut counters = RayCounters::default();
+                    for _ in 0..config.slice_probes {
+                        let (mut unshadowed, mut shadowed) = (vec![0.0f32; n], vec![0.0f32; n]);
+                        let x = x0 + ((rng.next_f32() * (x1 - x0) as f32) as u32).min(x1 - x0 - 1);
+                        let y = y0 + ((rng.next_f32() * (y1 - y0) as f32) as u32).min(y1 - y0 - 1);
+                        let cs =
+                            camera_sample(scene, &camera, (x, y, width, height), render_seed, 0);
+                        let mut cs_rng = cs.rng;
+                        probe_integrator.add_probe_luminance(
+                            scene,
+                            &cs.ray,
+                            cs.t_max,
+                            &mut cs_rng,
+                            &mut counters,
+                            (&mut unshadowed, &mut shadowed),
+                        );
+                        probes.unshadowed.push(unshadowed);
+                        probes.shadowed.push(shadowed);
+                    }
+                }
                 let reps = slice_representatives(
                     &clusters,
                     &local,
+                    &probes,
                     &footprints,
                     &weight,
                     config.slice_columns as usize,
+                    config.slice_tolerance as f64,
                     config.defensive,
                     &mut rng,
                 );
