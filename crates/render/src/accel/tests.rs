@@ -295,6 +295,22 @@ fn rays_at_shared_edges_and_vertices_never_escape_closed_meshes() {
     }
 }
 
+/// Whether a ray spawned from barycentrics `bary` of triangle `prim` of `mesh`, in a uniformly
+/// random direction, hits the mesh again (`brute` holds the mesh alone).
+fn spawned_ray_hits_again(
+    mesh: &TriangleMesh,
+    brute: &BruteForce,
+    prim: usize,
+    bary: crate::math::Vec2,
+    rng: &mut Pcg32,
+) -> bool {
+    let sp = mesh.surface_point_at(prim, bary);
+    let dir =
+        warp::square_to_uniform_sphere(crate::math::Vec2::new(rng.next_f32(), rng.next_f32()));
+    let ray = crate::math::spawn_ray(sp.p, sp.ng, dir);
+    brute.closest_hit(&ray, f32::INFINITY).is_some()
+}
+
 /// Rays spawned (`spawn_ray`) from points of large planes, through the origin and away from it,
 /// axis-aligned and tilted, never find their own plane again, on either side. Before the offset
 /// scaled with the largest coordinate, 1.4% of such rays on a 400 × 400 ground (as in
@@ -329,13 +345,7 @@ fn rays_spawned_from_large_planes_never_hit_them_again() {
             } else {
                 crate::math::Vec2::new(u, v)
             };
-            let sp = mesh.surface_point_at(prim, bary);
-            let dir = warp::square_to_uniform_sphere(crate::math::Vec2::new(
-                rng.next_f32(),
-                rng.next_f32(),
-            ));
-            let ray = crate::math::spawn_ray(sp.p, sp.ng, dir);
-            if brute.closest_hit(&ray, f32::INFINITY).is_some() {
+            if spawned_ray_hits_again(&mesh, &brute, prim, bary, &mut rng) {
                 self_hits += 1;
             }
         }
@@ -363,13 +373,8 @@ fn rays_spawned_from_large_planes_never_hit_them_again() {
             if b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0 {
                 continue;
             }
-            let sp = mesh.surface_point_at(prim, crate::math::Vec2::new(b1, b2));
-            let dir = warp::square_to_uniform_sphere(crate::math::Vec2::new(
-                rng.next_f32(),
-                rng.next_f32(),
-            ));
-            let ray = crate::math::spawn_ray(sp.p, sp.ng, dir);
-            if brute.closest_hit(&ray, f32::INFINITY).is_some() {
+            let bary = crate::math::Vec2::new(b1, b2);
+            if spawned_ray_hits_again(&mesh, &brute, prim, bary, &mut rng) {
                 self_hits += 1;
             }
             rays += 1;
