@@ -97,33 +97,95 @@ pub fn reflect(w: Vec3, n: Vec3) -> Vec3 {
     2.0 * w.dot(n) * n - w
 }
 
-/// Offsets a surface point along its geometric normal, towards the side of `dir`, far enough that
-/// a ray leaving it cannot hit the surface it starts on.
+/// Offsets a surface point along its geometric normal far enough that a ray leaving it towards
+/// the side of `dir` cannot hit the surface it starts on: the integer-ULP scheme of Wächter and
+/// Binder ("A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems, ch. 6),
+/// which bounds how well each coordinate of `p` is represented, plus `2⁻²⁰·max|pᵢ|` along the
+/// normal for what it misses: the watertight triangle test (Woop, Benthin, Wald 2013) shears
+/// the vertices, relative to the origin, by the ray's slopes, so its rounding reaches a few
+/// ε·max|v − o| in every projected coordinate (ε = 2⁻²⁴), also in one that is near 0 where
+/// the per-coordinate rule moves only 1.5·10⁻⁵. On scenes/sunsky's 400 × 400 ground through
+/// the origin (a point at (13.6, 0, 335.8): 1.5·10⁻⁵ in y against rounding of ~10⁻⁴) 1.4% of
+/// the spawned rays found the ground again at t ≈ 2·10⁻⁵, and the BVH hid some of them
+/// depending on its tree.
 ///
-/// The distance is `2⁻¹⁵·(1 + max|pᵢ|)`, the same for every coordinate. Per-coordinate rules
-/// (Wächter and Binder, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing
-/// Gems ch. 6, which this replaced) bound how well each coordinate of `p` is represented, but
-/// the watertight triangle test (Woop, Benthin, Wald 2013) mixes coordinates: it shears the
-/// vertices, relative to the origin, by the ray's slopes, so its rounding reaches a few
-/// ε·max|v − o| in every projected coordinate (ε = 2⁻²⁴). On a 400 × 400 ground plane through
-/// the origin, a point at (13.6, 0, 335.8) got 1.5·10⁻⁵ in y from the per-coordinate rule:
-/// 1.4% of the rays spawned there found the ground again at t ≈ 2·10⁻⁵. Mitsuba 3 likewise
-/// offsets by (1 + max|pᵢ|) times a constant. The constant is a compromise, measured (the
-/// accel tests' `rays_spawned_from_large_planes_never_hit_them_again`): 2⁻¹⁶ lets 3 of 20 000
-/// rays from within 4 units of that ground's centre hit it again, and a larger offset biases MIS
-/// where a ray leaves nearly tangent to a curved surface (it starts off the surface, so it
-/// meets the surface elsewhere than the direction's light-sampling density assumes): 2⁻¹³ made
-/// the unit furnace sphere 2·10⁻⁴ too dark (the analytic test). No rule of `p` alone is safe for
-/// every scene: near the centre of that ground the margin is below 2× (2⁻¹⁶ fails there), and a
-/// plane larger still around a point near the origin would need the hit triangle's extent.
+/// The added term is kept small because offsets bias MIS: a ray starts off its vertex, so the
+/// direction from vertex to vertex, from which other strategies recompute its density, is not
+/// the sampled one (at grazing angles by h/(t cos θ)). An isotropic 2⁻¹⁵·(1 + max|pᵢ|) instead
+/// (Mitsuba 3's form) put 89 of cornell-box's 6 852 MIS estimates beyond 1% of their recomputed
+/// densities (the MIS test allows 1%; this form: 25, the per-coordinate rule alone 17), and 2⁻¹³ made the unit furnace sphere
+/// 2·10⁻⁴ too dark. Left uncovered: points near the origin of a plane hundreds of units across
+/// (within a few units of sunsky's ground centre, a few in 10⁴ rays hit it again), which would
+/// need the hit triangle's extent carried with the surface point.
 #[inline]
 pub fn offset_ray_origin(p: Vec3, ng: Vec3, dir: Vec3) -> Vec3 {
     let n = if ng.dot(dir) < 0.0 { -ng } else { ng };
-    p + n * (OFFSET_RELATIVE * (1.0 + p.abs().max_element()))
+    let cross_coordinate = n * (OFFSET_OF_LARGEST * p.abs().max_element());
+    #[cfg(target_arch = "x86_64")]
+    {
+        offset_along_sse2(p, n) + cross_coordinate
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        offset_along_scalar(p, n) + cross_coordinate
+    }
 }
 
-/// The offset of [`offset_ray_origin`] per unit of (1 + the largest coordinate's magnitude).
-const OFFSET_RELATIVE: f32 = 1.0 / 32768.0;
+/// The offset along the normal per unit of the largest coordinate's magnitude.
+const OFFSET_OF_LARGEST: f32 = 1.0 / 1_048_576.0;
+const OFFSET_ORIGIN: f32 = 1.0 / 32.0;
+const OFFSET_FLOAT_SCALE: f32 = 1.0 / 65536.0;
+const OFFSET_INT_SCALE: f32 = 256.0;
+
+/// [`offset_ray_origin`] along the already side-chosen normal `n`, one coordinate at a time.
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+fn offset_along_scalar(p: Vec3, n: Vec3) -> Vec3 {
+    let comp = |p: f32, n: f32| -> f32 {
+        let of = (OFFSET_INT_SCALE * n) as i32;
+        let bits = p.to_bits() as i32;
+        let moved = f32::from_bits(bits.wrapping_add(if p < 0.0 { -of } else { of }) as u32);
+        if p.abs() < OFFSET_ORIGIN {
+            p + OFFSET_FLOAT_SCALE * n
+        } else {
+            moved
+        }
+    };
+    Vec3::new(comp(p.x, n.x), comp(p.y, n.y), comp(p.z, n.z))
+}
+
+/// The same operations on the three coordinates at once (SSE2, part of every x86-64): ~20
+/// instructions instead of ~90, and this runs twice per shadow ray. Bit-identical to the scalar
+/// form for unit (or zero) normals, where `256 n` is in range of the truncating conversion; a
+/// NaN normal component gives offset 0 there as `as i32` does.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn offset_along_sse2(p: Vec3, n: Vec3) -> Vec3 {
+    use std::arch::x86_64::*;
+    // SAFETY: SSE2 is part of the x86-64 baseline; only register arithmetic, no memory access.
+    unsafe {
+        let pv: __m128 = glam::Vec3A::from(p).into();
+        let nv: __m128 = glam::Vec3A::from(n).into();
+        let scaled = _mm_mul_ps(_mm_set1_ps(OFFSET_INT_SCALE), nv);
+        let scaled = _mm_and_ps(scaled, _mm_cmpeq_ps(scaled, scaled));
+        let scaled = _mm_min_ps(
+            _mm_max_ps(scaled, _mm_set1_ps(-16_777_216.0)),
+            _mm_set1_ps(16_777_216.0),
+        );
+        let of = _mm_cvttps_epi32(scaled);
+        // Negate the offset where p < 0: (of ^ m) − m with m all ones there.
+        let neg = _mm_castps_si128(_mm_cmplt_ps(pv, _mm_setzero_ps()));
+        let of = _mm_sub_epi32(_mm_xor_si128(of, neg), neg);
+        let moved = _mm_castsi128_ps(_mm_add_epi32(_mm_castps_si128(pv), of));
+        let abs = _mm_andnot_ps(_mm_set1_ps(-0.0), pv);
+        let near_origin = _mm_cmplt_ps(abs, _mm_set1_ps(OFFSET_ORIGIN));
+        let nudged = _mm_add_ps(pv, _mm_mul_ps(_mm_set1_ps(OFFSET_FLOAT_SCALE), nv));
+        let out = _mm_or_ps(
+            _mm_and_ps(near_origin, nudged),
+            _mm_andnot_ps(near_origin, moved),
+        );
+        Vec3::from(glam::Vec3A::from(out))
+    }
+}
 
 /// A ray leaving surface point `p` (geometric normal `ng`) in direction `dir`.
 #[inline]
@@ -163,6 +225,43 @@ mod tests {
             assert!((f.s.cross(f.t) - n).length() < 1e-5, "right-handed");
             let v = Vec3::new(0.2, -0.7, 0.4);
             assert!((f.to_world(f.to_local(v)) - v).length() < 1e-5);
+        }
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn simd_offset_is_bitwise_the_scalar_offset() {
+        // Coordinates on both sides of the near-origin threshold, signed zeros, large and tiny
+        // magnitudes, with unit normals of every direction and the zero normal.
+        let mut rng = crate::sampling::Pcg32::new(7, 3);
+        for k in 0..20_000 {
+            let coord = |rng: &mut crate::sampling::Pcg32| {
+                let mag = 10f32.powf(rng.next_f32() * 12.0 - 6.0);
+                let v = if rng.next_f32() < 0.5 { -mag } else { mag };
+                match k % 5 {
+                    0 => v * 1e-3,
+                    1 => OFFSET_ORIGIN.next_down().copysign(v),
+                    2 if rng.next_f32() < 0.3 => -0.0,
+                    _ => v,
+                }
+            };
+            let p = Vec3::new(coord(&mut rng), coord(&mut rng), coord(&mut rng));
+            let n = if k % 97 == 0 {
+                Vec3::ZERO
+            } else {
+                Vec3::new(
+                    rng.next_f32() - 0.5,
+                    rng.next_f32() - 0.5,
+                    rng.next_f32() - 0.5,
+                )
+                .normalize()
+            };
+            let (a, b) = (offset_along_sse2(p, n), offset_along_scalar(p, n));
+            assert_eq!(
+                [a.x.to_bits(), a.y.to_bits(), a.z.to_bits()],
+                [b.x.to_bits(), b.y.to_bits(), b.z.to_bits()],
+                "p = {p:?}, n = {n:?}"
+            );
         }
     }
 
