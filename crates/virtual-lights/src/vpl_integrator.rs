@@ -421,6 +421,28 @@ impl VplIntegrator<'_> {
         }
     }
 
+    /// The first gather vertex along `camera_ray` when virtual lights may still add a segment
+    /// there, with its receiver end and the pair seed of the cone integrals: what every
+    /// per-light gather at one camera sample starts from.
+    fn gathering_vertex<'s>(
+        &self,
+        scene: &'s Scene,
+        camera_ray: &Ray,
+        t_max: f32,
+        rng: &mut Pcg32,
+        counters: &mut RayCounters,
+    ) -> Option<(GatherVertex<'s>, Option<ReceiverEnd<'s>>, u64)> {
+        let (_, Some(x)) = self.first_gather_vertex(scene, camera_ray, t_max, rng, counters) else {
+            return None;
+        };
+        if x.segments >= self.depth_cap() {
+            return None;
+        }
+        let pair_seed = self.pair_seed(rng);
+        let receiver = self.receiver(&x);
+        Some((x, receiver, pair_seed))
+    }
+
     /// One row of the many-light matrix at one camera sample: adds the contribution of each
     /// light `i` to the radiance along `camera_ray` to `row[i]` (`row.len()` = number of
     /// lights). Emission and direct light, which are not virtual-light terms, are left out.
@@ -433,14 +455,11 @@ impl VplIntegrator<'_> {
         counters: &mut RayCounters,
         row: &mut [Rgb],
     ) {
-        let (_, Some(x)) = self.first_gather_vertex(scene, camera_ray, t_max, rng, counters) else {
+        let Some((x, receiver, pair_seed)) =
+            self.gathering_vertex(scene, camera_ray, t_max, rng, counters)
+        else {
             return;
         };
-        if x.segments >= self.depth_cap() {
-            return;
-        }
-        let pair_seed = self.pair_seed(rng);
-        let receiver = self.receiver(&x);
         for (i, entry) in row.iter_mut().enumerate().take(self.vpls.len()) {
             let c = self.light_contribution(scene, &x, receiver.as_ref(), i, pair_seed, counters);
             *entry += x.throughput * c;
@@ -461,14 +480,11 @@ impl VplIntegrator<'_> {
         counters: &mut RayCounters,
         (unshadowed, shadowed): (&mut [f32], &mut [f32]),
     ) {
-        let (_, Some(x)) = self.first_gather_vertex(scene, camera_ray, t_max, rng, counters) else {
+        let Some((x, receiver, pair_seed)) =
+            self.gathering_vertex(scene, camera_ray, t_max, rng, counters)
+        else {
             return;
         };
-        if x.segments >= self.depth_cap() {
-            return;
-        }
-        let pair_seed = self.pair_seed(rng);
-        let receiver = self.receiver(&x);
         let n = self.vpls.len().min(unshadowed.len()).min(shadowed.len());
         for i in 0..n {
             if x.segments + 1 + self.vpls.bounce[i] as i32 > self.depth_cap() {
