@@ -22,7 +22,8 @@
 //! - the lights the first rows did not see, and those no row saw (clustered by position).
 //!
 //! `RAYON_NUM_THREADS` sets the threads; `MRCS_DIAG=1` prints, per run, the eight pixels with the
-//! largest share of the relMSE and both images' values there.
+//! largest share of the relMSE, both images' values there, and the four representatives that
+//! add most at each (scaled contribution, scale, radius, distance, bounce).
 
 mod common;
 
@@ -243,6 +244,7 @@ fn main() {
                             mrcs_subset[i],
                             brute_subset[i]
                         );
+                        diag_pixel(&scene, &columns, subset[i], side, settings.seed);
                     }
                 }
                 errors.push(e);
@@ -271,5 +273,51 @@ fn main() {
                 println!("  relMSE of each run: {}", all_errors.join(" "));
             }
         }
+    }
+}
+
+/// The representatives that add most at `pixel` (its slice's set): their scale, the scaled
+/// contribution's luminance, the light's radius, distance and bounce.
+fn diag_pixel(
+    scene: &Scene,
+    columns: &virtual_lights::mrcs::MrcsIntegrator,
+    pixel: (u32, u32),
+    side: u32,
+    seed: u64,
+) {
+    let gather = columns
+        .slices
+        .get(columns.grid.slice_of(pixel))
+        .unwrap_or(&columns.global);
+    let camera = scene.camera.prepare(side, side);
+    let cs = integrator::camera_sample(scene, &camera, (pixel.0, pixel.1, side, side), seed, 0);
+    let mut rng = cs.rng;
+    let mut counters = integrator::RayCounters::default();
+    let mut row = vec![Rgb::ZERO; gather.vpls.len()];
+    gather.add_light_contributions(scene, &cs.ray, cs.t_max, &mut rng, &mut counters, &mut row);
+    let total: f32 = row.iter().map(|c| luminance(*c)).sum();
+    let mut by: Vec<(f32, usize)> = row.iter().map(|c| luminance(*c)).zip(0..).collect();
+    by.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let hit = scene
+        .accel
+        .closest_hit(&cs.ray, cs.t_max)
+        .map(|h| scene.surface_point(&h).p);
+    for &(l, k) in by.iter().take(4) {
+        let scale = gather.light_scale.map_or(1.0, |s| s[k]);
+        let radius = match gather.lights {
+            LightShape::Spheres(s) => s.radius.get(k).copied().unwrap_or(0.0),
+            _ => 0.0,
+        };
+        let d = hit.map_or(f32::NAN, |p| (p - gather.vpls.position[k]).length());
+        eprintln!(
+            "      rep: {:.3} of {:.3} (scale {:.1}, unscaled {:.4}), r {:.4}, d {:.3}, bounce {}",
+            l,
+            total,
+            scale,
+            l / scale,
+            radius,
+            d,
+            gather.vpls.bounce[k]
+        );
     }
 }

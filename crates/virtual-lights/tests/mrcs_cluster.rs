@@ -315,8 +315,8 @@ fn zero_weight_clusters_are_drawn_uniformly() {
     );
 }
 
-/// A slice's representatives (global clusters refined by three local rows, drawn by local norms,
-/// footprints and, in the adaptive case, probes; defensive share 0.2) estimate the sum of all
+/// A slice's representatives (global clusters refined by three local rows and two footprint
+/// rows, drawn by local norms, footprints and, in the adaptive case, probes; defensive share 0.2) estimate the sum of all
 /// columns without bias at every row — the rows the slice saw and the five it did not (the
 /// slice's other pixels) — whether the refinement runs to its cap of 40 (tolerance 0) or stops
 /// where the predicted errors fall to the tolerance (checked to stop between 20 and 40). 4 000
@@ -351,6 +351,17 @@ fn slice_representatives_are_unbiased_at_every_row() {
             })
             .collect(),
     };
+    // Footprint rows for the refinement: two runs, each on a random third of the lights.
+    let footprint_rows: Vec<Vec<f32>> = (0..2)
+        .map(|_| {
+            (0..400)
+                .map(|_| {
+                    let u = f.next_f32();
+                    if u < 1.0 / 3.0 { 3.0 * u } else { 0.0 }
+                })
+                .collect()
+        })
+        .collect();
     let exact = total(&c, 0..400);
     let draws = 4000u64;
     for (tolerance, probes, name) in [
@@ -365,6 +376,7 @@ fn slice_representatives_are_unbiased_at_every_row() {
                 &local,
                 &probes,
                 &footprints,
+                &footprint_rows,
                 &norm,
                 40,
                 tolerance,

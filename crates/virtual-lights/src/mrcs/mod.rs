@@ -40,8 +40,8 @@ use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
 use slice::{
-    LightPositions, Probes, RowMatrix, SliceGrid, footprint_weights, neighbour_rows,
-    slice_representatives,
+    FOOTPRINT_ROWS, LightPositions, Probes, RowMatrix, SliceGrid, footprints_by_group,
+    neighbour_rows, slice_representatives,
 };
 use std::collections::HashSet;
 use std::time::Instant;
@@ -626,7 +626,8 @@ pub fn reduce_lights(
             .map(|(s, rows)| {
                 let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
                 let local = by_row.local_columns(rows);
-                let footprints = footprint_weights(&lights, &slice_points[s]);
+                let (footprints, footprint_rows) =
+                    footprints_by_group(&lights, &slice_points[s], FOOTPRINT_ROWS);
                 let mut probes = Probes::default();
                 if config.slice_probes > 0 {
                     // Every light's contribution, without and with visibility, at a few random
@@ -660,6 +661,7 @@ pub fn reduce_lights(
                     &local,
                     &probes,
                     &footprints,
+                    &footprint_rows,
                     &weight,
                     config.slice_columns as usize,
                     config.slice_tolerance as f64,

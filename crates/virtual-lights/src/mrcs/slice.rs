@@ -24,6 +24,13 @@ use super::cluster::{ReducedColumns, Representative, pick_representatives, refin
 use render::math::{Vec3, Vec4};
 use render::sampling::Pcg32;
 
+/// Runs of a slice's pixels whose footprints are rows of its refinement
+/// ([`footprints_by_group`]): 16 runs of about 4 pixels on the 8 × 8 slices of a 128² film with
+/// 256 rows. At 10⁵ lights (cap 4 096 per slice, six draws) staircase2's relMSE against brute force
+/// went from 0.0060–0.036 (median 0.0093) without them to 0.0041–0.019 (median 0.0054), lower in
+/// every draw (docs/results/mrcs.md).
+pub const FOOTPRINT_ROWS: usize = 16;
+
 /// The grid of `gx × gy` blocks that cuts a `width × height` film into about `rows` blocks of
 /// about square shape; block (bx, by) covers x in [bx·width/gx, (bx+1)·width/gx), likewise y.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -174,6 +181,19 @@ impl RowMatrix {
 /// and nonzero for a light that lights a pixel of the slice although no row near it saw it — a
 /// VSL's small bright spot between rows, the case that makes a representative's scale blow up.
 pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> [Vec<f32>; 2] {
+    footprints_by_group(lights, points, 1).0
+}
+
+/// [`footprint_weights`] over the whole slice (`points` its pixels' first hits, in raster
+/// order), and the widened ones of each of at most `groups` runs of consecutive points (whole
+/// groups of four, about `points.len()/groups` points each): the rows that let the refinement
+/// tell apart lights lighting different parts of the slice ([`slice_representatives`]). One
+/// pass over the points gives both.
+pub fn footprints_by_group(
+    lights: &LightPositions,
+    points: &[(Vec3, Vec3)],
+    groups: usize,
+) -> ([Vec<f32>; 2], Vec<Vec<f32>>) {
     // The points in structure-of-arrays groups of four SIMD lanes, padded with points of weight 0,
     // so that the inner loop has no branch.
     let lanes: Vec<[Vec4; 7]> = points
@@ -195,33 +215,42 @@ pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> [V
         .collect();
     let n = lights.position.len();
     let (mut plain, mut widened) = (vec![0.0f32; n], vec![0.0f32; n]);
+    let lanes_per_run = lanes.len().div_ceil(groups.max(1)).max(1);
+    let mut rows = vec![vec![0.0f32; n]; lanes.len().div_ceil(lanes_per_run)];
+    let finite = |w: f32| if w.is_finite() { w } else { 0.0 };
     for j in 0..n {
         let (p, nl) = (lights.position[j], lights.normal[j]);
         let r = lights.radius.get(j).copied().unwrap_or(0.0);
         let (r, r2) = (Vec4::splat(r), Vec4::splat((r * r).max(1e-12)));
         let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
         let (lx, ly, lz) = (Vec4::splat(nl.x), Vec4::splat(nl.y), Vec4::splat(nl.z));
-        let (mut acc_plain, mut acc_widened) = (Vec4::ZERO, Vec4::ZERO);
-        for [qx, qy, qz, nx, ny, nz, weight] in &lanes {
-            let (dx, dy, dz) = (*qx - px, *qy - py, *qz - pz);
-            // A point at the light's centre gets 1/r² widened (inside the sphere) and 0 plain
-            // (and 0 for a point light), never 0 · ∞.
-            let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
-            let inv = Vec4::ONE / d2.sqrt();
-            let cos_light = (lx * dx + ly * dy + lz * dz).abs() * inv;
-            let cos_point = -(*nx * dx + *ny * dy + *nz * dz) * inv;
-            let falloff = *weight / d2.max(r2);
-            acc_plain += cos_light * cos_point.max(Vec4::ZERO) * falloff;
-            let spread = r * inv;
-            acc_widened += (cos_light + spread).min(Vec4::ONE)
-                * (cos_point + spread).clamp(Vec4::ZERO, Vec4::ONE)
-                * falloff;
+        let mut acc_plain = Vec4::ZERO;
+        let mut acc_widened = 0.0f32;
+        for (run, run_lanes) in lanes.chunks(lanes_per_run).enumerate() {
+            let mut acc_run = Vec4::ZERO;
+            for [qx, qy, qz, nx, ny, nz, weight] in run_lanes {
+                let (dx, dy, dz) = (*qx - px, *qy - py, *qz - pz);
+                // A point at the light's centre gets 1/r² widened (inside the sphere) and 0
+                // plain (and 0 for a point light), never 0 · ∞.
+                let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
+                let inv = Vec4::ONE / d2.sqrt();
+                let cos_light = (lx * dx + ly * dy + lz * dz).abs() * inv;
+                let cos_point = -(*nx * dx + *ny * dy + *nz * dz) * inv;
+                let falloff = *weight / d2.max(r2);
+                acc_plain += cos_light * cos_point.max(Vec4::ZERO) * falloff;
+                let spread = r * inv;
+                acc_run += (cos_light + spread).min(Vec4::ONE)
+                    * (cos_point + spread).clamp(Vec4::ZERO, Vec4::ONE)
+                    * falloff;
+            }
+            let w = finite(lights.power[j] * acc_run.element_sum());
+            rows[run][j] = w;
+            acc_widened += w;
         }
-        let finite = |w: f32| if w.is_finite() { w } else { 0.0 };
         plain[j] = finite(lights.power[j] * acc_plain.element_sum());
-        widened[j] = finite(lights.power[j] * acc_widened.element_sum());
+        widened[j] = acc_widened;
     }
-    [plain, widened]
+    ([plain, widened], rows)
 }
 
 /// Where the lights are, for [`footprint_weights`].
@@ -234,11 +263,13 @@ pub struct LightPositions<'a> {
     pub radius: &'a [f32],
 }
 
-/// One slice's representatives: `global` refined by the local columns `local`, extended by the
-/// unshadowed probe rows `probes` (one luminance per light and probe pixel, counted as a grey RGB
-/// entry), to at most `target` clusters, or fewer where the refinement's predicted relative
-/// error over those rows falls to `tolerance` first ([`refine_clusters`]; 0: always to
-/// `target`); then one representative per cluster drawn with probability
+/// One slice's representatives: `global` refined by the local columns `local` (each row
+/// relative to its sum) and the `footprint_rows` (each at sum 1, as much as a row that saw
+/// all of that part of the slice: lights whose footprints fall on different parts of the slice
+/// are split even where no row saw them; [`footprints_by_group`]), to at most `target` clusters,
+/// or fewer where the refinement's predicted relative error over those rows — and, with
+/// `probes`, at the probes ([`probe_error`]) — falls to `tolerance` first ([`refine_clusters`];
+/// 0: always to `target`); then one representative per cluster drawn with probability
 /// p_j = (1 − δ) · mean_k (w_kj / Σ_C w_k) + δ/|C| (δ = `defensive`), the mean over the
 /// weightings w_k that are not all zero on the cluster: the local norms ‖ρ_j‖ (how the nearby
 /// rows see the lights), each of `footprints` (where a light can reach the slice's pixels at
@@ -252,6 +283,7 @@ pub fn slice_representatives(
     local: &ReducedColumns,
     probes: &Probes,
     footprints: &[Vec<f32>],
+    footprint_rows: &[Vec<f32>],
     fallback: &[f32],
     target: usize,
     tolerance: f64,
@@ -266,7 +298,7 @@ pub fn slice_representatives(
     });
     // The refinement sees each local row relative to its true sum (its luminance plus 0.01, as
     // relMSE's ε), so that the predicted error is the rows' mean relative variance.
-    let relative = relative_rows(local);
+    let relative = with_unit_rows(relative_rows(local), footprint_rows);
     let relative_norm = relative.norms();
     let mut clusters = refine_clusters(
         &relative,
@@ -392,6 +424,24 @@ pub fn probe_error(
         .map(|(v, t)| v / (t * t + 0.01))
         .sum::<f64>()
         / probes.len() as f64
+}
+
+/// `columns` with one more entry per light for each of `rows`, that row scaled to sum 1 over
+/// the lights (a row of zeros stays zero).
+fn with_unit_rows(columns: ReducedColumns, rows: &[Vec<f32>]) -> ReducedColumns {
+    if rows.is_empty() {
+        return columns;
+    }
+    let mut extra = ReducedColumns::zeros(rows.len(), columns.len());
+    for (k, row) in rows.iter().enumerate() {
+        let total: f64 = row.iter().map(|&w| w as f64).sum();
+        if total > 0.0 && total.is_finite() {
+            for (j, &w) in row.iter().enumerate() {
+                extra.column_mut(j)[k] = (w as f64 / total) as f32;
+            }
+        }
+    }
+    columns.stacked(&extra)
 }
 
 /// `local` with each row's RGB entries divided by the luminance of the row's sum over all
@@ -530,6 +580,78 @@ mod tests {
         }
     }
 
+    /// Grouping does not change the slice's footprints; the runs' rows sum to its widened one,
+    /// and each is the widened footprint of its points alone.
+    #[test]
+    fn footprints_by_group_sum_to_the_slice() {
+        let mut rng = Pcg32::new(8, 9);
+        let mut v = || Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0;
+        let position: Vec<Vec3> = (0..5).map(|_| v()).collect();
+        let normal: Vec<Vec3> = (0..5).map(|_| v().normalize()).collect();
+        let power = [1.0, 2.0, 0.5, 3.0, 1.0];
+        let radius = [0.1, 0.2, 0.05, 0.3, 0.01];
+        let points: Vec<(Vec3, Vec3)> = (0..11).map(|_| (v(), v().normalize())).collect();
+        let lights = LightPositions {
+            position: &position,
+            normal: &normal,
+            power: &power,
+            radius: &radius,
+        };
+        let whole = footprint_weights(&lights, &points);
+        let (total, rows) = footprints_by_group(&lights, &points, 4);
+        assert_eq!(
+            rows.len(),
+            3,
+            "11 points, three groups of four lanes, one group a run"
+        );
+        let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs().max(1e-6);
+        for j in 0..5 {
+            for k in 0..2 {
+                assert!(close(total[k][j], whole[k][j]), "light {j}, footprint {k}");
+            }
+            let runs: f32 = rows.iter().map(|r| r[j]).sum();
+            assert!(close(runs, whole[1][j]), "light {j}: runs {runs}");
+            for (run, range) in [(0, 0..4), (1, 4..8), (2, 8..11)] {
+                let alone = footprint_weights(&lights, &points[range])[1][j];
+                assert!(close(rows[run][j], alone), "light {j}, run {run}");
+            }
+        }
+    }
+
+    /// Lights that no local row sees stay in one cluster unless footprint rows tell them apart:
+    /// two lights that light different runs of the slice are split by those rows.
+    #[test]
+    fn footprint_rows_split_lights_no_row_saw() {
+        let columns = ReducedColumns::zeros(3, 2);
+        let global = vec![vec![0, 1]];
+        let fallback = [1.0, 1.0];
+        let footprint = [vec![1.0, 1.0]];
+        let draw = |rows: &[Vec<f32>]| {
+            slice_representatives(
+                &global,
+                &columns,
+                &Probes::default(),
+                &footprint,
+                rows,
+                &fallback,
+                2,
+                0.0,
+                0.2,
+                &mut Pcg32::new(3, 4),
+            )
+        };
+        assert_eq!(draw(&[]).len(), 1, "no row tells the two apart");
+        let apart = draw(&[vec![1.0, 0.0], vec![0.0, 1.0]]);
+        assert_eq!(apart.len(), 2, "{apart:?}");
+        assert!(apart.iter().all(|r| r.scale == 1.0));
+        let alike = draw(&[vec![1.0, 1.0], vec![2.0, 2.0]]);
+        assert_eq!(
+            alike.len(),
+            1,
+            "footprints in proportion tell nothing: {alike:?}"
+        );
+    }
+
     /// Two lights that look alike over all rows but light different rows near a slice are
     /// split for that slice; where the local rows see no difference the cluster stays whole.
     #[test]
@@ -553,6 +675,7 @@ mod tests {
             &near,
             &Probes::default(),
             &footprint,
+            &[],
             &fallback,
             2,
             0.0,
@@ -567,6 +690,7 @@ mod tests {
             &far,
             &Probes::default(),
             &footprint,
+            &[],
             &fallback,
             2,
             0.0,
