@@ -27,7 +27,7 @@ use render::sampling::Pcg32;
 /// Runs of a slice's pixels whose footprints are rows of its refinement
 /// ([`footprints_by_group`]): 16 runs of about 4 pixels on the 8 × 8 slices of a 128² film with
 /// 256 rows. At 10⁵ lights (cap 4 096 per slice, six draws) staircase2's relMSE against brute force
-/// went from 0.0060–0.036 (median 0.0093) without them to 0.0041–0.019 (median 0.0054), lower in
+/// went from 0.0060–0.036 (median 0.0093) without them to 0.0041–0.019 (median 0.0050), lower in
 /// every draw (docs/results/mrcs.md).
 pub const FOOTPRINT_ROWS: usize = 16;
 
