@@ -7,7 +7,7 @@ use virtual_lights::mrcs::cluster::{
     ReducedColumns, cluster_columns, cluster_unseen, dot, pick_representatives, predicted_error,
     refine_clusters,
 };
-use virtual_lights::mrcs::slice::{Probes, RowMatrix, slice_representatives};
+use virtual_lights::mrcs::slice::{Probes, RowMatrix, SliceColumns, slice_representatives};
 
 /// `n` columns of length `dim` with entries from `entry(light, k)`.
 fn columns(n: usize, dim: usize, mut entry: impl FnMut(usize, usize) -> f32) -> ReducedColumns {
@@ -327,7 +327,7 @@ fn slice_representatives_are_unbiased_at_every_row() {
     let c = family_columns(400, 24, 6, 13);
     let norm = c.norms();
     let global = cluster_columns(&c, &norm, 20, &mut Pcg32::new(4, 4));
-    let local = RowMatrix::new(&c, 8).local_columns(&[0, 3, 5]);
+    let matrix = RowMatrix::new(&c, 8);
     // Footprints on half of the lights only, unrelated to the columns.
     let mut f = Pcg32::new(9, 9);
     let footprints = [(0..400)
@@ -362,6 +362,7 @@ fn slice_representatives_are_unbiased_at_every_row() {
                 .collect()
         })
         .collect();
+    let local = SliceColumns::new(&matrix, &[0, 3, 5], &footprint_rows);
     let exact = total(&c, 0..400);
     let draws = 4000u64;
     for (tolerance, probes, name) in [
@@ -376,7 +377,6 @@ fn slice_representatives_are_unbiased_at_every_row() {
                 &local,
                 &probes,
                 &footprints,
-                &footprint_rows,
                 &norm,
                 40,
                 tolerance,

@@ -26,7 +26,7 @@ use render::sampling::distribution::Distribution1D;
 use std::collections::BinaryHeap;
 
 /// The reduced matrix stored by column: column j is `data[j·dim .. (j+1)·dim]`.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct ReducedColumns {
     /// Length of one reduced column (3 × rows).
     pub dim: usize,
@@ -384,12 +384,22 @@ fn split_on_random_line(
         for j in sequence {
             let col = columns.column(j as usize);
             let n = norm[j as usize] as f64;
-            // ‖S + ρ‖² = ‖S‖² + 2 S·ρ + ‖ρ‖².
-            let mut s_dot = 0.0f64;
-            for (acc, &x) in sum.iter_mut().zip(col) {
-                s_dot += *acc * x as f64;
+            // ‖S + ρ‖² = ‖S‖² + 2 S·ρ + ‖ρ‖²; S·ρ in four partial sums, so that the additions
+            // do not wait on each other (one chain of 3·rows additions bounded this loop).
+            let mut s_dot = [0.0f64; 4];
+            let mut acc4 = sum.chunks_exact_mut(4);
+            let mut col4 = col.chunks_exact(4);
+            for (acc, x) in (&mut acc4).zip(&mut col4) {
+                for k in 0..4 {
+                    s_dot[k] += acc[k] * x[k] as f64;
+                    acc[k] += x[k] as f64;
+                }
+            }
+            for (acc, &x) in acc4.into_remainder().iter_mut().zip(col4.remainder()) {
+                s_dot[0] += *acc * x as f64;
                 *acc += x as f64;
             }
+            let s_dot = (s_dot[0] + s_dot[1]) + (s_dot[2] + s_dot[3]);
             sum_sq += 2.0 * s_dot + n * n;
             norm_sum += n;
             out.push(cost_of(norm_sum, sum_sq));

@@ -40,8 +40,8 @@ use render::sampling::Pcg32;
 use render::sampling::rng::mix64;
 use render::scene::Scene;
 use slice::{
-    FOOTPRINT_ROWS, LightPositions, Probes, RowMatrix, SliceGrid, footprints_by_group,
-    neighbour_rows, slice_representatives,
+    FOOTPRINT_ROWS, LightPositions, Probes, RowMatrix, SliceColumns, SliceGrid,
+    footprints_by_group, neighbour_rows, slice_representatives,
 };
 use std::collections::HashSet;
 use std::time::Instant;
@@ -599,12 +599,12 @@ pub fn reduce_lights(
             .iter()
             .map(|&c| luminance(c))
             .collect();
-        let lights = LightPositions {
-            position: &integrator.vpls.position,
-            normal: &integrator.vpls.normal_shading,
-            power: &power,
+        let lights = LightPositions::new(
+            &integrator.vpls.position,
+            &integrator.vpls.normal_shading,
+            &power,
             radius,
-        };
+        );
         let salt = (u64::from(rng.next_u32()) << 32) | u64::from(rng.next_u32());
         let by_row = RowMatrix::new(&row_columns, first_rows);
         drop(row_columns);
@@ -623,11 +623,12 @@ pub fn reduce_lights(
         neighbours
             .par_iter()
             .enumerate()
-            .map(|(s, rows)| {
+            // Each worker's slices share one SliceColumns' storage.
+            .map_init(SliceColumns::default, |local, (s, rows)| {
                 let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
-                let local = by_row.local_columns(rows);
                 let (footprints, footprint_rows) =
                     footprints_by_group(&lights, &slice_points[s], FOOTPRINT_ROWS);
+                local.rebuild(&by_row, rows, &footprint_rows);
                 let mut probes = Probes::default();
                 if config.slice_probes > 0 {
                     // Every light's contribution, without and with visibility, at a few random
@@ -658,10 +659,9 @@ pub fn reduce_lights(
                 }
                 let reps = slice_representatives(
                     &clusters,
-                    &local,
+                    local,
                     &probes,
                     &footprints,
-                    &footprint_rows,
                     &weight,
                     config.slice_columns as usize,
                     config.slice_tolerance as f64,

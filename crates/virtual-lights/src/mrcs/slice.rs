@@ -20,7 +20,7 @@
 //! positive probability (the defensive share), so each pixel's estimate stays unbiased over the
 //! representative draws, as with the global clustering.
 
-use super::cluster::{ReducedColumns, Representative, pick_representatives, refine_clusters};
+use super::cluster::{ReducedColumns, Representative, dot, pick_representatives, refine_clusters};
 use render::math::{Vec3, Vec4};
 use render::sampling::Pcg32;
 
@@ -132,10 +132,12 @@ pub fn neighbour_rows(
 
 /// The reduced matrix by row (row r holds every light's RGB entry, light after light), so that
 /// a slice's few rows are read as a few contiguous runs instead of one cache line per light and
-/// row.
+/// row; with each row's scale to relative entries, 1/(luminance of its sum over all lights + 0.01)
+/// (relMSE's ε), which every slice that uses the row shares.
 pub struct RowMatrix {
     pub lights: usize,
     pub data: Vec<f32>,
+    pub relative_scale: Vec<f32>,
 }
 
 impl RowMatrix {
@@ -143,31 +145,125 @@ impl RowMatrix {
     pub fn new(columns: &ReducedColumns, rows: usize) -> Self {
         let lights = columns.len();
         let mut data = vec![0.0f32; 3 * lights * rows];
+        let mut sum = vec![0.0f64; 3 * rows];
         for j in 0..lights {
             let col = columns.column(j);
             for r in 0..rows {
                 let at = 3 * (r * lights + j);
                 data[at..at + 3].copy_from_slice(&col[3 * r..3 * r + 3]);
             }
-        }
-        Self { lights, data }
-    }
-
-    /// The columns restricted to `rows`.
-    pub fn local_columns(&self, rows: &[usize]) -> ReducedColumns {
-        let n = self.lights;
-        let runs: Vec<&[f32]> = rows
-            .iter()
-            .map(|&r| &self.data[3 * r * n..3 * (r + 1) * n])
-            .collect();
-        let mut out = ReducedColumns::zeros(3 * rows.len(), n);
-        for j in 0..n {
-            let dst = out.column_mut(j);
-            for (k, run) in runs.iter().enumerate() {
-                dst[3 * k..3 * k + 3].copy_from_slice(&run[3 * j..3 * j + 3]);
+            for (s, &x) in sum.iter_mut().zip(col) {
+                *s += x as f64;
             }
         }
+        let relative_scale = sum
+            .chunks_exact(3)
+            .map(|s| {
+                let l = 0.2126 * s[0] + 0.7152 * s[1] + 0.0722 * s[2];
+                (1.0 / (l.max(0.0) + 0.01)) as f32
+            })
+            .collect();
+        Self {
+            lights,
+            data,
+            relative_scale,
+        }
+    }
+}
+
+/// What one slice's refinement reads, built in one pass over the lights: each light's column
+/// of RGB entries at the slice's rows (`local_norm`, its norm, weighs representatives), and the
+/// column the refinement splits by — those entries relative to their rows' sums (so that the
+/// predicted error is the rows' mean relative variance) followed by the light's share of each
+/// footprint row (each row at sum 1, as much as a row that saw that part of the slice:
+/// [`footprints_by_group`]) — with its norms.
+#[derive(Default)]
+pub struct SliceColumns {
+    pub local_norm: Vec<f32>,
+    pub relative: ReducedColumns,
+    pub relative_norm: Vec<f32>,
+}
+
+impl SliceColumns {
+    pub fn new(matrix: &RowMatrix, rows: &[usize], footprint_rows: &[Vec<f32>]) -> Self {
+        let mut out = Self::default();
+        out.rebuild(matrix, rows, footprint_rows);
         out
+    }
+
+    /// [`SliceColumns::new`] in the storage of `self`: the relative columns are 3·rows +
+    /// footprint rows wide for every light (tens of MB at 10⁵ lights), and a slice that reuses
+    /// the previous one's allocation neither faults its pages in again nor zeroes them.
+    pub fn rebuild(&mut self, matrix: &RowMatrix, rows: &[usize], footprint_rows: &[Vec<f32>]) {
+        let n = matrix.lights;
+        let runs: Vec<(&[f32], f32)> = rows
+            .iter()
+            .map(|&r| {
+                (
+                    &matrix.data[3 * r * n..3 * (r + 1) * n],
+                    matrix.relative_scale[r],
+                )
+            })
+            .collect();
+        // A footprint row of zeros (or of no finite sum) stays zero.
+        let unit: Vec<(&[f32], f64)> = footprint_rows
+            .iter()
+            .map(|row| {
+                let total: f64 = row.iter().map(|&w| w as f64).sum();
+                let inv = if total > 0.0 && total.is_finite() {
+                    1.0 / total
+                } else {
+                    0.0
+                };
+                (row.as_slice(), inv)
+            })
+            .collect();
+        let dim = 3 * runs.len() + unit.len();
+        self.relative.dim = dim;
+        // Every entry is written below: keep what the last slice left, fill only new length.
+        self.relative.data.truncate(dim * n);
+        self.relative.data.resize(dim * n, 0.0);
+        self.local_norm.clear();
+        self.relative_norm.clear();
+        // A block of lights at a time: each run is read contiguously, and the block's columns
+        // being written stay in the first-level cache.
+        const BLOCK: usize = 32;
+        let mut local_sq = [0.0f32; BLOCK];
+        for (block, columns) in self
+            .relative
+            .data
+            .chunks_mut(BLOCK * dim.max(1))
+            .enumerate()
+        {
+            let j0 = block * BLOCK;
+            let lights = columns.len() / dim;
+            local_sq[..lights].fill(0.0);
+            for (k, &(run, scale)) in runs.iter().enumerate() {
+                let entries = &run[3 * j0..3 * (j0 + lights)];
+                for (b, rgb) in entries.chunks_exact(3).enumerate() {
+                    let column = &mut columns[b * dim + 3 * k..b * dim + 3 * k + 3];
+                    for c in 0..3 {
+                        column[c] = rgb[c] * scale;
+                    }
+                    local_sq[b] += rgb[0] * rgb[0] + rgb[1] * rgb[1] + rgb[2] * rgb[2];
+                }
+            }
+            for (k, &(row, inv)) in unit.iter().enumerate() {
+                for (b, &w) in row[j0..j0 + lights].iter().enumerate() {
+                    columns[b * dim + 3 * runs.len() + k] = (w as f64 * inv) as f32;
+                }
+            }
+            self.local_norm
+                .extend(local_sq[..lights].iter().map(|&q| q.sqrt()));
+            self.relative_norm.extend(
+                columns
+                    .chunks_exact(dim.max(1))
+                    .map(|column| dot(column, column).sqrt()),
+            );
+        }
+        // No rows at all (dim 0): nothing was written, every light is unseen.
+        self.local_norm.resize(n, 0.0);
+        self.relative_norm.resize(n, 0.0);
     }
 }
 
@@ -186,87 +282,126 @@ pub fn footprint_weights(lights: &LightPositions, points: &[(Vec3, Vec3)]) -> [V
 
 /// [`footprint_weights`] over the whole slice (`points` its pixels' first hits, in raster
 /// order), and the widened ones of each of at most `groups` runs of consecutive points (whole
-/// groups of four, about `points.len()/groups` points each): the rows that let the refinement
-/// tell apart lights lighting different parts of the slice ([`slice_representatives`]). One
-/// pass over the points gives both.
+/// multiples of four points, about `points.len()/groups` each): the rows that let the
+/// refinement tell apart lights lighting different parts of the slice
+/// ([`slice_representatives`]). One pass over the points gives both.
 pub fn footprints_by_group(
     lights: &LightPositions,
     points: &[(Vec3, Vec3)],
     groups: usize,
 ) -> ([Vec<f32>; 2], Vec<Vec<f32>>) {
-    // The points in structure-of-arrays groups of four SIMD lanes, padded with points of weight 0,
-    // so that the inner loop has no branch.
-    let lanes: Vec<[Vec4; 7]> = points
-        .chunks(4)
-        .map(|c| {
-            let lane = |f: &dyn Fn(&(Vec3, Vec3)) -> f32| {
-                Vec4::from_array(std::array::from_fn(|l| c.get(l).map_or(0.0, f)))
-            };
-            [
-                lane(&|q| q.0.x),
-                lane(&|q| q.0.y),
-                lane(&|q| q.0.z),
-                lane(&|q| q.1.x),
-                lane(&|q| q.1.y),
-                lane(&|q| q.1.z),
-                lane(&|_| 1.0),
-            ]
-        })
+    let n = lights.len;
+    // Four lights in the SIMD lanes, one point broadcast to all four: every lane's sum is one
+    // light's, so that no horizontal sum is needed.
+    let broadcast: Vec<[Vec4; 6]> = points
+        .iter()
+        .map(|(q, nq)| [q.x, q.y, q.z, nq.x, nq.y, nq.z].map(Vec4::splat))
         .collect();
-    let n = lights.position.len();
+    let per_run = 4 * points.len().div_ceil(4).div_ceil(groups.max(1)).max(1);
     let (mut plain, mut widened) = (vec![0.0f32; n], vec![0.0f32; n]);
-    let lanes_per_run = lanes.len().div_ceil(groups.max(1)).max(1);
-    let mut rows = vec![vec![0.0f32; n]; lanes.len().div_ceil(lanes_per_run)];
-    let finite = |w: f32| if w.is_finite() { w } else { 0.0 };
-    for j in 0..n {
-        let (p, nl) = (lights.position[j], lights.normal[j]);
-        let r = lights.radius.get(j).copied().unwrap_or(0.0);
-        let (r, r2) = (Vec4::splat(r), Vec4::splat((r * r).max(1e-12)));
-        let (px, py, pz) = (Vec4::splat(p.x), Vec4::splat(p.y), Vec4::splat(p.z));
-        let (lx, ly, lz) = (Vec4::splat(nl.x), Vec4::splat(nl.y), Vec4::splat(nl.z));
+    let mut rows = vec![vec![0.0f32; n]; points.len().div_ceil(per_run)];
+    let finite = |w: Vec4| Vec4::select(w.is_finite_mask(), w, Vec4::ZERO);
+    for (g, [px, py, pz, lx, ly, lz, power, r, inv_r2]) in lights.lanes.iter().enumerate() {
+        let (j, lanes) = (4 * g, (n - 4 * g).min(4));
+        let store =
+            |out: &mut [f32], w: Vec4| out[j..j + lanes].copy_from_slice(&w.to_array()[..lanes]);
         let mut acc_plain = Vec4::ZERO;
-        let mut acc_widened = 0.0f32;
-        for (run, run_lanes) in lanes.chunks(lanes_per_run).enumerate() {
+        let mut acc_widened = Vec4::ZERO;
+        for (run, run_points) in broadcast.chunks(per_run).enumerate() {
             let mut acc_run = Vec4::ZERO;
-            for [qx, qy, qz, nx, ny, nz, weight] in run_lanes {
-                let (dx, dy, dz) = (*qx - px, *qy - py, *qz - pz);
+            for [qx, qy, qz, nx, ny, nz] in run_points {
+                let (dx, dy, dz) = (*qx - *px, *qy - *py, *qz - *pz);
                 // A point at the light's centre gets 1/r² widened (inside the sphere) and 0
                 // plain (and 0 for a point light), never 0 · ∞.
                 let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
-                let inv = Vec4::ONE / d2.sqrt();
-                let cos_light = (lx * dx + ly * dy + lz * dz).abs() * inv;
+                let inv = inverse_sqrt(d2);
+                let cos_light = (*lx * dx + *ly * dy + *lz * dz).abs() * inv;
                 let cos_point = -(*nx * dx + *ny * dy + *nz * dz) * inv;
-                let falloff = *weight / d2.max(r2);
+                // 1 / max(d², r²) without a division.
+                let falloff = (inv * inv).min(*inv_r2);
                 acc_plain += cos_light * cos_point.max(Vec4::ZERO) * falloff;
-                let spread = r * inv;
+                let spread = *r * inv;
                 acc_run += (cos_light + spread).min(Vec4::ONE)
                     * (cos_point + spread).clamp(Vec4::ZERO, Vec4::ONE)
                     * falloff;
             }
-            let w = finite(lights.power[j] * acc_run.element_sum());
-            rows[run][j] = w;
+            let w = finite(*power * acc_run);
+            store(&mut rows[run], w);
             acc_widened += w;
         }
-        plain[j] = finite(lights.power[j] * acc_plain.element_sum());
-        widened[j] = acc_widened;
+        store(&mut plain, finite(*power * acc_plain));
+        store(&mut widened, acc_widened);
     }
     ([plain, widened], rows)
 }
 
-/// Where the lights are, for [`footprint_weights`].
-pub struct LightPositions<'a> {
-    pub position: &'a [Vec3],
-    pub normal: &'a [Vec3],
-    /// Luminance of each light's power.
-    pub power: &'a [f32],
-    /// VSL radii (empty for point lights).
-    pub radius: &'a [f32],
+/// 1/√x to about 22 bits: the SSE estimate (12 bits) and one Newton step. A square root and a
+/// division in its place bounded the footprints' loop by their latency.
+#[inline]
+fn inverse_sqrt(x: Vec4) -> Vec4 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: SSE is part of the x86-64 baseline; register arithmetic only.
+        let y = Vec4::from(unsafe { std::arch::x86_64::_mm_rsqrt_ps(x.into()) });
+        y * (Vec4::splat(1.5) - Vec4::splat(0.5) * x * y * y)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        Vec4::ONE / x.sqrt()
+    }
 }
 
-/// One slice's representatives: `global` refined by the local columns `local` (each row
-/// relative to its sum) and the `footprint_rows` (each at sum 1, as much as a row that saw
-/// all of that part of the slice: lights whose footprints fall on different parts of the slice
-/// are split even where no row saw them; [`footprints_by_group`]), to at most `target` clusters,
+/// Where the lights are, for [`footprint_weights`]: in groups of four (SIMD lanes; the last
+/// padded with lights of power 0) position, normal, luminance of power, VSL radius r (0 for
+/// point lights) and 1/max(r², 10⁻¹²).
+pub struct LightPositions {
+    len: usize,
+    lanes: Vec<[Vec4; 9]>,
+}
+
+impl LightPositions {
+    /// `radius` empty for point lights.
+    pub fn new(position: &[Vec3], normal: &[Vec3], power: &[f32], radius: &[f32]) -> Self {
+        let lanes = (0..position.len().div_ceil(4))
+            .map(|g| {
+                let lane = |f: &dyn Fn(usize) -> f32| {
+                    Vec4::from_array(std::array::from_fn(|l| {
+                        let j = 4 * g + l;
+                        if j < position.len() { f(j) } else { 0.0 }
+                    }))
+                };
+                let r = |j: usize| radius.get(j).copied().unwrap_or(0.0);
+                [
+                    lane(&|j| position[j].x),
+                    lane(&|j| position[j].y),
+                    lane(&|j| position[j].z),
+                    lane(&|j| normal[j].x),
+                    lane(&|j| normal[j].y),
+                    lane(&|j| normal[j].z),
+                    lane(&|j| power[j]),
+                    lane(&r),
+                    lane(&|j| 1.0 / (r(j) * r(j)).max(1e-12)),
+                ]
+            })
+            .collect();
+        Self {
+            len: position.len(),
+            lanes,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
+/// One slice's representatives: `global` refined by the slice's `columns` (its local rows and
+/// footprint rows: lights whose footprints fall on different parts of the slice are split even
+/// where no row saw them), to at most `target` clusters,
 /// or fewer where the refinement's predicted relative error over those rows — and, with
 /// `probes`, at the probes ([`probe_error`]) — falls to `tolerance` first ([`refine_clusters`];
 /// 0: always to `target`); then one representative per cluster drawn with probability
@@ -280,29 +415,28 @@ pub struct LightPositions<'a> {
 #[allow(clippy::too_many_arguments)]
 pub fn slice_representatives(
     global: &[Vec<u32>],
-    local: &ReducedColumns,
+    columns: &SliceColumns,
     probes: &Probes,
     footprints: &[Vec<f32>],
-    footprint_rows: &[Vec<f32>],
     fallback: &[f32],
     target: usize,
     tolerance: f64,
     defensive: f32,
     rng: &mut Pcg32,
 ) -> Vec<Representative> {
-    let norm = local.norms();
+    let (norm, relative, relative_norm) = (
+        &columns.local_norm,
+        &columns.relative,
+        &columns.relative_norm,
+    );
     let probe_sum: Option<Vec<f32>> = (!probes.unshadowed.is_empty()).then(|| {
         (0..norm.len())
             .map(|j| probes.unshadowed.iter().map(|p| p[j]).sum())
             .collect()
     });
-    // The refinement sees each local row relative to its true sum (its luminance plus 0.01, as
-    // relMSE's ε), so that the predicted error is the rows' mean relative variance.
-    let relative = with_unit_rows(relative_rows(local), footprint_rows);
-    let relative_norm = relative.norms();
     let mut clusters = refine_clusters(
-        &relative,
-        &relative_norm,
+        relative,
+        relative_norm,
         global.to_vec(),
         target,
         tolerance,
@@ -323,8 +457,8 @@ pub fn slice_representatives(
         {
             let before = clusters.len();
             clusters = refine_clusters(
-                &relative,
-                &relative_norm,
+                relative,
+                relative_norm,
                 clusters,
                 (before + step).min(target),
                 0.0,
@@ -426,49 +560,6 @@ pub fn probe_error(
         / probes.len() as f64
 }
 
-/// `columns` with one more entry per light for each of `rows`, that row scaled to sum 1 over
-/// the lights (a row of zeros stays zero).
-fn with_unit_rows(columns: ReducedColumns, rows: &[Vec<f32>]) -> ReducedColumns {
-    if rows.is_empty() {
-        return columns;
-    }
-    let mut extra = ReducedColumns::zeros(rows.len(), columns.len());
-    for (k, row) in rows.iter().enumerate() {
-        let total: f64 = row.iter().map(|&w| w as f64).sum();
-        if total > 0.0 && total.is_finite() {
-            for (j, &w) in row.iter().enumerate() {
-                extra.column_mut(j)[k] = (w as f64 / total) as f32;
-            }
-        }
-    }
-    columns.stacked(&extra)
-}
-
-/// `local` with each row's RGB entries divided by the luminance of the row's sum over all
-/// lights plus 0.01.
-fn relative_rows(local: &ReducedColumns) -> ReducedColumns {
-    let rows = local.dim / 3;
-    let mut sum = vec![0.0f64; local.dim];
-    for j in 0..local.len() {
-        for (s, &x) in sum.iter_mut().zip(local.column(j)) {
-            *s += x as f64;
-        }
-    }
-    let scale: Vec<f32> = (0..rows)
-        .map(|k| {
-            let l = 0.2126 * sum[3 * k] + 0.7152 * sum[3 * k + 1] + 0.0722 * sum[3 * k + 2];
-            (1.0 / (l.max(0.0) + 0.01)) as f32
-        })
-        .collect();
-    let mut out = local.clone();
-    for j in 0..out.len() {
-        for (k, x) in out.column_mut(j).iter_mut().enumerate() {
-            *x *= scale[k / 3];
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -541,12 +632,7 @@ mod tests {
         let radius = [0.0, 0.1, 0.5, 0.01, 1.0, 0.2, 0.3];
         let mut points: Vec<(Vec3, Vec3)> = (0..13).map(|_| (v(), v().normalize())).collect();
         points.push((position[2], normal[0]));
-        let lights = LightPositions {
-            position: &position,
-            normal: &normal,
-            power: &power,
-            radius: &radius,
-        };
+        let lights = LightPositions::new(&position, &normal, &power, &radius);
         let [plain, widened] = footprint_weights(&lights, &points);
         for j in 0..7 {
             let r = radius[j];
@@ -591,12 +677,7 @@ mod tests {
         let power = [1.0, 2.0, 0.5, 3.0, 1.0];
         let radius = [0.1, 0.2, 0.05, 0.3, 0.01];
         let points: Vec<(Vec3, Vec3)> = (0..11).map(|_| (v(), v().normalize())).collect();
-        let lights = LightPositions {
-            position: &position,
-            normal: &normal,
-            power: &power,
-            radius: &radius,
-        };
+        let lights = LightPositions::new(&position, &normal, &power, &radius);
         let whole = footprint_weights(&lights, &points);
         let (total, rows) = footprints_by_group(&lights, &points, 4);
         assert_eq!(
@@ -618,21 +699,84 @@ mod tests {
         }
     }
 
+    /// The slice's columns, written out plainly: each chosen row's entries over the luminance of
+    /// that row's sum over all lights plus 0.01, then each footprint row over its sum (a row of
+    /// zeros stays zero), for more lights than one block and a partial last block; the norms
+    /// are those of the raw local entries and of the relative columns.
+    #[test]
+    fn slice_columns_are_relative_rows_and_unit_footprints() {
+        let (n, rows) = (70, 5);
+        let mut rng = Pcg32::new(11, 12);
+        let mut columns = ReducedColumns::zeros(3 * rows, n);
+        for x in columns.data.iter_mut() {
+            *x = if rng.next_f32() < 0.3 {
+                0.0
+            } else {
+                rng.next_f32()
+            };
+        }
+        let matrix = RowMatrix::new(&columns, rows);
+        let chosen = [1, 4];
+        let footprint_rows = vec![
+            (0..n).map(|_| rng.next_f32()).collect::<Vec<f32>>(),
+            vec![0.0; n],
+        ];
+        let got = SliceColumns::new(&matrix, &chosen, &footprint_rows);
+        assert_eq!(got.relative.dim, 3 * chosen.len() + 2);
+        assert_eq!(got.relative.len(), n);
+        let row_sum =
+            |r: usize, c: usize| (0..n).map(|j| columns.column(j)[3 * r + c]).sum::<f32>();
+        let footprint_total: f32 = footprint_rows[0].iter().sum();
+        let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs().max(1e-6);
+        for j in 0..n {
+            let mut want = Vec::new();
+            let mut raw_sq = 0.0f32;
+            for &r in &chosen {
+                let l = 0.2126 * row_sum(r, 0) + 0.7152 * row_sum(r, 1) + 0.0722 * row_sum(r, 2);
+                for c in 0..3 {
+                    let x = columns.column(j)[3 * r + c];
+                    want.push(x / (l + 0.01));
+                    raw_sq += x * x;
+                }
+            }
+            want.push(footprint_rows[0][j] / footprint_total);
+            want.push(0.0);
+            let column = got.relative.column(j);
+            for (k, (&a, &b)) in column.iter().zip(&want).enumerate() {
+                assert!(close(a, b), "light {j}, entry {k}: {a} against {b}");
+            }
+            assert!(
+                close(got.local_norm[j], raw_sq.sqrt()),
+                "light {j}: local norm"
+            );
+            let norm = want.iter().map(|x| x * x).sum::<f32>().sqrt();
+            assert!(
+                close(got.relative_norm[j], norm),
+                "light {j}: relative norm"
+            );
+        }
+        // Rebuilt in the same storage for fewer rows, nothing of the wider columns is left.
+        let mut reused = got;
+        reused.rebuild(&matrix, &[2], &[]);
+        let fresh = SliceColumns::new(&matrix, &[2], &[]);
+        assert_eq!(reused.relative.data, fresh.relative.data);
+        assert_eq!(reused.local_norm, fresh.local_norm);
+    }
+
     /// Lights that no local row sees stay in one cluster unless footprint rows tell them apart:
     /// two lights that light different runs of the slice are split by those rows.
     #[test]
     fn footprint_rows_split_lights_no_row_saw() {
-        let columns = ReducedColumns::zeros(3, 2);
+        let matrix = RowMatrix::new(&ReducedColumns::zeros(3, 2), 1);
         let global = vec![vec![0, 1]];
         let fallback = [1.0, 1.0];
         let footprint = [vec![1.0, 1.0]];
         let draw = |rows: &[Vec<f32>]| {
             slice_representatives(
                 &global,
-                &columns,
+                &SliceColumns::new(&matrix, &[0], rows),
                 &Probes::default(),
                 &footprint,
-                rows,
                 &fallback,
                 2,
                 0.0,
@@ -668,14 +812,13 @@ mod tests {
         let fallback = [1.0, 1.0];
         let mut rng = Pcg32::new(3, 4);
         let matrix = RowMatrix::new(&columns, 3);
-        let near = matrix.local_columns(&[0, 1]);
+        let near = SliceColumns::new(&matrix, &[0, 1], &[]);
         let footprint = [vec![0.0, 0.0]];
         let reps = slice_representatives(
             &global,
             &near,
             &Probes::default(),
             &footprint,
-            &[],
             &fallback,
             2,
             0.0,
@@ -684,13 +827,12 @@ mod tests {
         );
         assert_eq!(reps.len(), 2, "rows 0 and 1 tell the lights apart");
         assert!(reps.iter().all(|r| r.scale == 1.0));
-        let far = matrix.local_columns(&[2]);
+        let far = SliceColumns::new(&matrix, &[2], &[]);
         let reps = slice_representatives(
             &global,
             &far,
             &Probes::default(),
             &footprint,
-            &[],
             &fallback,
             2,
             0.0,
