@@ -593,20 +593,39 @@ pub fn reduce_lights(
                 slice_points[grid.slice_of(px)].push(h);
             }
         }
-        let power: Vec<f32> = integrator
-            .vpls
-            .power
+        // The slices see the lights in the global clusters' order — position p is light
+        // order[p], each global cluster a run of positions — so that while a cluster is split
+        // its columns lie together in memory (in light order they are scattered over tens of
+        // MB, and every split waited on the cache misses).
+        let order: Vec<u32> = clusters.concat();
+        debug_assert_eq!(order.len(), n, "the global clusters partition the lights");
+        let mut start = 0u32;
+        let clusters_at: Vec<Vec<u32>> = clusters
             .iter()
-            .map(|&c| luminance(c))
+            .map(|c| {
+                start += c.len() as u32;
+                (start - c.len() as u32..start).collect()
+            })
             .collect();
+        let in_order = |v: &[f32]| -> Vec<f32> { order.iter().map(|&j| v[j as usize]).collect() };
+        let power: Vec<f32> = order
+            .iter()
+            .map(|&j| luminance(integrator.vpls.power[j as usize]))
+            .collect();
+        let at = |v: &[Vec3]| -> Vec<Vec3> { order.iter().map(|&j| v[j as usize]).collect() };
         let lights = LightPositions::new(
-            &integrator.vpls.position,
-            &integrator.vpls.normal_shading,
+            &at(&integrator.vpls.position),
+            &at(&integrator.vpls.normal_shading),
             &power,
-            radius,
+            &if radius.is_empty() {
+                Vec::new()
+            } else {
+                in_order(radius)
+            },
         );
+        let fallback = in_order(&weight);
         let salt = (u64::from(rng.next_u32()) << 32) | u64::from(rng.next_u32());
-        let by_row = RowMatrix::new(&row_columns, first_rows);
+        let by_row = RowMatrix::in_order(&row_columns, first_rows, &order);
         drop(row_columns);
         let camera = scene.camera.prepare(width, height);
         // The probes' cone integrals with fewer samples: they weigh lights, they are not summed.
@@ -653,21 +672,25 @@ pub fn reduce_lights(
                             &mut counters,
                             (&mut unshadowed, &mut shadowed),
                         );
-                        probes.unshadowed.push(unshadowed);
-                        probes.shadowed.push(shadowed);
+                        probes.unshadowed.push(in_order(&unshadowed));
+                        probes.shadowed.push(in_order(&shadowed));
                     }
                 }
-                let reps = slice_representatives(
-                    &clusters,
+                let mut reps = slice_representatives(
+                    &clusters_at,
                     local,
                     &probes,
                     &footprints,
-                    &weight,
+                    &fallback,
                     config.slice_columns as usize,
                     config.slice_tolerance as f64,
                     config.defensive,
                     &mut rng,
                 );
+                for r in reps.iter_mut() {
+                    r.light = order[r.light as usize];
+                }
+                reps.sort_unstable_by_key(|r| r.light);
                 LightSubset::of(integrator, radius, &reps)
             })
             .collect()

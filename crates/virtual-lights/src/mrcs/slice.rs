@@ -143,13 +143,19 @@ pub struct RowMatrix {
 impl RowMatrix {
     /// Rows 0..`rows` of `columns` (row r is entries 3r..3r+3 of every column).
     pub fn new(columns: &ReducedColumns, rows: usize) -> Self {
-        let lights = columns.len();
+        let order: Vec<u32> = (0..columns.len() as u32).collect();
+        Self::in_order(columns, rows, &order)
+    }
+
+    /// [`RowMatrix::new`] with the lights in `order`: entry p of each row is light order[p]'s.
+    pub fn in_order(columns: &ReducedColumns, rows: usize, order: &[u32]) -> Self {
+        let lights = order.len();
         let mut data = vec![0.0f32; 3 * lights * rows];
         let mut sum = vec![0.0f64; 3 * rows];
-        for j in 0..lights {
-            let col = columns.column(j);
+        for (p, &j) in order.iter().enumerate() {
+            let col = columns.column(j as usize);
             for r in 0..rows {
-                let at = 3 * (r * lights + j);
+                let at = 3 * (r * lights + p);
                 data[at..at + 3].copy_from_slice(&col[3 * r..3 * r + 3]);
             }
             for (s, &x) in sum.iter_mut().zip(col) {
@@ -314,7 +320,7 @@ pub fn footprints_by_group(
                 // A point at the light's centre gets 1/r² widened (inside the sphere) and 0
                 // plain (and 0 for a point light), never 0 · ∞.
                 let d2 = (dx * dx + dy * dy + dz * dz).max(Vec4::splat(1e-30));
-                let inv = inverse_sqrt(d2);
+                let inv = Vec4::ONE / d2.sqrt();
                 let cos_light = (*lx * dx + *ly * dy + *lz * dz).abs() * inv;
                 let cos_point = -(*nx * dx + *ny * dy + *nz * dz) * inv;
                 // 1 / max(d², r²) without a division.
@@ -333,22 +339,6 @@ pub fn footprints_by_group(
         store(&mut widened, acc_widened);
     }
     ([plain, widened], rows)
-}
-
-/// 1/√x to about 22 bits: the SSE estimate (12 bits) and one Newton step. A square root and a
-/// division in its place bounded the footprints' loop by their latency.
-#[inline]
-fn inverse_sqrt(x: Vec4) -> Vec4 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        // SAFETY: SSE is part of the x86-64 baseline; register arithmetic only.
-        let y = Vec4::from(unsafe { std::arch::x86_64::_mm_rsqrt_ps(x.into()) });
-        y * (Vec4::splat(1.5) - Vec4::splat(0.5) * x * y * y)
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        Vec4::ONE / x.sqrt()
-    }
 }
 
 /// Where the lights are, for [`footprint_weights`]: in groups of four (SIMD lanes; the last
@@ -728,7 +718,7 @@ mod tests {
             |r: usize, c: usize| (0..n).map(|j| columns.column(j)[3 * r + c]).sum::<f32>();
         let footprint_total: f32 = footprint_rows[0].iter().sum();
         let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs().max(1e-6);
-        for j in 0..n {
+        for (j, &footprint) in footprint_rows[0].iter().enumerate() {
             let mut want = Vec::new();
             let mut raw_sq = 0.0f32;
             for &r in &chosen {
@@ -739,7 +729,7 @@ mod tests {
                     raw_sq += x * x;
                 }
             }
-            want.push(footprint_rows[0][j] / footprint_total);
+            want.push(footprint / footprint_total);
             want.push(0.0);
             let column = got.relative.column(j);
             for (k, (&a, &b)) in column.iter().zip(&want).enumerate() {
