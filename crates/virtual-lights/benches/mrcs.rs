@@ -7,7 +7,8 @@
 //! 64 cone samples per strategy), it prints
 //! - brute force: the time to gather every light at the pixels of every `MRCS_STRIDE`-th row and
 //!   column of the film (default 1: the whole film), exactly as the full render computes them
-//!   (`integrator::render_pixels`), and that time scaled to the whole film;
+//!   (`integrator::render_pixels`), and that time scaled to the whole film — timed again right
+//!   before each MRCS run after the first, median over those timings;
 //! - MRCS (rows, second-round rows, clustering, columns) on the whole film, median of `MRCS_RUNS`
 //!   runs (default 1), run k with generator stream k (`MrcsConfig::stream`: other row pixels,
 //!   clusters and representatives; the relMSE is the median over runs too), with the CLI
@@ -16,7 +17,8 @@
 //!   `MRCS_SLICE_COLUMNS` (default twice the columns: slices on), `MRCS_SLICE_TOLERANCE`,
 //!   `MRCS_SLICE_PROBES`, `MRCS_SLICE_NEIGHBOURS` say otherwise; "per sl" is the mean number of
 //!   clusters per slice (median over runs);
-//! - the speed-up, brute force (scaled) / MRCS, both measured in this run;
+//! - the speed-up, median over runs of brute force (scaled) / MRCS, each run against the
+//!   brute-force timing just before it (the machine's speed drifts over minutes);
 //! - relMSE of the MRCS image against brute force on the brute-force pixels, and the relative
 //!   difference of their means;
 //! - the lights the first rows did not see, and those no row saw (clustered by position).
@@ -186,7 +188,12 @@ fn main() {
             let t0 = Instant::now();
             let (brute_subset, _) = render_pixels(&scene, &brute, &settings, &subset);
             let brute_subset_s = t0.elapsed().as_secs_f64();
-            let brute_full_s = brute_subset_s * (side * side) as f64 / subset.len() as f64;
+            let to_film = (side * side) as f64 / subset.len() as f64;
+            // Brute force is timed again right before every MRCS run after the first, and each
+            // run's speed-up is against its own brute-force time: the machine's speed drifts by
+            // ±25% over minutes, and adjacent timings share it.
+            let mut brute_s = vec![brute_subset_s];
+            let mut speed_ups = Vec::new();
 
             let (mut rows_s, mut cluster_s, mut columns_s, mut total_s) =
                 (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -195,6 +202,11 @@ fn main() {
             let mut per_slice = Vec::new();
             let mean = |p: &[Rgb]| p.iter().map(|c| luminance(*c) as f64).sum::<f64>();
             for run in 0..runs {
+                if run > 0 {
+                    let t0 = Instant::now();
+                    render_pixels(&scene, &brute, &settings, &subset);
+                    brute_s.push(t0.elapsed().as_secs_f64());
+                }
                 let t0 = Instant::now();
                 let reduced = reduce_lights(
                     &scene,
@@ -218,6 +230,7 @@ fn main() {
                 );
                 columns_s.push(t1.elapsed().as_secs_f64());
                 total_s.push(t0.elapsed().as_secs_f64());
+                speed_ups.push(brute_s[run] * to_film / t0.elapsed().as_secs_f64());
                 rows_s.push(reduced.stats.rows_s);
                 cluster_s.push(reduced.stats.cluster_s);
                 unseen = reduced.stats.unseen_lights;
@@ -252,18 +265,19 @@ fn main() {
                 mean_diffs.push(mean(&mrcs_subset) / mean(&brute_subset) - 1.0);
             }
             let mrcs_s = median(total_s);
+            let brute_subset_s = median(brute_s);
             println!(
                 "{:<22} {:>7} {:>7.0} {:>9.2} {:>9.1} {:>7.2} {:>7.2} {:>7.2} {:>8.2} {:>8.1}× {:>9.5} {:>+8.2}% {:>7} {:>7}",
                 name,
                 vpls.len(),
                 median(per_slice),
                 brute_subset_s,
-                brute_full_s,
+                brute_subset_s * to_film,
                 median(rows_s),
                 median(cluster_s),
                 median(columns_s),
                 mrcs_s,
-                brute_full_s / mrcs_s,
+                median(speed_ups),
                 median(errors),
                 100.0 * median(mean_diffs),
                 first_unseen,
