@@ -96,8 +96,8 @@ impl Default for MrcsConfig {
     /// worse (staircase2 relMSE 0.266 against 0.184 without, cornell-box 0.042 against 0.018:
     /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for,
     /// and refinement up to the cap only while the predicted error exceeds 5·10⁻⁴, with 2 probes
-    /// per slice (at 10⁴ lights relMSE below 0.01 on every scene with 520–830 of a cap of 1 024
-    /// per slice: docs/results/mrcs.md).
+    /// per slice (at 10⁴ lights, from 256 global clusters, relMSE below 0.01 on every scene with
+    /// 260–700 of a cap of 1 024 per slice: docs/results/mrcs.md).
     fn default() -> Self {
         Self {
             rows: 256,
