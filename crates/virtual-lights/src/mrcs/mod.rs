@@ -92,8 +92,8 @@ impl Default for MrcsConfig {
     /// No second round of rows (it finds few unseen lights for its cost: docs/results/mrcs.md),
     /// 256 proxy rows and δ = 0.2 (both measured there). No slices: they are more accurate per
     /// pass (at 10⁴ lights, a cap of 1 024 per slice gives relMSE against brute force below 0.01
-    /// on every scene) but dearer, and at equal time against `path` a render with them was
-    /// worse (staircase2 relMSE 0.266 against 0.184 without, cornell-box 0.042 against 0.018:
+    /// on every scene) and at equal time against `path` a render with them is no better
+    /// (staircase2 relMSE 0.2012 against 0.2015 without, veach-bidir 0.0344 against 0.0343:
     /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for,
     /// and refinement up to the cap only while the predicted error exceeds 5·10⁻⁴, with 2 probes
     /// per slice (at 10⁴ lights, from 256 global clusters, relMSE below 0.01 on every scene with
