@@ -31,6 +31,7 @@ pub const INTEGRATOR_OPTIONS: &[(&str, bool)] = &[
     ("slice_columns", false),
     ("slice_tolerance", false),
     ("slice_probes", false),
+    ("slice_held_out", true),
     ("progressive", true),
     ("emission", false),
     ("clamp", false),

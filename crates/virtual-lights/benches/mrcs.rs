@@ -15,8 +15,8 @@
 //!   defaults unless
 //!   `MRCS_ROWS`, `MRCS_UNSEEN_ROWS`, `MRCS_PROXY_ROWS`, `MRCS_DEFENSIVE`, `MRCS_COLUMNS`,
 //!   `MRCS_SLICE_COLUMNS` (default twice the columns: slices on), `MRCS_SLICE_TOLERANCE`,
-//!   `MRCS_SLICE_PROBES`, `MRCS_SLICE_NEIGHBOURS` say otherwise; "per sl" is the mean number of
-//!   clusters per slice (median over runs);
+//!   `MRCS_SLICE_PROBES`, `MRCS_SLICE_NEIGHBOURS`, `MRCS_SLICE_HELD_OUT` (1: on) say otherwise;
+//!   "per sl" is the mean number of clusters per slice (median over runs);
 //! - the speed-up, median over runs of brute force (scaled) / MRCS, each run against the
 //!   brute-force timing just before it (the machine's speed drifts over minutes);
 //! - relMSE of the MRCS image against brute force on the brute-force pixels, and the relative
@@ -86,10 +86,11 @@ fn main() {
         slice_tolerance: env_or("MRCS_SLICE_TOLERANCE", defaults.slice_tolerance),
         slice_probes: env_or("MRCS_SLICE_PROBES", defaults.slice_probes),
         slice_neighbours: env_or("MRCS_SLICE_NEIGHBOURS", defaults.slice_neighbours),
+        slice_held_out: env_or("MRCS_SLICE_HELD_OUT", u8::from(defaults.slice_held_out)) != 0,
         stream: 0,
     };
     println!(
-        "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, at most {} per slice (tolerance {}, {} probes, {} neighbours), median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
+        "threads {}; {side}² at 1 spp; MRCS {} + {} rows, {} columns, at most {} per slice (tolerance {}, {} probes, {} neighbours{}), median of {runs}; brute force at every {stride}th pixel in x and y, scaled",
         rayon::current_num_threads(),
         config.rows,
         config.unseen_rows,
@@ -97,7 +98,12 @@ fn main() {
         config.slice_columns,
         config.slice_tolerance,
         config.slice_probes,
-        config.slice_neighbours
+        config.slice_neighbours,
+        if config.slice_held_out {
+            ", held out"
+        } else {
+            ""
+        }
     );
     println!(
         "{:<22} {:>7} {:>9} {:>9} {:>7} {:>7} {:>7} {:>7} {:>8} {:>9} {:>9} {:>9} {:>7} {:>7}",

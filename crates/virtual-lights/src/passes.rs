@@ -139,6 +139,7 @@ impl VplRenderConfig {
                         .number_in("slice_tolerance", (0.0, f32::INFINITY), false)?
                         .unwrap_or(d.slice_tolerance),
                     slice_probes: p.integer("slice_probes", d.slice_probes, 0)?,
+                    slice_held_out: p.boolean("slice_held_out", d.slice_held_out)?,
                     ..d
                 });
                 if let LightModel::Points(PointOptions {
@@ -160,6 +161,7 @@ impl VplRenderConfig {
                     "slice_columns",
                     "slice_tolerance",
                     "slice_probes",
+                    "slice_held_out",
                 ] {
                     if p.contains(name) {
                         return Err(p.error_at(

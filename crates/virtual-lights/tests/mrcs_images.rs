@@ -179,6 +179,55 @@ fn one_light_and_coincident_copies_are_exact_with_one_column() {
     }
 }
 
+/// Held-out rows (`slice_held_out`) check a slice's stop; with no nearest rows beyond the image
+/// blocks (`slice_neighbours` 0) and no probes a slice has nothing to check against and refines
+/// as with tolerance 0, the same image bit for bit, while the in-sample stop at the same
+/// tolerance ends earlier (so the comparison tells them apart); with 8 nearest rows, those held
+/// out stop the slices before the cap. Spot-reflector as spheres, 40², 400 light paths, 16
+/// global clusters, a cap of 256 per slice.
+#[test]
+fn a_slice_with_nothing_held_out_refines_to_the_cap() {
+    let scene = load("spot-reflector", 40);
+    let base = MrcsConfig {
+        rows: 100,
+        columns: 16,
+        slice_columns: 256,
+        slice_neighbours: 0,
+        slice_probes: 0,
+        ..MrcsConfig::default()
+    };
+    let run = |config| one_pass(&scene, 400, true, Gather::Mrcs(config), 40);
+    let held_out = run(MrcsConfig {
+        slice_held_out: true,
+        ..base
+    });
+    let capped = run(MrcsConfig {
+        slice_tolerance: 0.0,
+        ..base
+    });
+    let in_sample = run(base);
+    assert_eq!(held_out.output.image.pixels, capped.output.image.pixels);
+    assert_eq!(held_out.mrcs.slice_columns, capped.mrcs.slice_columns);
+    assert!(
+        in_sample.mrcs.slice_columns < capped.mrcs.slice_columns,
+        "the in-sample stop ended at {} per slice, the cap's {}",
+        in_sample.mrcs.slice_columns,
+        capped.mrcs.slice_columns
+    );
+    // With 8 nearest rows some are not image neighbours: held out, they are what can stop a
+    // slice before the cap.
+    let checked = run(MrcsConfig {
+        slice_held_out: true,
+        slice_neighbours: 8,
+        ..base
+    });
+    assert!(
+        checked.mrcs.slice_columns < capped.mrcs.slice_columns,
+        "held-out rows stopped nothing: {} per slice",
+        checked.mrcs.slice_columns
+    );
+}
+
 /// Test (iii): on the glossy spot-reflector as spheres (40², 400 light paths, seed 21), relMSE
 /// against brute force falls as the columns grow 16 → 64 → 256: the global clusters without
 /// slices, and the clusters per slice from 16 global ones.

@@ -36,7 +36,7 @@ pub struct IntegratorFlags {
     /// mrcs: clusters per slice (one block of the row grid) after refining the global
     /// clustering by the rows near the slice; each pixel gathers its slice's representatives
     /// (default 0: no slices, every pixel gathers the global clusters; slices are more accurate
-    /// per pass but dearer, so at equal time they lose: docs/results/mrcs.md).
+    /// per pass, but at equal time no better: docs/results/mrcs.md).
     #[arg(long, help_heading = "vpl and vsl")]
     slice_columns: Option<String>,
     /// mrcs: a slice refines only until the predicted relative error of its representatives,
@@ -48,6 +48,10 @@ pub struct IntegratorFlags {
     /// representatives and whose shadowed ones check its error (default 2).
     #[arg(long, help_heading = "vpl and vsl")]
     slice_probes: Option<String>,
+    /// mrcs: hold a slice's nearest rows that are not image neighbours out of its refinement;
+    /// they check --slice-tolerance instead (a slice with nothing to check refines to the cap).
+    #[arg(long, help_heading = "vpl and vsl")]
+    slice_held_out: bool,
     /// vpl: relax the clamp per pass, B_t = B_0 · t^β; vsl: shrink the radii per pass.
     #[arg(long, help_heading = "vpl and vsl")]
     progressive: bool,
@@ -129,6 +133,7 @@ impl IntegratorFlags {
         let switches = [
             ("progressive", self.progressive),
             ("compensate", self.compensate),
+            ("slice_held_out", self.slice_held_out),
         ];
         text.into_iter()
             .filter_map(|(name, v)| v.as_ref().map(|v| flag(name, v)))

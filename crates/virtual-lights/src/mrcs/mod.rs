@@ -70,7 +70,8 @@ pub struct MrcsConfig {
     /// Predicted relative error at which a slice's refinement stops before `slice_columns`:
     /// both the summed cluster cost over the slice's rows relative to the squared norm of their
     /// sums ([`cluster::refine_clusters`]) and the representatives' relative variance at the
-    /// probes ([`slice::probe_error`]); 0: every slice refines to `slice_columns`.
+    /// probes and held-out rows ([`slice::probe_error`]); 0: every slice refines to
+    /// `slice_columns`.
     pub slice_tolerance: f32,
     /// Pixels per slice at which every light's contribution is evaluated without visibility
     /// (actual BSDFs and cone integral: one more weighting of the slice's representatives) and
@@ -79,6 +80,12 @@ pub struct MrcsConfig {
     /// Rows nearest in first-hit position and normal that refine a slice's clustering, beside
     /// its own and those of the neighbouring blocks.
     pub slice_neighbours: u32,
+    /// Hold the nearest rows that are not image neighbours out of a slice's refinement: they
+    /// check the adaptive stop instead, as probes whose shadowed contributions the rows already
+    /// computed (the stop over rows that chose the splits is in-sample, and at 10⁵ lights it
+    /// stops too early). A slice left with nothing to check against (no such rows, no probes)
+    /// refines to the cap.
+    pub slice_held_out: bool,
     /// Salt of the generator that picks row pixels, centres, split lines and representatives (the
     /// rows' camera samples stay the render's): another stream is another MRCS draw of the same
     /// render, for measuring the spread of its error.
@@ -97,7 +104,9 @@ impl Default for MrcsConfig {
     /// docs/results/mrcs.md); 8 nearest rows besides the image neighbours when they are asked for,
     /// and refinement up to the cap only while the predicted error exceeds 5·10⁻⁴, with 2 probes
     /// per slice (at 10⁴ lights, from 256 global clusters, relMSE below 0.01 on every scene with
-    /// 260–700 of a cap of 1 024 per slice: docs/results/mrcs.md).
+    /// 260–700 of a cap of 1 024 per slice: docs/results/mrcs.md). No held-out rows: at 10⁴
+    /// lights they are worse than the probes; at 10⁵ lights (τ = 2.5·10⁻⁴, no probes, a cap of
+    /// 4 096) they give relMSE below 0.01 at ≥ 5× the speed of brute force on every scene.
     fn default() -> Self {
         Self {
             rows: 256,
@@ -109,6 +118,7 @@ impl Default for MrcsConfig {
             slice_tolerance: 5e-4,
             slice_probes: 2,
             slice_neighbours: 8,
+            slice_held_out: false,
             stream: 0,
         }
     }
@@ -647,8 +657,16 @@ pub fn reduce_lights(
                 let mut rng = Pcg32::new(mix64(salt ^ mix64(s as u64)), 0x5_11ce);
                 let (footprints, footprint_rows) =
                     footprints_by_group(&lights, &slice_points[s], FOOTPRINT_ROWS);
-                local.rebuild(&by_row, rows, &footprint_rows);
-                let mut probes = Probes::default();
+                let (fit, held_out): (Vec<usize>, Vec<usize>) = if config.slice_held_out {
+                    rows.iter().partition(|&&t| grid.adjacent(s, t))
+                } else {
+                    (rows.clone(), Vec::new())
+                };
+                local.rebuild(&by_row, &fit, &footprint_rows);
+                let mut probes = Probes {
+                    unshadowed: Vec::new(),
+                    shadowed: held_out.iter().map(|&t| by_row.row_luminance(t)).collect(),
+                };
                 if config.slice_probes > 0 {
                     // Every light's contribution, without and with visibility, at a few random
                     // pixels of the slice, along their first camera samples of the render (as
@@ -683,7 +701,11 @@ pub fn reduce_lights(
                     &footprints,
                     &fallback,
                     config.slice_columns as usize,
-                    config.slice_tolerance as f64,
+                    if config.slice_held_out && probes.shadowed.is_empty() {
+                        0.0
+                    } else {
+                        config.slice_tolerance as f64
+                    },
                     config.defensive,
                     &mut rng,
                 );

@@ -11,8 +11,10 @@
 //! clustering, on these local columns only (each row relative to its sum), and stops where the
 //! local rows see no difference, at the cap, or — adaptive — where the predicted relative error
 //! is at most a tolerance both over the local rows (the clustering cost of Hašan et al. 2007 is
-//! the estimate's variance summed over the rows) and at a few probe pixels of the slice, where
-//! every light's contribution is evaluated with and without visibility ([`Probes`]). Each slice
+//! the estimate's variance summed over the rows) and out of sample: at a few probe pixels of the
+//! slice, where every light's contribution is evaluated with and without visibility
+//! ([`Probes`]), and, where asked, at the nearest rows held out of the refinement
+//! (`MrcsConfig::slice_held_out`). Each slice
 //! then draws its own representatives, by a mixture of the local norms, BSDF-free footprints
 //! and the probes' unshadowed contributions, and its pixels gather only those.
 //!
@@ -82,6 +84,12 @@ impl SliceGrid {
         let bx = axis(x, self.gx, self.width);
         let by = axis(y, self.gy, self.height);
         (by * self.gx + bx) as usize
+    }
+
+    /// Whether block `t` is block `s` or one of the up to eight around it in the image.
+    pub fn adjacent(&self, s: usize, t: usize) -> bool {
+        let gx = self.gx as usize;
+        (s % gx).abs_diff(t % gx) <= 1 && (s / gx).abs_diff(t / gx) <= 1
     }
 }
 
@@ -174,6 +182,14 @@ impl RowMatrix {
             data,
             relative_scale,
         }
+    }
+
+    /// Row `r`'s entries as luminances, light after light.
+    pub fn row_luminance(&self, r: usize) -> Vec<f32> {
+        self.data[3 * r * self.lights..3 * (r + 1) * self.lights]
+            .chunks_exact(3)
+            .map(|c| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2])
+            .collect()
     }
 }
 
@@ -464,7 +480,8 @@ pub fn slice_representatives(
 }
 
 /// A slice's probes: at a few of its pixels, every light's contribution (luminance) without and
-/// with visibility ([`crate::VplIntegrator::add_probe_luminance`]), one vector per pixel.
+/// with visibility ([`crate::VplIntegrator::add_probe_luminance`]), one vector per pixel; a
+/// held-out row is one more shadowed vector (its matrix entries), with no unshadowed one.
 #[derive(Clone, Debug, Default)]
 pub struct Probes {
     pub unshadowed: Vec<Vec<f32>>,
@@ -501,8 +518,8 @@ fn mixture_weights(clusters: &[Vec<u32>], weightings: &[&[f32]], fallback: &[f32
 
 /// The representatives' relative variance at the probe pixels, mean over probes q of
 /// Σ_C (Σ_{j∈C} a_qj²/p_j − (Σ_{j∈C} a_qj)²) / ((Σ_j a_qj)² + 0.01), with p_j the probabilities
-/// [`pick_representatives`] draws by (`weight`, δ = `defensive`) and a_qj the probes' unshadowed
-/// luminances.
+/// [`pick_representatives`] draws by (`weight`, δ = `defensive`) and a_qj the probes' shadowed
+/// luminances (or a held-out row's entries).
 pub fn probe_error(
     probes: &[Vec<f32>],
     weight: &[f32],
@@ -608,6 +625,20 @@ mod tests {
         // … until a hit facing the same way lies closer than that (1.44).
         flipped[2] = Some((Vec3::new(1.2, 0.0, 0.0), up));
         assert_eq!(neighbour_rows(&g, &flipped, 1.0, 1)[0], vec![0, 1, 2]);
+        // Image neighbours are the adjacent blocks, not the next index: on a 3 × 3 grid block 2
+        // (end of the first row) and block 3 (start of the second) are not adjacent.
+        let g = SliceGrid {
+            width: 30,
+            height: 30,
+            gx: 3,
+            gy: 3,
+        };
+        let none = vec![None; 9];
+        for (s, rows) in neighbour_rows(&g, &none, 1.0, 0).iter().enumerate() {
+            let adjacent: Vec<usize> = (0..9).filter(|&t| g.adjacent(s, t)).collect();
+            assert_eq!(rows, &adjacent, "block {s}");
+        }
+        assert!(!g.adjacent(2, 3) && g.adjacent(2, 4) && g.adjacent(4, 0) && !g.adjacent(0, 8));
     }
 
     /// The vectorised footprints are the plain sums of the two transfers times the power, for
