@@ -24,7 +24,7 @@ pub use crate::gather::VplEmission;
 use crate::gather::pair_terms;
 use crate::vpl::VplSet;
 use crate::vsl::ends::{LightEnd, ReceiverEnd};
-use crate::vsl::{self, ConeGeometry, Strategies};
+use crate::vsl::{self, ConeEnd, ConeGeometry, Strategies};
 use render::bsdf::{ShadingContext, TransportMode};
 use render::integrator::direct::{emitted, escaped, next_event};
 use render::integrator::path::UNBOUNDED_DEPTH_CAP;
@@ -518,9 +518,6 @@ fn sphere_contribution(
 ) -> Rgb {
     let to_light = v.position - sp.p;
     let dist = to_light.length();
-    let Some(light) = LightEnd::new(v, bsdf_y) else {
-        return Rgb::ZERO;
-    };
     if !(dist > 0.0) {
         return Rgb::ZERO;
     }
@@ -528,6 +525,19 @@ fn sphere_contribution(
         axis: to_light / dist,
         dist,
         radius,
+    };
+    // The pairs `vsl::estimate` culls at their centres, told before the light end's shading
+    // frame and context are built (8.6% of a staircase2 `vsl` render went to building them).
+    let axis = geometry.axis;
+    if vsl::culled_at_centres(
+        &geometry,
+        receiver.behind(axis),
+        LightEnd::behind_of(v, bsdf_y, -axis),
+    ) {
+        return Rgb::ZERO;
+    }
+    let Some(light) = LightEnd::new(v, bsdf_y) else {
+        return Rgb::ZERO;
     };
     vsl::estimate(
         receiver,

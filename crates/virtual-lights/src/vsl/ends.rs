@@ -10,6 +10,11 @@ use render::bsdf::{Bsdf, ShadingContext, TransportMode};
 use render::geometry::SurfacePoint;
 use render::math::{Frame, Rgb, Vec2, Vec3};
 
+/// `ng` turned to the side of the surface that `w` points to.
+fn facing(ng: Vec3, w: Vec3) -> Vec3 {
+    if w.dot(ng) < 0.0 { -ng } else { ng }
+}
+
 /// The receiver x: f_x(ω → ω_o) |cos θ_x|.
 pub struct ReceiverEnd<'a> {
     bsdf: &'a Bsdf,
@@ -23,18 +28,12 @@ pub struct ReceiverEnd<'a> {
 
 impl<'a> ReceiverEnd<'a> {
     pub fn new(x: &SurfacePoint, bsdf: &'a Bsdf, wo_local: Vec3) -> Self {
-        let wo_world = x.shading.to_world(wo_local);
-        let ng_facing = if wo_world.dot(x.ng) < 0.0 {
-            -x.ng
-        } else {
-            x.ng
-        };
         Self {
             bsdf,
             ctx: ShadingContext::from(x),
             shading: x.shading,
             wo_local,
-            ng_facing,
+            ng_facing: facing(x.ng, x.shading.to_world(wo_local)),
         }
     }
 }
@@ -100,12 +99,15 @@ impl<'a> LightEnd<'a> {
             ng: v.normal_geometric,
             w_in_local,
             adjoint: w_in_local.z.abs() / in_ng.abs(),
-            ng_facing: if in_ng < 0.0 {
-                -v.normal_geometric
-            } else {
-                v.normal_geometric
-            },
+            ng_facing: facing(v.normal_geometric, v.w_in),
         })
+    }
+
+    /// [`ConeEnd::behind`] of the end `LightEnd::new(v, bsdf)` would build, without building
+    /// its shading frame and context: whether `u` leaves `v` on the other side of its surface
+    /// than the light arrived from.
+    pub fn behind_of(v: &Vpl, bsdf: &Bsdf, u: Vec3) -> bool {
+        !bsdf.transmits() && facing(v.normal_geometric, v.w_in).dot(u) <= 0.0
     }
 }
 

@@ -150,6 +150,18 @@ fn cone_direction(frame: &Frame, one_minus_cos: f32, u: Vec2) -> Vec3 {
     ))
 }
 
+/// Whether [`estimate`] culls a pair before integrating: a pair in the near field (r/d at
+/// least [`FAR_FIELD_RATIO`]) with either centre behind the other's surface — `receiver_behind`
+/// the receiver's [`ConeEnd::behind`] at the axis, `light_behind` the light's at −axis. A
+/// caller can ask before building a light end.
+pub fn culled_at_centres(
+    geometry: &ConeGeometry,
+    receiver_behind: bool,
+    light_behind: bool,
+) -> bool {
+    geometry.ratio() >= FAR_FIELD_RATIO && (receiver_behind || light_behind)
+}
+
 /// Estimates the contribution of a VSL of power `power` to the receiver (before visibility),
 /// with at most `max_samples` samples per strategy.
 pub fn estimate(
@@ -185,7 +197,7 @@ pub fn estimate(
     // on the outside that lie within r of it, through the surface — on veach-bidir such leaks
     // made pixels 100× too bright. Testing the centres (as the public ports do) removes them,
     // at the price of the part of a cone that straddles a horizon.
-    if receiver.behind(axis) || light.behind(-axis) {
+    if culled_at_centres(&geometry, receiver.behind(axis), light.behind(-axis)) {
         return none;
     }
     let one_minus_cos = geometry.one_minus_cos_max();
