@@ -4,7 +4,9 @@
 //! two-sided normal tail of 6·10⁻⁵ per check, so the file's ~60 checks fail by chance with
 //! probability below 0.5%), plus the stated deterministic error where there is one.
 
-use render::bsdf::{Bsdf, BsdfModel, Diffuse, MicrofacetDistribution, RoughConductor, Ward};
+use render::bsdf::{
+    Bsdf, BsdfModel, Diffuse, MicrofacetDistribution, RoughConductor, RoughDielectric, Ward,
+};
 use render::geometry::SurfacePoint;
 use render::math::{Frame, Rgb, Vec2, Vec3};
 use render::sampling::Pcg32;
@@ -453,4 +455,52 @@ fn no_leak_through_a_two_sided_sheet() {
         let e = estimate(&recv, &light, Rgb::ONE, g, 32, Strategies::ALL, &mut rng);
         assert_eq!(e.radiance.x > 0.0, lit, "receiver at {p}: {:?}", e.radiance);
     }
+}
+
+/// `LightEnd::behind_of` (asked before a light end is built, to skip the pairs `estimate` culls)
+/// is the built end's `behind`, for a reflecting and a rough transmitting BSDF: 2 000 random normals,
+/// arriving and leaving directions (seed 61); both answers occur for the reflector, and a
+/// transmitting end is never behind.
+#[test]
+fn behind_of_is_the_built_light_ends_behind() {
+    let glass = Bsdf::new(BsdfModel::RoughDielectric(RoughDielectric {
+        distribution: MicrofacetDistribution::Ggx,
+        alpha_u: 0.2.into(),
+        alpha_v: 0.2.into(),
+        sample_visible: true,
+        eta: 1.5,
+        specular_reflectance: Rgb::ONE.into(),
+        specular_transmittance: Rgb::ONE.into(),
+    }));
+    let mut rng = Pcg32::new(61, 1);
+    let mut unit = || {
+        let u = Vec2::new(rng.next_f32(), rng.next_f32());
+        let z = 1.0 - 2.0 * u.x;
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        let phi = 2.0 * PI * u.y;
+        Vec3::new(r * phi.cos(), r * phi.sin(), z)
+    };
+    let reflector = lambert(0.5);
+    let mut behind = [0usize; 2];
+    for _ in 0..2000 {
+        let (n, w_in, u) = (unit(), unit(), unit());
+        let v = vpl_at(Vec3::ZERO, n, w_in);
+        for (b, bsdf) in [&reflector, &glass].into_iter().enumerate() {
+            let Some(end) = LightEnd::new(&v, bsdf) else {
+                continue;
+            };
+            assert_eq!(
+                LightEnd::behind_of(&v, bsdf, u),
+                end.behind(u),
+                "n {n:?}, w_in {w_in:?}, u {u:?}, bsdf {b}"
+            );
+            behind[b] += end.behind(u) as usize;
+        }
+    }
+    assert!(
+        behind[0] > 500 && behind[0] < 1500,
+        "{} of 2000 behind",
+        behind[0]
+    );
+    assert_eq!(behind[1], 0);
 }
