@@ -23,7 +23,7 @@
 //! representative draws, as with the global clustering.
 
 use super::cluster::{ReducedColumns, Representative, dot, pick_representatives, refine_clusters};
-use render::math::{Vec3, Vec4};
+use render::math::{Rgb, Vec3, Vec4, luminance};
 use render::sampling::Pcg32;
 
 /// Runs of a slice's pixels whose footprints are rows of its refinement
@@ -188,7 +188,7 @@ impl RowMatrix {
     pub fn row_luminance(&self, r: usize) -> Vec<f32> {
         self.data[3 * r * self.lights..3 * (r + 1) * self.lights]
             .chunks_exact(3)
-            .map(|c| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2])
+            .map(|c| luminance(Rgb::new(c[0], c[1], c[2])))
             .collect()
     }
 }
