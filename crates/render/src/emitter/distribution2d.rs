@@ -13,6 +13,7 @@
 
 use crate::math::Vec2;
 use crate::sampling::alias::{AliasEntry, AliasTable, build_entries, slot};
+use crate::sampling::huge::prefetch;
 use rayon::prelude::*;
 
 /// Piecewise-constant distribution over an `nx × ny` grid of cells.
@@ -123,6 +124,18 @@ impl Distribution2D {
         (p, pmf)
     }
 
+    /// Starts loading what [`Self::sample_touching`] will read for the same `u`: the chosen
+    /// row's alias slot (the marginal table is read now; it is small and mostly cached), and
+    /// calls `touch(x, y)` with that slot's own cell as `sample_touching` does. A hint only:
+    /// nothing is returned and nothing changes.
+    #[inline]
+    pub fn prefetch(&self, u: Vec2, touch: impl FnOnce(usize, usize)) {
+        let (y, _, _) = self.marginal.sample(u.y);
+        let (x, _) = slot(u.x, self.nx);
+        prefetch(&self.conditional[y * self.nx + x]);
+        touch(x, y);
+    }
+
     /// Density (per unit grid area) at continuous grid point `p`.
     pub fn pdf(&self, p: Vec2) -> f32 {
         if !(p.x >= 0.0 && p.y >= 0.0) {
@@ -171,6 +184,25 @@ mod tests {
         }
         assert!(Distribution2D::new(&[0.0; 4], 2, 2).is_none());
         assert!(Distribution2D::new(&[1.0; 3], 2, 2).is_none());
+    }
+
+    /// The prefetch hint names the cell the sample reads, for every `u` (so it cannot drift
+    /// from `sample_touching`): 10⁴ draws (Pcg32 seed (7, 8)) on a grid with empty rows.
+    #[test]
+    fn prefetch_touches_the_cell_the_sample_touches() {
+        let (nx, ny) = (13usize, 9usize);
+        let w: Vec<f32> = (0..nx * ny)
+            .map(|k| if (k / nx) % 4 == 1 { 0.0 } else { (k % 5) as f32 })
+            .collect();
+        let d = Distribution2D::new(&w, nx, ny).unwrap();
+        let mut rng = Pcg32::new(7, 8);
+        for _ in 0..10_000 {
+            let u = rng.next_2d();
+            let (mut hinted, mut read) = (None, None);
+            d.prefetch(u, |x, y| hinted = Some((x, y)));
+            d.sample_touching(u, |x, y| read = Some((x, y)));
+            assert_eq!(hinted, read, "u = {u}");
+        }
     }
 
     /// Cell frequencies against the pmf by Pearson's χ² on a 37 × 23 grid with empty rows,

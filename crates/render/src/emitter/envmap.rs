@@ -27,6 +27,7 @@
 use super::distribution2d::Distribution2D;
 use super::{DirectSample, EmissionSample, SceneSphere};
 use crate::math::{Mat3, Mat4, Rgb, Vec2, Vec3, luminance};
+use crate::sampling::huge::prefetch;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 
@@ -279,11 +280,7 @@ impl EnvmapEmitter {
     fn sample_dir(&self, u: Vec2) -> Option<(Vec3, Rgb, f32)> {
         let d = self.distribution.as_ref()?;
         // The grid density comes with the sample: it is `d.pdf(g)` (g lies inside its cell).
-        let (g, pdf_grid) = d.sample_touching(u, |x, y| {
-            let k = y * (self.width + 1) + x;
-            prefetch(&self.texels[k]);
-            prefetch(&self.texels[k + 1]);
-        });
+        let (g, pdf_grid) = d.sample_touching(u, |x, y| self.prefetch_cell(x, y));
         let w = self.width as f32;
         let mut tu = (g.x + 0.5) / w;
         tu -= tu.floor();
@@ -295,6 +292,24 @@ impl EnvmapEmitter {
             return None;
         }
         Some((dir, self.lookup(g), pdf))
+    }
+
+    /// Starts loading the records of grid cell (`x`, `y`) (see [`Self::cell`]).
+    #[inline]
+    fn prefetch_cell(&self, x: usize, y: usize) {
+        let k = y * (self.width + 1) + x;
+        prefetch(&self.texels[k]);
+        prefetch(&self.texels[k + 1]);
+    }
+
+    /// Starts loading what [`Self::sample_direct`] will read for the same `u` (its alias slot
+    /// and the slot's own cell), so that a caller who knows `u` early can overlap those cache
+    /// misses with other work. A hint only.
+    #[inline]
+    pub fn prefetch_direct(&self, u: Vec2) {
+        if let Some(d) = &self.distribution {
+            d.prefetch(u, |x, y| self.prefetch_cell(x, y));
+        }
     }
 
     /// Direct-light sample by importance (luminance × sin θ); weight `L/pdf`.
@@ -313,19 +328,4 @@ impl EnvmapEmitter {
     pub fn power(&self) -> Rgb {
         self.integral * self.sphere.disc_area()
     }
-}
-
-/// Asks the CPU to start loading the cache line of `r` (no effect off x86-64).
-#[inline(always)]
-fn prefetch<T>(r: &T) {
-    // SAFETY: a prefetch is a hint that never faults nor changes memory (and the pointer comes
-    // from a reference); SSE, the intrinsic's target feature, is part of every x86-64 CPU.
-    #[cfg(target_arch = "x86_64")]
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
-            (r as *const T).cast::<i8>(),
-        );
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = r;
 }

@@ -180,6 +180,16 @@ impl Emitter {
         }
     }
 
+    /// Starts loading the memory [`Self::sample_direct`] will read for the numbers `u`, where
+    /// that is a random access into a large table (an environment map's); nothing for the
+    /// others. A hint only: it changes no result.
+    #[inline]
+    pub fn prefetch_direct(&self, u: Vec2) {
+        if let Emitter::Envmap(e) = self {
+            e.prefetch_direct(u);
+        }
+    }
+
     /// Solid-angle density at `ref_p` with which [`Self::sample_direct`] produces direction `dir`
     /// that reaches the emitter at surface point `p` with normal `n` (`p`, `n` are used by area
     /// lights only). 0 for delta lights.

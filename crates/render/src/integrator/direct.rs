@@ -42,9 +42,8 @@ pub fn next_event(
     let Some(sel) = &emitters.selection else {
         return Rgb::ZERO;
     };
-    let (e, pmf, _) = sel.sample(rng.next_f32());
-    let u = rng.next_2d();
-    let u_prim = rng.next_f32();
+    let (u_emitter, u, u_prim) = light_sample_numbers(rng);
+    let (e, pmf, _) = sel.sample(u_emitter);
     if bsdf.is_delta() {
         return Rgb::ZERO;
     }
@@ -71,6 +70,32 @@ pub fn next_event(
         mis_power(pmf * ds.pdf, bsdf.pdf_solid_angle(&ctx, wo, wi))
     };
     f * wi.z.abs() * ds.weight * (w / pmf)
+}
+
+/// The four numbers [`next_event`] draws, in its order: the emitter's, the point's on it, and
+/// the primitive's.
+#[inline]
+fn light_sample_numbers(rng: &mut Pcg32) -> (f32, crate::math::Vec2, f32) {
+    let u_emitter = rng.next_f32();
+    let u = rng.next_2d();
+    (u_emitter, u, rng.next_f32())
+}
+
+/// Starts loading what [`next_event`] will read for its light sample when it is called with a
+/// generator in the state of `rng`: the light sample does not depend on the surface point, so a
+/// caller can issue this before the ray query that finds the point and overlap the sample's
+/// cache misses (an environment map's tables, [`Emitter::prefetch_direct`]) with the
+/// traversal. A hint only: `rng` is not advanced and no result changes.
+#[inline]
+pub fn prefetch_next_event(scene: &Scene, rng: &Pcg32) {
+    let emitters = &scene.emitters;
+    let Some(sel) = &emitters.selection else {
+        return;
+    };
+    let (u_emitter, u, _) = light_sample_numbers(&mut rng.clone());
+    if let Some(emitter) = emitters.emitters.get(sel.sample(u_emitter).0) {
+        emitter.prefetch_direct(u);
+    }
 }
 
 /// The shadow ray of a direct-light sample and the distance to test.

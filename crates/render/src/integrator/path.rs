@@ -8,7 +8,7 @@
 //! Shading normals are used as Mitsuba uses them: BSDFs are evaluated in the shading frame and no
 //! further correction is applied on camera paths.
 
-use super::direct::{emitted, escaped, next_event};
+use super::direct::{emitted, escaped, next_event, prefetch_next_event};
 use super::{Integrator, RayCounters};
 use crate::bsdf::{ShadingContext, TransportMode};
 use crate::math::{Ray, Rgb, spawn_ray};
@@ -67,6 +67,11 @@ impl Integrator for PathTracer {
         let mut eta_scale = 1.0f32;
         let mut depth = 0i32;
         loop {
+            if depth + 1 < max_depth {
+                // The next event at the vertex this ray finds draws its light sample from `rng`
+                // as it is now.
+                prefetch_next_event(scene, rng);
+            }
             counters.closest += 1;
             let Some(hit) = scene.accel.closest_hit(&ray, ray_t_max) else {
                 // Escaped: environment emitters, MIS-weighted against their sampling density.

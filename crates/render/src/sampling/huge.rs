@@ -48,6 +48,21 @@ fn advise(ptr: *mut u8, bytes: usize) {
 #[cfg(not(target_os = "linux"))]
 fn advise(_ptr: *mut u8, _bytes: usize) {}
 
+/// Asks the CPU to start loading the cache line of `r` (no effect off x86-64).
+#[inline(always)]
+pub fn prefetch<T>(r: &T) {
+    // SAFETY: a prefetch is a hint that never faults nor changes memory (and the pointer comes
+    // from a reference); SSE, the intrinsic's target feature, is part of every x86-64 CPU.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            (r as *const T).cast::<i8>(),
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = r;
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
