@@ -192,7 +192,13 @@ mod tests {
     fn prefetch_touches_the_cell_the_sample_touches() {
         let (nx, ny) = (13usize, 9usize);
         let w: Vec<f32> = (0..nx * ny)
-            .map(|k| if (k / nx) % 4 == 1 { 0.0 } else { (k % 5) as f32 })
+            .map(|k| {
+                if (k / nx) % 4 == 1 {
+                    0.0
+                } else {
+                    (k % 5) as f32
+                }
+            })
             .collect();
         let d = Distribution2D::new(&w, nx, ny).unwrap();
         let mut rng = Pcg32::new(7, 8);

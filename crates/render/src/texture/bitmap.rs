@@ -24,14 +24,29 @@ pub enum WrapMode {
     Clamp,
 }
 
-/// A linear floating-point image with one (grey) or three (RGB) channels, row 0 at the top.
+/// A linear image with one (grey) or three (RGB) channels, row 0 at the top.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BitmapImage {
     width: u32,
     height: u32,
     channels: u8,
-    data: Vec<f32>,
+    texels: Texels,
     mean: f32,
+}
+
+/// How the channel values are stored, row-major, `channels` per texel.
+#[derive(Clone, Debug, PartialEq)]
+enum Texels {
+    /// Linear values.
+    Linear(Vec<f32>),
+    /// 8-bit codes and the linear value of each code. An 8-bit image keeps its codes: a
+    /// quarter of the memory of floats, so more of a large texture stays in the caches that
+    /// its random lookups go through, and the table gives the very floats decoding to linear
+    /// would have stored.
+    Coded8 {
+        codes: Vec<u8>,
+        linear: Box<[f32; 256]>,
+    },
 }
 
 /// Rec. 709 / sRGB electro-optical transfer function (code value in [0, 1] → linear).
@@ -62,30 +77,69 @@ impl BitmapImage {
     /// An image from linear pixel values, `channels` (1 or 3) per pixel, row-major from the top.
     /// `None` when the sizes disagree, a dimension is zero or a value is not finite.
     pub fn from_linear(width: u32, height: u32, channels: u8, data: Vec<f32>) -> Option<Self> {
+        if data.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        Self::with_texels(width, height, channels, data.len(), Texels::Linear(data))
+    }
+
+    /// An image from 8-bit codes, `channels` (1 or 3) per pixel, row-major from the top, whose
+    /// linear values are `linear[code]`. `None` when the sizes disagree, a dimension is zero or
+    /// a table value is not finite.
+    pub fn from_codes(
+        width: u32,
+        height: u32,
+        channels: u8,
+        codes: Vec<u8>,
+        linear: [f32; 256],
+    ) -> Option<Self> {
+        if linear.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let len = codes.len();
+        let texels = Texels::Coded8 {
+            codes,
+            linear: Box::new(linear),
+        };
+        Self::with_texels(width, height, channels, len, texels)
+    }
+
+    /// The image over `texels` (`len` values), its sizes checked and its mean computed.
+    fn with_texels(
+        width: u32,
+        height: u32,
+        channels: u8,
+        len: usize,
+        texels: Texels,
+    ) -> Option<Self> {
         if width == 0
             || height == 0
             || !(channels == 1 || channels == 3)
-            || data.len() as u64 != width as u64 * height as u64 * channels as u64
-            || data.iter().any(|v| !v.is_finite())
+            || len as u64 != width as u64 * height as u64 * channels as u64
         {
             return None;
         }
-        let n = (width as usize) * (height as usize);
-        let mean = if channels == 1 {
-            data.iter().map(|&v| v as f64).sum::<f64>() / n as f64
-        } else {
-            data.chunks_exact(3)
-                .map(|p| super::luminance(Rgb::new(p[0], p[1], p[2])) as f64)
-                .sum::<f64>()
-                / n as f64
-        };
-        Some(Self {
+        let mut image = Self {
             width,
             height,
             channels,
-            data,
-            mean: mean as f32,
-        })
+            texels,
+            mean: 0.0,
+        };
+        let (w, h) = (width as usize, height as usize);
+        let sum: f64 = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let t = image.texel(x, y);
+                if channels == 1 {
+                    t.x as f64
+                } else {
+                    super::luminance(t) as f64
+                }
+            })
+            .sum();
+        image.mean = (sum / (w * h) as f64) as f32;
+        Some(image)
     }
 
     /// Reads PNG, JPEG, HDR (RGBE) or OpenEXR (by extension) from a regular file; see
@@ -137,19 +191,13 @@ impl BitmapImage {
                 let x = i as f32 / 255.0;
                 *v = if raw { x } else { srgb_to_linear(x) };
             }
-            if grey {
-                img.to_luma8()
-                    .into_raw()
-                    .into_iter()
-                    .map(|c| lut[c as usize])
-                    .collect()
+            let codes = if grey {
+                img.to_luma8().into_raw()
             } else {
-                img.to_rgb8()
-                    .into_raw()
-                    .into_iter()
-                    .map(|c| lut[c as usize])
-                    .collect()
-            }
+                img.to_rgb8().into_raw()
+            };
+            return Self::from_codes(w, h, channels, codes, lut)
+                .ok_or_else(|| "empty image".to_string());
         };
         Self::from_linear(w, h, channels, data)
             .ok_or_else(|| "empty image or non-finite pixels".to_string())
@@ -179,12 +227,27 @@ impl BitmapImage {
     #[inline]
     pub fn texel(&self, x: usize, y: usize) -> Rgb {
         let i = y * self.width as usize + x;
-        if self.channels == 1 {
-            Rgb::splat(self.data.get(i).copied().unwrap_or(0.0))
-        } else {
-            match self.data.get(3 * i..3 * i + 3) {
-                Some(p) => Rgb::new(p[0], p[1], p[2]),
-                None => Rgb::ZERO,
+        match &self.texels {
+            Texels::Linear(data) => {
+                if self.channels == 1 {
+                    Rgb::splat(data.get(i).copied().unwrap_or(0.0))
+                } else {
+                    match data.get(3 * i..3 * i + 3) {
+                        Some(p) => Rgb::new(p[0], p[1], p[2]),
+                        None => Rgb::ZERO,
+                    }
+                }
+            }
+            Texels::Coded8 { codes, linear } => {
+                let v = |c: u8| linear[c as usize];
+                if self.channels == 1 {
+                    Rgb::splat(codes.get(i).map_or(0.0, |&c| v(c)))
+                } else {
+                    match codes.get(3 * i..3 * i + 3) {
+                        Some(p) => Rgb::new(v(p[0]), v(p[1]), v(p[2])),
+                        None => Rgb::ZERO,
+                    }
+                }
             }
         }
     }
@@ -253,5 +316,51 @@ impl BitmapImage {
                 top * (1.0 - wy) + bottom * wy
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::Pcg32;
+
+    /// An image kept as 8-bit codes reads exactly as the same image decoded to floats: every
+    /// texel, the mean, and lookups at 2 000 random points (Pcg32 seed (9, 10), some outside
+    /// [0, 1]²) for each filter and wrap mode, grey and RGB, bit for bit.
+    #[test]
+    fn coded_texels_read_as_their_decoded_floats() {
+        let mut linear = [0f32; 256];
+        for (i, v) in linear.iter_mut().enumerate() {
+            *v = srgb_to_linear(i as f32 / 255.0);
+        }
+        let mut rng = Pcg32::new(9, 10);
+        for channels in [1u8, 3] {
+            let (w, h) = (7u32, 5u32);
+            let codes: Vec<u8> = (0..w * h * channels as u32)
+                .map(|_| rng.next_u32() as u8)
+                .collect();
+            let floats = codes.iter().map(|&c| linear[c as usize]).collect();
+            let coded = BitmapImage::from_codes(w, h, channels, codes, linear).unwrap();
+            let decoded = BitmapImage::from_linear(w, h, channels, floats).unwrap();
+            assert_eq!(coded.mean().to_bits(), decoded.mean().to_bits());
+            for y in 0..h as usize {
+                for x in 0..w as usize {
+                    assert_eq!(coded.texel(x, y), decoded.texel(x, y), "texel ({x}, {y})");
+                }
+            }
+            for _ in 0..2000 {
+                let uv = Vec2::new(rng.next_f32() * 3.0 - 1.0, rng.next_f32() * 3.0 - 1.0);
+                for filter in [FilterType::Nearest, FilterType::Bilinear] {
+                    for wrap in [WrapMode::Repeat, WrapMode::Mirror, WrapMode::Clamp] {
+                        assert_eq!(
+                            coded.lookup(uv, filter, wrap),
+                            decoded.lookup(uv, filter, wrap),
+                            "{uv} {filter:?} {wrap:?}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(BitmapImage::from_codes(2, 2, 3, vec![0; 11], linear).is_none());
     }
 }
