@@ -504,3 +504,107 @@ fn behind_of_is_the_built_light_ends_behind() {
     );
     assert_eq!(behind[1], 0);
 }
+
+/// Two Lambertian ends integrated in closed form (`vsl::cosine_lobes_integral`): wherever
+/// `estimate` draws no samples for a near-field pair, its value is the cone integral of the
+/// ends' own `value`s, Φ/(πr²) ∫_cone value_x(ω) value_y(−ω) dω, by adaptive Gauss–Legendre
+/// quadrature over the cone (absolute tolerance 10⁻⁹ of the cone's solid angle per cell; the
+/// closed form in f32 is allowed 2·10⁻⁴ relative). One- and two-sided ends, shading normals
+/// up to ~25° off the geometric ones (so the light's adjoint factor and its two regions
+/// differ), r/d from 0.02 to 0.95; seed 71, 300 pairs. Pairs whose cone crosses a horizon must
+/// be sampled, and both kinds must occur.
+#[test]
+fn lambertian_pairs_in_closed_form_equal_the_cone_quadrature() {
+    use testkit::quadrature::integrate_cell;
+    let mut rng = Pcg32::new(71, 0);
+    let unit = |rng: &mut Pcg32| {
+        let u = rng.next_2d();
+        let z = 1.0 - 2.0 * u.x;
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        Vec3::new(s * (2.0 * PI * u.y).cos(), s * (2.0 * PI * u.y).sin(), z)
+    };
+    let (mut closed, mut sampled) = (0, 0);
+    for k in 0..300 {
+        let two_sided = k % 2 == 1;
+        let bsdf = |rho: f32| Bsdf {
+            two_sided,
+            ..lambert(rho)
+        };
+        let (bsdf_x, bsdf_y) = (bsdf(0.8), bsdf(0.5));
+        let ng_x = unit(&mut rng);
+        let ns_x = (ng_x + 0.4 * unit(&mut rng)).normalize();
+        let x = SurfacePoint {
+            shading: Frame::from_normal(ns_x),
+            ns_base: ns_x,
+            ..surface(Vec3::ZERO, ng_x)
+        };
+        // The eye and the light on random sides, the light's centre mostly in front.
+        let wo_local = Frame::from_normal(ns_x).to_local(unit(&mut rng));
+        let axis = (ns_x * wo_local.z.signum() + 0.8 * unit(&mut rng)).normalize();
+        let dist = 0.5 + 2.0 * rng.next_f32();
+        let ratio = 0.02 + 0.93 * rng.next_f32();
+        let ng_y = unit(&mut rng);
+        let ns_y = (ng_y + 0.4 * unit(&mut rng)).normalize();
+        let w_in = (-axis + 0.9 * unit(&mut rng)).normalize();
+        let v = Vpl {
+            normal_geometric: ng_y,
+            normal_shading: ns_y,
+            tangent_shading: Frame::from_normal(ns_y).s,
+            normal_base: ns_y,
+            ..vpl_at(axis * dist, ng_y, w_in)
+        };
+        let geometry = ConeGeometry {
+            axis,
+            dist,
+            radius: ratio * dist,
+        };
+        let receiver = ReceiverEnd::new(&x, &bsdf_x, wo_local);
+        let Some(light) = LightEnd::new(&v, &bsdf_y) else {
+            continue;
+        };
+        let e = estimate(
+            &receiver,
+            &light,
+            Rgb::ONE,
+            geometry,
+            16,
+            Strategies::ALL,
+            &mut rng,
+        );
+        if e.samples > 0 {
+            sampled += 1;
+            continue;
+        }
+        let culled = receiver.behind(axis) || light.behind(-axis);
+        if culled {
+            continue;
+        }
+        closed += 1;
+        let t = geometry.one_minus_cos_max() as f64;
+        let frame = Frame::from_normal(axis);
+        let f = |w: [f64; 3]| {
+            let w = frame.to_world(Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32));
+            (receiver.value(w).x * light.value(-w).x) as f64
+        };
+        let omega = 2.0 * std::f64::consts::PI * t;
+        let quad = integrate_cell(
+            &f,
+            0.0,
+            (1.0 - t).acos(),
+            0.0,
+            2.0 * std::f64::consts::PI,
+            1e-9 * omega,
+        );
+        let r = geometry.radius as f64;
+        let expected = quad / (std::f64::consts::PI * r * r);
+        let got = e.radiance.x as f64;
+        assert!(
+            (got - expected).abs() <= 2e-4 * expected.abs() + 1e-9,
+            "pair {k}: closed form {got}, quadrature {expected} (r/d {ratio}, two-sided {two_sided})"
+        );
+    }
+    assert!(
+        closed >= 30 && sampled >= 30,
+        "closed form {closed}, sampled {sampled}: both kinds must be exercised"
+    );
+}

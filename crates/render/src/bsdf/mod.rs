@@ -485,6 +485,25 @@ impl Bsdf {
         }
     }
 
+    /// The reflectance ρ at `ctx` when, for this `wo` (local frame), the BSDF is Lambertian:
+    /// f(wo, wi) = ρ/π for every wi strictly on wo's side of the shading plane and 0 on the
+    /// other (what [`Self::eval`] returns for `diffuse`, one- or two-sided). `None` for other
+    /// models and for a `wo` in the plane or on a one-sided diffuse's back.
+    pub fn lambertian_reflectance(&self, ctx: &ShadingContext, wo: Vec3) -> Option<Rgb> {
+        let wo = flip_z(wo, self.side(wo));
+        match &self.model {
+            BsdfModel::Diffuse(b) => (wo.z > 0.0).then(|| b.reflectance.eval(ctx.uv)),
+            BsdfModel::TwoSided(t) => {
+                if wo.z >= 0.0 {
+                    t.front.lambertian_reflectance(ctx, wo)
+                } else {
+                    t.back.lambertian_reflectance(ctx, flip_z(wo, -1.0))
+                }
+            }
+            _ => None,
+        }
+    }
+
     /// True when the non-delta part can carry light through the surface (rough dielectrics, the
     /// principled models with a transmissive lobe);
     /// a surface that does not may ignore light from behind its tangent plane.

@@ -5,10 +5,11 @@
 //! |ω_in·n_s| / |ω_in·n_g| (Veach 1997, §5.3), the light's BSDF in importance mode.
 
 use crate::vpl::Vpl;
-use crate::vsl::ConeEnd;
+use crate::vsl::{ConeEnd, CosineLobe};
 use render::bsdf::{Bsdf, ShadingContext, TransportMode};
 use render::geometry::SurfacePoint;
 use render::math::{Frame, Rgb, Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
 
 /// `ng` turned to the side of the surface that `w` points to.
 fn facing(ng: Vec3, w: Vec3) -> Vec3 {
@@ -66,6 +67,17 @@ impl ConeEnd for ReceiverEnd<'_> {
 
     fn behind(&self, axis: Vec3) -> bool {
         !self.bsdf.transmits() && self.ng_facing.dot(axis) <= 0.0
+    }
+
+    /// ρ/π |w·n_s| on the eye's side of the shading plane.
+    fn cosine_lobe(&self) -> Option<CosineLobe> {
+        let rho = self.bsdf.lambertian_reflectance(&self.ctx, self.wo_local)?;
+        let n = self.shading.n * self.wo_local.z.signum();
+        Some(CosineLobe {
+            k: rho * FRAC_1_PI,
+            m: n,
+            v: n,
+        })
     }
 }
 
@@ -143,5 +155,18 @@ impl ConeEnd for LightEnd<'_> {
 
     fn behind(&self, axis: Vec3) -> bool {
         !self.bsdf.transmits() && self.ng_facing.dot(axis) <= 0.0
+    }
+
+    /// ρ/π · adjoint · |u·n_g| on ω_in's side of the shading plane: linear on the side of the
+    /// geometric surface the light arrived from.
+    fn cosine_lobe(&self) -> Option<CosineLobe> {
+        let rho = self
+            .bsdf
+            .lambertian_reflectance(&self.ctx, self.w_in_local)?;
+        Some(CosineLobe {
+            k: rho * (FRAC_1_PI * self.adjoint),
+            m: self.ng_facing,
+            v: self.shading.n * self.w_in_local.z.signum(),
+        })
     }
 }

@@ -21,7 +21,9 @@
 //! its axis ([`LOBE_CONCENTRATION`]). The sample
 //! count per strategy grows with the cone, n = ⌈n_max √(1 − cos θ_max)⌉ clamped to [1, n_max]
 //! (§5.6), and for r/d below [`FAR_FIELD_RATIO`] the VPL formula is used (relative difference
-//! ≈ (r/d)²/4, §5.4). A pair whose centres are behind either surface is culled (see
+//! ≈ (r/d)²/4, §5.4). Two Lambertian ends whose cosine lobes cover the whole cone draw no
+//! samples either: the integral of two linear functions over a cone is known in closed form
+//! ([`cosine_lobes_integral`]), so those pairs are exact and cheap. A pair whose centres are behind either surface is culled (see
 //! [`estimate`]).
 //!
 //! The approximations behind the integral (§5.2): the surfaces inside the sphere are replaced by
@@ -64,6 +66,48 @@ pub trait ConeEnd {
     fn behind(&self, _axis: Vec3) -> bool {
         false
     }
+    /// This end's value as a cosine lobe, when it is one ([`CosineLobe`]; a Lambertian
+    /// surface's): then a cone inside the lobe's region is integrated in closed form.
+    fn cosine_lobe(&self) -> Option<CosineLobe> {
+        None
+    }
+}
+
+/// An end whose value is k (w·m) for every direction w with w·m > 0 and w·v > 0 (`m`, `v`
+/// unit): a Lambertian surface, k its ρ/π (times the light's adjoint factor), m the normal of
+/// its cosine, v the side of the shading plane where its BSDF is not zero.
+#[derive(Clone, Copy, Debug)]
+pub struct CosineLobe {
+    pub k: Rgb,
+    pub m: Vec3,
+    pub v: Vec3,
+}
+
+/// The cone integral of two cosine lobes, ∫_cone k_x (ω·m_x) · k_y (−ω·m_y) dω, when the cone
+/// (about `axis`, 1 − cos θ_max = `t`) lies inside both regions — the light's seen at −ω —
+/// so that both factors are the linear functions they are there: with the cone's second moment
+/// ∫ ω ωᵀ dω = A·aaᵀ + B·(I − aaᵀ), A = ∫ (ω·a)² dω = 2πt(3 − 3t + t²)/3 and
+/// B = (Ω − A)/2 = πt²(3 − t)/3 (Ω = 2πt; both written without cancellation for small cones),
+/// the integral is k_x k_y [B (m_x·q) + (A − B)(m_x·a)(q·a)], q = −m_y. A cone lies inside
+/// {ω·v > 0} when a·v > sin θ_max. `None` when either end is no cosine lobe or the cone
+/// reaches outside a region (then it is sampled).
+pub fn cosine_lobes_integral(
+    receiver: &impl ConeEnd,
+    light: &impl ConeEnd,
+    axis: Vec3,
+    t: f32,
+) -> Option<Rgb> {
+    let (x, y) = (receiver.cosine_lobe()?, light.cosine_lobe()?);
+    let sin_max = (t * (2.0 - t)).max(0.0).sqrt();
+    let inside = |v: Vec3| axis.dot(v) > sin_max;
+    if !(inside(x.m) && inside(x.v) && inside(-y.m) && inside(-y.v)) {
+        return None;
+    }
+    let a = 2.0 * PI * t * (3.0 - t * (3.0 - t)) / 3.0;
+    let b = PI * t * t * (3.0 - t) / 3.0;
+    let q = -y.m;
+    let integral = b * x.m.dot(q) + (a - b) * x.m.dot(axis) * q.dot(axis);
+    Some(x.k * y.k * integral)
 }
 
 /// Which strategies to use (all three in rendering; single ones to test the combination).
@@ -123,7 +167,8 @@ impl ConeGeometry {
 #[derive(Clone, Copy, Debug)]
 pub struct VslEstimate {
     pub radiance: Rgb,
-    /// Directions drawn (over all strategies); 0 for the far-field formula or a culled pair.
+    /// Directions drawn (over all strategies); 0 for the far-field formula, a culled pair or
+    /// one integrated in closed form ([`cosine_lobes_integral`]).
     pub samples: u32,
 }
 
@@ -201,6 +246,20 @@ pub fn estimate(
         return none;
     }
     let one_minus_cos = geometry.one_minus_cos_max();
+    let all = strategies == Strategies::ALL;
+    // Two Lambertian ends whose lobes cover the cone: the integral is known exactly, so no
+    // direction is drawn (forced single strategies still sample, to be tested as such).
+    if all && let Some(f) = cosine_lobes_integral(receiver, light, axis, one_minus_cos) {
+        let radiance = f * (power / (PI * geometry.radius * geometry.radius));
+        return VslEstimate {
+            radiance: if radiance.is_finite() {
+                radiance
+            } else {
+                Rgb::ZERO
+            },
+            samples: 0,
+        };
+    }
     let cos_max = 1.0 - one_minus_cos;
     let n = samples_per_strategy(one_minus_cos, max_samples);
     let p_cone = 1.0 / (2.0 * PI * one_minus_cos);
@@ -209,7 +268,6 @@ pub fn estimate(
     // stratified cone estimate (T5). Only the cone is always used — unless the caller forces
     // single strategies. The choice depends on the geometry alone, so the estimate stays
     // unbiased.
-    let all = strategies == Strategies::ALL;
     let concentrated = |p_axis: f32| !all || p_axis > LOBE_CONCENTRATION * p_cone;
     let n_cone = if strategies.cone { n } else { 0 };
     let n_recv =
