@@ -536,6 +536,14 @@ fn sphere_contribution(
     ) {
         return Rgb::ZERO;
     }
+    // Two Lambertian ends whose lobes cover the cone: `vsl::estimate`'s closed form, taken
+    // before the light end is built (building it was a sixth of a cornell-box `vsl` render).
+    if let Some(x) = receiver.cosine_lobe()
+        && let Some(y) = LightEnd::cosine_lobe_of(v, bsdf_y)
+        && let Some(radiance) = vsl::cosine_lobes_estimate(&x, &y, v.power, &geometry)
+    {
+        return radiance;
+    }
     let Some(light) = LightEnd::new(v, bsdf_y) else {
         return Rgb::ZERO;
     };

@@ -512,7 +512,8 @@ fn behind_of_is_the_built_light_ends_behind() {
 /// closed form in f32 is allowed 2·10⁻⁴ relative). One- and two-sided ends, shading normals
 /// up to ~25° off the geometric ones (so the light's adjoint factor and its two regions
 /// differ), r/d from 0.02 to 0.95; seed 71, 300 pairs. Pairs whose cone crosses a horizon must
-/// be sampled, and both kinds must occur.
+/// be sampled, and both kinds must occur; `LightEnd::cosine_lobe_of` (asked before an end is
+/// built) must be the built end's lobe.
 #[test]
 fn lambertian_pairs_in_closed_form_equal_the_cone_quadrature() {
     use testkit::quadrature::integrate_cell;
@@ -562,6 +563,8 @@ fn lambertian_pairs_in_closed_form_equal_the_cone_quadrature() {
         let Some(light) = LightEnd::new(&v, &bsdf_y) else {
             continue;
         };
+        // What the integrator asks before building the end is the built end's lobe.
+        assert_eq!(LightEnd::cosine_lobe_of(&v, &bsdf_y), light.cosine_lobe());
         let e = estimate(
             &receiver,
             &light,

@@ -25,16 +25,29 @@ pub struct ReceiverEnd<'a> {
     wo_local: Vec3,
     /// Geometric normal turned to the side the eye is on.
     ng_facing: Vec3,
+    /// Its value as a cosine lobe, when the BSDF is Lambertian (the same for every light).
+    lobe: Option<CosineLobe>,
 }
 
 impl<'a> ReceiverEnd<'a> {
     pub fn new(x: &SurfacePoint, bsdf: &'a Bsdf, wo_local: Vec3) -> Self {
+        let ctx = ShadingContext::from(x);
+        // ρ/π |w·n_s| on the eye's side of the shading plane.
+        let lobe = bsdf.lambertian_reflectance(&ctx, wo_local).map(|rho| {
+            let n = x.shading.n * wo_local.z.signum();
+            CosineLobe {
+                k: rho * FRAC_1_PI,
+                m: n,
+                v: n,
+            }
+        });
         Self {
             bsdf,
-            ctx: ShadingContext::from(x),
+            ctx,
             shading: x.shading,
             wo_local,
             ng_facing: facing(x.ng, x.shading.to_world(wo_local)),
+            lobe,
         }
     }
 }
@@ -69,15 +82,8 @@ impl ConeEnd for ReceiverEnd<'_> {
         !self.bsdf.transmits() && self.ng_facing.dot(axis) <= 0.0
     }
 
-    /// ρ/π |w·n_s| on the eye's side of the shading plane.
     fn cosine_lobe(&self) -> Option<CosineLobe> {
-        let rho = self.bsdf.lambertian_reflectance(&self.ctx, self.wo_local)?;
-        let n = self.shading.n * self.wo_local.z.signum();
-        Some(CosineLobe {
-            k: rho * FRAC_1_PI,
-            m: n,
-            v: n,
-        })
+        self.lobe
     }
 }
 
@@ -113,6 +119,20 @@ impl<'a> LightEnd<'a> {
             adjoint: w_in_local.z.abs() / in_ng.abs(),
             ng_facing: facing(v.normal_geometric, v.w_in),
         })
+    }
+
+    /// [`ConeEnd::cosine_lobe`] of the end `LightEnd::new(v, bsdf)` would build, without
+    /// building its shading frame and context.
+    pub fn cosine_lobe_of(v: &Vpl, bsdf: &Bsdf) -> Option<CosineLobe> {
+        let in_ng = v.w_in.dot(v.normal_geometric);
+        if in_ng == 0.0 || !in_ng.is_finite() {
+            return None;
+        }
+        // ω_in's height in the shading frame (whose normal is `normal_shading` as stored).
+        let in_ns = v.w_in.dot(v.normal_shading);
+        let ng_facing = facing(v.normal_geometric, v.w_in);
+        let adjoint = in_ns.abs() / in_ng.abs();
+        light_lobe(bsdf, v.uv, in_ns, adjoint, (ng_facing, v.normal_shading))
     }
 
     /// [`ConeEnd::behind`] of the end `LightEnd::new(v, bsdf)` would build, without building
@@ -157,16 +177,32 @@ impl ConeEnd for LightEnd<'_> {
         !self.bsdf.transmits() && self.ng_facing.dot(axis) <= 0.0
     }
 
-    /// ρ/π · adjoint · |u·n_g| on ω_in's side of the shading plane: linear on the side of the
-    /// geometric surface the light arrived from.
     fn cosine_lobe(&self) -> Option<CosineLobe> {
-        let rho = self
-            .bsdf
-            .lambertian_reflectance(&self.ctx, self.w_in_local)?;
-        Some(CosineLobe {
-            k: rho * (FRAC_1_PI * self.adjoint),
-            m: self.ng_facing,
-            v: self.shading.n * self.w_in_local.z.signum(),
-        })
+        light_lobe(
+            self.bsdf,
+            self.ctx.uv,
+            self.w_in_local.z,
+            self.adjoint,
+            (self.ng_facing, self.shading.n),
+        )
     }
+}
+
+/// The light end's value as a cosine lobe, when its BSDF is Lambertian: ρ/π · adjoint ·
+/// |u·n_g|, linear on the side `ng_facing` of the geometric surface the light arrived from,
+/// non-zero on ω_in's side of the shading plane (`ns`, ω_in at height `in_ns` above it). A
+/// Lambertian BSDF reads only the uv and the side of ω_in, so that is all it is given.
+fn light_lobe(
+    bsdf: &Bsdf,
+    uv: Vec2,
+    in_ns: f32,
+    adjoint: f32,
+    (ng_facing, ns): (Vec3, Vec3),
+) -> Option<CosineLobe> {
+    let rho = bsdf.lambertian_reflectance(&ShadingContext::new(uv), Vec3::new(0.0, 0.0, in_ns))?;
+    Some(CosineLobe {
+        k: rho * (FRAC_1_PI * adjoint),
+        m: ng_facing,
+        v: ns * in_ns.signum(),
+    })
 }

@@ -76,7 +76,7 @@ pub trait ConeEnd {
 /// An end whose value is k (w·m) for every direction w with w·m > 0 and w·v > 0 (`m`, `v`
 /// unit): a Lambertian surface, k its ρ/π (times the light's adjoint factor), m the normal of
 /// its cosine, v the side of the shading plane where its BSDF is not zero.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CosineLobe {
     pub k: Rgb,
     pub m: Vec3,
@@ -89,15 +89,9 @@ pub struct CosineLobe {
 /// ∫ ω ωᵀ dω = A·aaᵀ + B·(I − aaᵀ), A = ∫ (ω·a)² dω = 2πt(3 − 3t + t²)/3 and
 /// B = (Ω − A)/2 = πt²(3 − t)/3 (Ω = 2πt; both written without cancellation for small cones),
 /// the integral is k_x k_y [B (m_x·q) + (A − B)(m_x·a)(q·a)], q = −m_y. A cone lies inside
-/// {ω·v > 0} when a·v > sin θ_max. `None` when either end is no cosine lobe or the cone
-/// reaches outside a region (then it is sampled).
-pub fn cosine_lobes_integral(
-    receiver: &impl ConeEnd,
-    light: &impl ConeEnd,
-    axis: Vec3,
-    t: f32,
-) -> Option<Rgb> {
-    let (x, y) = (receiver.cosine_lobe()?, light.cosine_lobe()?);
+/// {ω·v > 0} when a·v > sin θ_max. `None` when the cone reaches outside a region (then it is
+/// sampled).
+pub fn cosine_lobes_integral(x: &CosineLobe, y: &CosineLobe, axis: Vec3, t: f32) -> Option<Rgb> {
     let sin_max = (t * (2.0 - t)).max(0.0).sqrt();
     let inside = |v: Vec3| axis.dot(v) > sin_max;
     if !(inside(x.m) && inside(x.v) && inside(-y.m) && inside(-y.v)) {
@@ -108,6 +102,33 @@ pub fn cosine_lobes_integral(
     let q = -y.m;
     let integral = b * x.m.dot(q) + (a - b) * x.m.dot(axis) * q.dot(axis);
     Some(x.k * y.k * integral)
+}
+
+/// What [`estimate`] returns, before visibility, for a pair it does not cull whose ends are
+/// the cosine lobes `x` (receiver) and `y` (light), where it takes the closed form
+/// ([`cosine_lobes_integral`]) rather than sampling; `None` where it would not (degenerate
+/// geometry, the far field, a cone outside a lobe's region). A caller with the lobes at hand
+/// can ask before building the ends.
+pub fn cosine_lobes_estimate(
+    x: &CosineLobe,
+    y: &CosineLobe,
+    power: Rgb,
+    geometry: &ConeGeometry,
+) -> Option<Rgb> {
+    let near = geometry.dist > 0.0
+        && geometry.radius > 0.0
+        && geometry.axis.is_finite()
+        && geometry.ratio() >= FAR_FIELD_RATIO;
+    if !near {
+        return None;
+    }
+    let f = cosine_lobes_integral(x, y, geometry.axis, geometry.one_minus_cos_max())?;
+    let radiance = f * (power / (PI * geometry.radius * geometry.radius));
+    Some(if radiance.is_finite() {
+        radiance
+    } else {
+        Rgb::ZERO
+    })
 }
 
 /// Which strategies to use (all three in rendering; single ones to test the combination).
@@ -249,14 +270,12 @@ pub fn estimate(
     let all = strategies == Strategies::ALL;
     // Two Lambertian ends whose lobes cover the cone: the integral is known exactly, so no
     // direction is drawn (forced single strategies still sample, to be tested as such).
-    if all && let Some(f) = cosine_lobes_integral(receiver, light, axis, one_minus_cos) {
-        let radiance = f * (power / (PI * geometry.radius * geometry.radius));
+    if all
+        && let (Some(x), Some(y)) = (receiver.cosine_lobe(), light.cosine_lobe())
+        && let Some(radiance) = cosine_lobes_estimate(&x, &y, power, &geometry)
+    {
         return VslEstimate {
-            radiance: if radiance.is_finite() {
-                radiance
-            } else {
-                Rgb::ZERO
-            },
+            radiance,
             samples: 0,
         };
     }
