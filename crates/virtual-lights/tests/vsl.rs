@@ -513,7 +513,8 @@ fn behind_of_is_the_built_light_ends_behind() {
 /// up to ~25° off the geometric ones (so the light's adjoint factor and its two regions
 /// differ), r/d from 0.02 to 0.95; seed 71, 300 pairs. Pairs whose cone crosses a horizon must
 /// be sampled, and both kinds must occur; `LightEnd::cosine_lobe_of` (asked before an end is
-/// built) must be the built end's lobe.
+/// built) must be the built end's lobe, and each lobe's `value` its end's (16 random
+/// directions per pair, 10⁻⁶ relative).
 #[test]
 fn lambertian_pairs_in_closed_form_equal_the_cone_quadrature() {
     use testkit::quadrature::integrate_cell;
@@ -563,8 +564,23 @@ fn lambertian_pairs_in_closed_form_equal_the_cone_quadrature() {
         let Some(light) = LightEnd::new(&v, &bsdf_y) else {
             continue;
         };
-        // What the integrator asks before building the end is the built end's lobe.
+        // What the integrator asks before building the end is the built end's lobe, and a
+        // lobe's value is its end's in every direction (sampled pairs evaluate the lobes).
         assert_eq!(LightEnd::cosine_lobe_of(&v, &bsdf_y), light.cosine_lobe());
+        if let (Some(lx), Some(ly)) = (receiver.cosine_lobe(), light.cosine_lobe()) {
+            for _ in 0..16 {
+                let w = unit(&mut rng);
+                for (lobe, end) in [
+                    (lx.value(w), receiver.value(w)),
+                    (ly.value(w), light.value(w)),
+                ] {
+                    assert!(
+                        (lobe - end).abs().max_element() <= 1e-6 * end.max_element() + 1e-12,
+                        "pair {k}: lobe {lobe}, end {end} at {w}"
+                    );
+                }
+            }
+        }
         let e = estimate(
             &receiver,
             &light,

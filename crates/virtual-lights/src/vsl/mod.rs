@@ -83,6 +83,20 @@ pub struct CosineLobe {
     pub v: Vec3,
 }
 
+impl CosineLobe {
+    /// The end's value in direction `w` everywhere, not only inside the region: k |w·m| on the
+    /// side of the shading plane where the BSDF is not zero (w·v > 0), 0 on the other — a
+    /// Lambertian end's `value` without its BSDF's dispatch and texture lookup.
+    #[inline]
+    pub fn value(&self, w: Vec3) -> Rgb {
+        if w.dot(self.v) > 0.0 {
+            self.k * w.dot(self.m).abs()
+        } else {
+            Rgb::ZERO
+        }
+    }
+}
+
 /// The cone integral of two cosine lobes, ∫_cone k_x (ω·m_x) · k_y (−ω·m_y) dω, when the cone
 /// (about `axis`, 1 − cos θ_max = `t`) lies inside both regions — the light's seen at −ω —
 /// so that both factors are the linear functions they are there: with the cone's second moment
@@ -270,9 +284,13 @@ pub fn estimate(
     let all = strategies == Strategies::ALL;
     // Two Lambertian ends whose lobes cover the cone: the integral is known exactly, so no
     // direction is drawn (forced single strategies still sample, to be tested as such).
-    if all
-        && let (Some(x), Some(y)) = (receiver.cosine_lobe(), light.cosine_lobe())
-        && let Some(radiance) = cosine_lobes_estimate(&x, &y, power, &geometry)
+    let lobes = if all {
+        receiver.cosine_lobe().zip(light.cosine_lobe())
+    } else {
+        None
+    };
+    if let Some((x, y)) = &lobes
+        && let Some(radiance) = cosine_lobes_estimate(x, y, power, &geometry)
     {
         return VslEstimate {
             radiance,
@@ -309,7 +327,11 @@ pub fn estimate(
         if !(w.dot(axis) >= cos_max) {
             return Rgb::ZERO; // outside the cone: F = 0 (its pdfs would only divide zero)
         }
-        let f = receiver.value(w) * light.value(-w);
+        // Two Lambertian ends whose cone crosses a horizon: their lobes are their values.
+        let f = match &lobes {
+            Some((x, y)) => x.value(w) * y.value(-w),
+            None => receiver.value(w) * light.value(-w),
+        };
         if f == Rgb::ZERO {
             return Rgb::ZERO;
         }
