@@ -89,6 +89,10 @@ fn light_sample_numbers(rng: &mut Pcg32) -> (f32, crate::math::Vec2, f32) {
 #[inline]
 pub fn prefetch_next_event(scene: &Scene, rng: &Pcg32) {
     let emitters = &scene.emitters;
+    // Only environments have tables worth it; without one the hint would be all cost.
+    if emitters.environments.is_empty() {
+        return;
+    }
     let Some(sel) = &emitters.selection else {
         return;
     };
