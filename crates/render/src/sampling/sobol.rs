@@ -10,19 +10,21 @@
 
 use crate::math::Vec2;
 
-/// Dimension 1 of Sobol' as a 32-bit fixed-point fraction.
+/// Dimension 1 of Sobol' as a 32-bit fixed-point fraction, without a loop over the index's
+/// bits. The k-th column of the matrix holds, from the top bit down, row k of Pascal's triangle
+/// mod 2, and C(k, j) is odd exactly when the bits of j are a subset of those of k (Lucas): so
+/// fraction bit j (from the top) is the XOR of the index bits k ⊇ j, the superset transform over
+/// the five bits of a bit position — one shift, mask and XOR per position bit — and the result
+/// is read from the top.
 #[inline]
-pub fn sobol_dim1_bits(mut index: u32) -> u32 {
-    let mut v = 1u32 << 31;
-    let mut r = 0u32;
-    while index != 0 {
-        if index & 1 != 0 {
-            r ^= v;
-        }
-        index >>= 1;
-        v ^= v >> 1;
-    }
-    r
+pub fn sobol_dim1_bits(index: u32) -> u32 {
+    let mut y = index;
+    y ^= (y >> 1) & 0x5555_5555;
+    y ^= (y >> 2) & 0x3333_3333;
+    y ^= (y >> 4) & 0x0f0f_0f0f;
+    y ^= (y >> 8) & 0x00ff_00ff;
+    y ^= (y >> 16) & 0x0000_ffff;
+    y.reverse_bits()
 }
 
 /// Point `index` of the scrambled 2D (0, 2)-sequence; `scramble` holds one 32-bit XOR mask per
@@ -63,6 +65,37 @@ mod tests {
                     "{scramble:?} {nx}x{ny}: {count:?}"
                 );
             }
+        }
+    }
+
+    /// The matrix applied column by column (v_{k+1} = v_k ⊕ (v_k >> 1), the recurrence that
+    /// defines it): the reference for the transform.
+    fn dim1_by_columns(mut index: u32) -> u32 {
+        let mut v = 1u32 << 31;
+        let mut r = 0u32;
+        while index != 0 {
+            if index & 1 != 0 {
+                r ^= v;
+            }
+            index >>= 1;
+            v ^= v >> 1;
+        }
+        r
+    }
+
+    /// Bit for bit the columns' result for the first 2²⁰ indices and 10⁵ random ones (Pcg32
+    /// seed (11, 12)), the top bits and every single bit included.
+    #[test]
+    fn dim1_transform_is_the_matrix() {
+        let mut rng = crate::sampling::Pcg32::new(11, 12);
+        let random = (0..100_000).map(|_| rng.next_u32());
+        let single = (0..32).map(|b| 1u32 << b);
+        for i in (0..1u32 << 20)
+            .chain(random)
+            .chain(single)
+            .chain([u32::MAX])
+        {
+            assert_eq!(sobol_dim1_bits(i), dim1_by_columns(i), "index {i:#x}");
         }
     }
 
