@@ -23,8 +23,8 @@
 //! (§5.6), and for r/d below [`FAR_FIELD_RATIO`] the VPL formula is used (relative difference
 //! ≈ (r/d)²/4, §5.4). Two Lambertian ends whose cosine lobes cover the whole cone draw no
 //! samples either: the integral of two linear functions over a cone is known in closed form
-//! ([`cosine_lobes_integral`]), so those pairs are exact and cheap. A pair whose centres are behind either surface is culled (see
-//! [`estimate`]).
+//! ([`cosine_lobes_integral`]), so those pairs are exact and cheap. A pair whose centres are
+//! behind either surface is culled (see [`estimate`]).
 //!
 //! The approximations behind the integral (§5.2): the surfaces inside the sphere are replaced by
 //! the VPL's own plane, normal and BSDF; all of its light arrives from ω_in; visibility is the
@@ -284,8 +284,11 @@ pub fn estimate(
     let all = strategies == Strategies::ALL;
     // Two Lambertian ends whose lobes cover the cone: the integral is known exactly, so no
     // direction is drawn (forced single strategies still sample, to be tested as such).
+    // The light's lobe is asked for only when the receiver has one (it costs a texture lookup).
     let lobes = if all {
-        receiver.cosine_lobe().zip(light.cosine_lobe())
+        receiver
+            .cosine_lobe()
+            .and_then(|x| light.cosine_lobe().map(|y| (x, y)))
     } else {
         None
     };
